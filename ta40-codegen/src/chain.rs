@@ -1,0 +1,76 @@
+//! The serial-chain intermediate form: moving joints as lines in space, as a URDF describes them.
+//!
+//! `T(q) = Π_j (origin_j · motion_j(q_j)) · tip` where fixed joints are already merged into the
+//! neighbouring `origin`s and `tip`.
+
+use crate::dh::JointKind;
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+/// One moving joint of the chain.
+#[derive(Debug, Clone)]
+pub struct ChainJoint {
+    pub name: String,
+    pub kind: JointKind,
+    /// Pose of the joint frame in the previous moving joint's child frame (fixed joints merged).
+    pub origin: Isometry3<f64>,
+    /// Unit axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    pub limits: Option<(f64, f64)>,
+}
+
+/// A serial chain from a base link to a tip link.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    pub name: String,
+    pub joints: Vec<ChainJoint>,
+    /// Tip pose in the last moving joint's child frame (fixed joints merged).
+    pub tip: Isometry3<f64>,
+}
+
+/// A joint axis as a line in the base frame at q = 0.
+#[derive(Debug, Clone, Copy)]
+pub struct AxisLine {
+    pub point: Vector3<f64>,
+    pub dir: Unit<Vector3<f64>>,
+}
+
+impl ChainJoint {
+    /// The joint's own motion at `q`: rotation about, or translation along, its axis.
+    pub fn motion(&self, q: f64) -> Isometry3<f64> {
+        match self.kind {
+            JointKind::Revolute => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&self.axis, q),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(self.axis.into_inner() * q),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+}
+
+impl Chain {
+    /// Tip pose in the base frame at `q` — the URDF's own chain, evaluated directly.
+    pub fn fk(&self, q: &[f64]) -> Isometry3<f64> {
+        let mut t = Isometry3::identity();
+        for (j, &qi) in self.joints.iter().zip(q) {
+            t = t * j.origin * j.motion(qi);
+        }
+        t * self.tip
+    }
+
+    /// Joint axes as lines in the base frame at q = 0, and the tip pose at q = 0.
+    pub fn zero_lines(&self) -> (Vec<AxisLine>, Isometry3<f64>) {
+        let mut t = Isometry3::identity();
+        let mut lines = Vec::with_capacity(self.joints.len());
+        for j in &self.joints {
+            t *= j.origin;
+            lines.push(AxisLine {
+                point: t.translation.vector,
+                dir: Unit::new_normalize(t.rotation * j.axis.into_inner()),
+            });
+        }
+        (lines, t * self.tip)
+    }
+}

@@ -1,0 +1,174 @@
+//! Symbolic frames: the DH chain `B·A_1⋯A_n·T_tool` unrolled into `let` statements.
+
+use super::symbolic::{lit, Emitter, Lin};
+use crate::dh::{DhJoint, JointKind};
+use nalgebra::Isometry3;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+/// A frame's world pose as symbolic values: rotation columns x, y, z and origin p.
+#[derive(Debug, Clone)]
+pub struct SymFrame {
+    pub cols: [[Lin; 3]; 3],
+    pub p: [Lin; 3],
+}
+
+/// Cosine and sine with exact 0/±1 at multiples of 90°, so dead terms fold away.
+pub fn exact_cos_sin(angle: f64) -> (f64, f64) {
+    let snap = |v: f64| {
+        if v.abs() < 1e-15 {
+            0.0
+        } else if (v - 1.0).abs() < 1e-15 {
+            1.0
+        } else if (v + 1.0).abs() < 1e-15 {
+            -1.0
+        } else {
+            v
+        }
+    };
+    (snap(angle.cos()), snap(angle.sin()))
+}
+
+impl SymFrame {
+    pub fn constant(t: &Isometry3<f64>) -> SymFrame {
+        let m = t.rotation.to_rotation_matrix();
+        let m = m.matrix();
+        let c = |v: f64| Lin::constant(if v.abs() < 1e-16 { 0.0 } else { v });
+        SymFrame {
+            cols: [0, 1, 2].map(|j| [0, 1, 2].map(|i| c(m[(i, j)]))),
+            p: [0, 1, 2].map(|i| c(t.translation.vector[i])),
+        }
+    }
+
+    /// `self · Rz(θ)` given cos θ and sin θ.
+    fn rot_z(&self, e: &mut Emitter, c: &Lin, s: &Lin) -> SymFrame {
+        let [x, y, z] = &self.cols;
+        let nx = [0, 1, 2].map(|i| e.bind(x[i].mul(c).add(&y[i].mul(s)), "r"));
+        let ny = [0, 1, 2].map(|i| e.bind(y[i].mul(c).sub(&x[i].mul(s)), "r"));
+        SymFrame {
+            cols: [nx, ny, z.clone()],
+            p: self.p.clone(),
+        }
+    }
+
+    /// `self · Rx(α)` given exact cos α and sin α.
+    fn rot_x(&self, e: &mut Emitter, c: f64, s: f64) -> SymFrame {
+        let [x, y, z] = &self.cols;
+        let ny = [0, 1, 2].map(|i| e.bind(y[i].scale(c).add(&z[i].scale(s)), "r"));
+        let nz = [0, 1, 2].map(|i| e.bind(z[i].scale(c).sub(&y[i].scale(s)), "r"));
+        SymFrame {
+            cols: [x.clone(), ny, nz],
+            p: self.p.clone(),
+        }
+    }
+
+    /// `self · Trans(v)` for a body-frame offset `v` (components symbolic).
+    fn translate(&self, e: &mut Emitter, v: &[Lin; 3]) -> SymFrame {
+        let p = [0, 1, 2].map(|i| {
+            let mut acc = self.p[i].clone();
+            for (j, vj) in v.iter().enumerate() {
+                acc = acc.add(&self.cols[j][i].mul(vj));
+            }
+            e.bind(acc, "p")
+        });
+        SymFrame {
+            cols: self.cols.clone(),
+            p,
+        }
+    }
+
+    /// `self · A_i(q_i)` (Eq. 2.3.2), `q` naming the local that holds q_i.
+    pub fn dh_step(&self, e: &mut Emitter, j: &DhJoint, q: &str, index: usize) -> SymFrame {
+        let (c, s) = match j.kind {
+            JointKind::Revolute => {
+                let (sn, cn) = (format!("s{}", index + 1), format!("c{}", index + 1));
+                let (si, ci, qi) = (ident(&sn), ident(&cn), ident(q));
+                let arg = if j.theta == 0.0 {
+                    quote!(#qi)
+                } else {
+                    let t = lit(j.theta);
+                    quote!((#qi + #t))
+                };
+                e.push(quote!(let (#si, #ci) = #arg.sin_cos();));
+                (Lin::var(&cn), Lin::var(&sn))
+            }
+            JointKind::Prismatic => {
+                let (c, s) = exact_cos_sin(j.theta);
+                (Lin::constant(c), Lin::constant(s))
+            }
+        };
+        let f = self.rot_z(e, &c, &s);
+        let d = match j.kind {
+            JointKind::Revolute => Lin::constant(j.d),
+            JointKind::Prismatic => Lin::var(q).add(&Lin::constant(j.d)),
+        };
+        let f = f.translate(e, &[Lin::constant(j.a), Lin::constant(0.0), d]);
+        let (ca, sa) = exact_cos_sin(j.alpha);
+        f.rot_x(e, ca, sa)
+    }
+
+    /// `self · T` for a constant transform.
+    pub fn then_const(&self, e: &mut Emitter, t: &Isometry3<f64>) -> SymFrame {
+        self.then(e, &SymFrame::constant(t))
+    }
+
+    /// `self · other`.
+    pub fn then(&self, e: &mut Emitter, o: &SymFrame) -> SymFrame {
+        let f = self.translate(e, &o.p);
+        let cols = [0, 1, 2].map(|j| {
+            [0, 1, 2].map(|i| {
+                let mut acc = Lin::constant(0.0);
+                for k in 0..3 {
+                    acc = acc.add(&self.cols[k][i].mul(&o.cols[j][k]));
+                }
+                e.bind(acc, "r")
+            })
+        });
+        SymFrame { cols, p: f.p }
+    }
+
+    /// `::ta40_model::pose_from_columns(x, y, z, p)`.
+    pub fn to_isometry(&self) -> TokenStream {
+        let col = |c: &[Lin; 3]| {
+            let v = c.iter().map(Lin::to_tokens);
+            quote!([#(#v),*])
+        };
+        let [x, y, z] = &self.cols;
+        let (x, y, z, p) = (col(x), col(y), col(z), col(&self.p));
+        quote!(::ta40_model::pose_from_columns(#x, #y, #z, #p))
+    }
+}
+
+pub fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
+/// The whole chain: statements plus the symbolic world pose of every DH frame 0…n and the tool.
+pub struct ChainCode {
+    pub emitter: Emitter,
+    pub frames: Vec<SymFrame>,
+    pub tool: SymFrame,
+}
+
+/// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q[i]`.
+pub fn unroll(model: &crate::dh::DhModel, with_frames: bool) -> ChainCode {
+    let mut e = Emitter::new("");
+    for i in 0..model.joints.len() {
+        let qi = ident(&format!("q{}", i + 1));
+        e.push(quote!(let #qi: f64 = q[#i];));
+    }
+    let mut f = SymFrame::constant(&model.base);
+    let mut frames = vec![f.clone()];
+    for (i, j) in model.joints.iter().enumerate() {
+        f = f.dh_step(&mut e, j, &format!("q{}", i + 1), i);
+        if with_frames {
+            frames.push(f.clone());
+        }
+    }
+    let tool = f.then_const(&mut e, &model.tool);
+    ChainCode {
+        emitter: e,
+        frames,
+        tool,
+    }
+}

@@ -1,0 +1,166 @@
+//! Token generation: constants, straight-line FK and frames, the `Robot` impl.
+
+pub mod frames;
+pub mod symbolic;
+
+use crate::attr::RobotAttr;
+use crate::dh::{DhModel, JointKind};
+use crate::load::Loaded;
+use frames::unroll;
+use nalgebra::Isometry3;
+use proc_macro2::TokenStream;
+use quote::quote;
+use symbolic::lit;
+
+/// Everything generated for one `#[derive(Robot)]`.
+pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> TokenStream {
+    let m = &loaded.model;
+    let n = m.dof();
+    let name = &m.name;
+    let path = loaded.abs_path.to_string_lossy().into_owned();
+    let joints = m.joints.iter().map(|j| {
+        let jn = &j.name;
+        let kind = kind_tokens(j.kind);
+        let limits = match j.limits {
+            Some((lo, hi)) => {
+                let (lo, hi) = (lit(lo), lit(hi));
+                quote!(::core::option::Option::Some((#lo, #hi)))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        quote!(::ta40_model::JointSpec { name: #jn, kind: #kind, limits: #limits })
+    });
+    let rows = m.joints.iter().map(|j| {
+        let kind = kind_tokens(j.kind);
+        let (t, d, a, al) = (lit(j.theta), lit(j.d), lit(j.a), lit(j.alpha));
+        quote!(::ta40_model::DhRow { kind: #kind, theta: #t, d: #d, a: #a, alpha: #al })
+    });
+    let base = iso_tokens(&m.base);
+    let tool = iso_tokens(&m.tool);
+    let table_doc = dh_table_doc(m, &loaded.abs_path.to_string_lossy());
+
+    let fk = unroll(m, false);
+    let fk_stmts = &fk.emitter.stmts;
+    let fk_out = fk.tool.to_isometry();
+
+    let fr = unroll(m, true);
+    let fr_stmts = &fr.emitter.stmts;
+    let fr_out = fr.frames.iter().map(|f| f.to_isometry());
+
+    quote! {
+        const _: &[u8] = include_bytes!(#path);
+
+        #[doc = #table_doc]
+        impl #ident {
+            /// The robot's name from its description.
+            pub const NAME: &'static str = #name;
+            /// Number of moving joints.
+            pub const DOF: usize = #n;
+            /// Joint names, kinds and limits, base to tip.
+            pub const JOINTS: [::ta40_model::JointSpec; #n] = [#(#joints),*];
+            /// The standard DH table (θ⁰, d⁰, a, α in metres and radians).
+            pub const DH: [::ta40_model::DhRow; #n] = [#(#rows),*];
+            /// Base transform B: world → DH frame 0.
+            pub const BASE: ::ta40_model::nalgebra::Isometry3<f64> = #base;
+            /// Tool transform T_tool: DH frame n → tool.
+            pub const TOOL: ::ta40_model::nalgebra::Isometry3<f64> = #tool;
+
+            /// Tool pose in the world, `B·A_1(q_1)⋯A_n(q_n)·T_tool` (Eq. 2.3.1), unrolled.
+            #[inline]
+            #[allow(unused_variables, clippy::all)]
+            pub fn fk(q: &[f64; #n]) -> ::ta40_model::nalgebra::Isometry3<f64> {
+                #(#fk_stmts)*
+                #fk_out
+            }
+
+            /// World poses of DH frames 0…n (frame 0 = B), unrolled.
+            #[inline]
+            #[allow(unused_variables, clippy::all)]
+            pub fn frames(q: &[f64; #n]) -> [::ta40_model::nalgebra::Isometry3<f64>; #n + 1] {
+                #(#fr_stmts)*
+                [#(#fr_out),*]
+            }
+        }
+
+        impl ::ta40_model::Robot for #ident {
+            const NAME: &'static str = #name;
+            const DOF: usize = #n;
+            type Joints = [f64; #n];
+            type Frames = [::ta40_model::nalgebra::Isometry3<f64>; #n + 1];
+            fn joints() -> &'static [::ta40_model::JointSpec] {
+                &Self::JOINTS
+            }
+            fn dh() -> &'static [::ta40_model::DhRow] {
+                &Self::DH
+            }
+            fn base() -> ::ta40_model::nalgebra::Isometry3<f64> {
+                Self::BASE
+            }
+            fn tool() -> ::ta40_model::nalgebra::Isometry3<f64> {
+                Self::TOOL
+            }
+            #[inline]
+            fn fk(q: &[f64; #n]) -> ::ta40_model::nalgebra::Isometry3<f64> {
+                #ident::fk(q)
+            }
+            #[inline]
+            fn frames(q: &[f64; #n]) -> Self::Frames {
+                #ident::frames(q)
+            }
+        }
+    }
+}
+
+fn kind_tokens(k: JointKind) -> TokenStream {
+    match k {
+        JointKind::Revolute => quote!(::ta40_model::JointKind::Revolute),
+        JointKind::Prismatic => quote!(::ta40_model::JointKind::Prismatic),
+    }
+}
+
+/// A `const` isometry expression.
+fn iso_tokens(t: &Isometry3<f64>) -> TokenStream {
+    let v = t.translation.vector;
+    let q = t.rotation.quaternion();
+    let (x, y, z) = (lit(v.x), lit(v.y), lit(v.z));
+    let (w, i, j, k) = (lit(q.w), lit(q.i), lit(q.j), lit(q.k));
+    quote! {
+        ::ta40_model::nalgebra::Isometry3::from_parts(
+            ::ta40_model::nalgebra::Translation3::new(#x, #y, #z),
+            ::ta40_model::nalgebra::Unit::new_unchecked(
+                ::ta40_model::nalgebra::Quaternion::new(#w, #i, #j, #k),
+            ),
+        )
+    }
+}
+
+/// The generated docs: the DH table the description compiled into.
+fn dh_table_doc(m: &DhModel, path: &str) -> String {
+    let mut s = format!(
+        "Generated from `{path}` (robot `{}`, {} joints).\n\n| joint | type | θ⁰ (deg) | d (m) | a (m) | α (deg) | limits |\n|---|---|---|---|---|---|---|\n",
+        m.name,
+        m.dof()
+    );
+    for j in &m.joints {
+        let kind = match j.kind {
+            JointKind::Revolute => "R",
+            JointKind::Prismatic => "P",
+        };
+        let lim = match (j.limits, j.kind) {
+            (None, _) => "continuous".to_string(),
+            (Some((lo, hi)), JointKind::Revolute) => {
+                format!("{:.3}° … {:.3}°", lo.to_degrees(), hi.to_degrees())
+            }
+            (Some((lo, hi)), JointKind::Prismatic) => format!("{lo} m … {hi} m"),
+        };
+        s.push_str(&format!(
+            "| {} | {kind} | {:.6} | {} | {} | {:.6} | {lim} |\n",
+            j.name,
+            j.theta.to_degrees(),
+            j.d,
+            j.a,
+            j.alpha.to_degrees()
+        ));
+    }
+    s
+}

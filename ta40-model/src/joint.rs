@@ -1,0 +1,52 @@
+//! Joint and DH-row types shared by the generated code and the runtime.
+
+/// Whether a joint turns or slides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// θ varies: `θ_i = q_i + θ⁰_i`.
+    Revolute,
+    /// d varies: `d_i = q_i + d⁰_i`.
+    Prismatic,
+}
+
+/// A joint as the description names it, with its limits (rad or m; `None` = continuous).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointSpec {
+    pub name: &'static str,
+    pub kind: JointKind,
+    pub limits: Option<(f64, f64)>,
+}
+
+impl JointSpec {
+    /// True when `q` is inside the limits (always for a continuous joint).
+    pub fn within_limits(&self, q: f64) -> bool {
+        self.limits.is_none_or(|(lo, hi)| q >= lo && q <= hi)
+    }
+}
+
+/// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (Eq. 2.3.2).
+/// `theta` and `d` are the constant parts θ⁰ and d⁰.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DhRow {
+    pub kind: JointKind,
+    pub theta: f64,
+    pub d: f64,
+    pub a: f64,
+    pub alpha: f64,
+}
+
+impl DhRow {
+    /// `(θ_i, d_i)` at joint value `q`.
+    pub fn theta_d(&self, q: f64) -> (f64, f64) {
+        match self.kind {
+            JointKind::Revolute => (q + self.theta, self.d),
+            JointKind::Prismatic => (self.theta, q + self.d),
+        }
+    }
+
+    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3, corrected rows of DESIGN.md §5).
+    pub fn matrix(&self, q: f64) -> nalgebra::Matrix4<f64> {
+        let (theta, d) = self.theta_d(q);
+        crate::spatial::dh_matrix(theta, d, self.a, self.alpha)
+    }
+}

@@ -1,0 +1,35 @@
+//! Runtime vocabulary of ta40 and the generated TA-40 model.
+//!
+//! A robot description (URDF or DH table in YAML) becomes a typed model with
+//! `#[derive(Robot)]`; the generated code names only `::ta40_model` items, so a user crate needs
+//! this crate alone:
+//!
+//! ```
+//! use ta40_model::{Robot, Ta40};
+//! let q = [0.0; 6];
+//! let pose = Ta40::fk(&q);
+//! // At q = 0 the flange of the TA-40 (assumed geometry) is at (0.990, 0, 1.075) m.
+//! assert!((pose.translation.vector - ta40_model::nalgebra::Vector3::new(0.99, 0.0, 1.075)).norm() < 1e-12);
+//! assert_eq!(<Ta40 as Robot>::DOF, 6);
+//! ```
+extern crate self as ta40_model;
+
+pub use nalgebra;
+pub use ta40_macros::Robot;
+
+mod fixed;
+mod joint;
+mod pose;
+mod robot;
+pub mod spatial;
+
+pub use fixed::{FixedMatrix, FixedVector};
+pub use joint::{DhRow, JointKind, JointSpec};
+pub use pose::pose_from_columns;
+pub use robot::Robot;
+
+/// The TA-40 with the **assumed** nominal geometry of DESIGN.md §6 (the manufacturer's table is
+/// not available), generated from `urdf/ta40.urdf`.
+#[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/ta40.urdf", base = "base_link", tip = "tool0")]
+pub struct Ta40;

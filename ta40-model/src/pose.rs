@@ -1,0 +1,11 @@
+//! Conversions used by the generated code.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+/// An isometry from rotation columns x, y, z and origin p (all in the world frame).
+#[inline]
+pub fn pose_from_columns(x: [f64; 3], y: [f64; 3], z: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
+    let m = Matrix3::from_columns(&[Vector3::from(x), Vector3::from(y), Vector3::from(z)]);
+    let r = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+    Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), r)
+}
