@@ -17,12 +17,18 @@ extern crate self as ta40_model;
 pub use nalgebra;
 pub use ta40_macros::Robot;
 
+mod error_id;
+mod error_model;
+mod error_transform;
 mod fixed;
 mod joint;
 mod pose;
 mod robot;
 pub mod spatial;
 
+pub use error_id::{ErrorComponent, ErrorId, Measurement};
+pub use error_model::ErrorModel;
+pub use error_transform::{error_transform, exp_and_left_jacobian};
 pub use fixed::{FixedMatrix, FixedVector};
 pub use joint::{DhRow, JointKind, JointSpec};
 pub use pose::pose_from_columns;
