@@ -25,6 +25,9 @@ pub struct Chain {
     pub joints: Vec<ChainJoint>,
     /// Tip pose in the last moving joint's child frame (fixed joints merged).
     pub tip: Isometry3<f64>,
+    /// For k = 0…n: the link that carries DH frame k (the base link, then each moving joint's
+    /// child) and the chain joint leaving it towards the tip (None at the tip link).
+    pub links: Vec<(String, Option<String>)>,
 }
 
 /// A joint axis as a line in the base frame at q = 0.
@@ -58,6 +61,17 @@ impl Chain {
             t = t * j.origin * j.motion(qi);
         }
         t * self.tip
+    }
+
+    /// World poses at q = 0 of the links in [`Chain::links`].
+    pub fn zero_link_poses(&self) -> Vec<Isometry3<f64>> {
+        let mut t = Isometry3::identity();
+        let mut out = vec![t];
+        for j in &self.joints {
+            t *= j.origin;
+            out.push(t);
+        }
+        out
     }
 
     /// Joint axes as lines in the base frame at q = 0, and the tip pose at q = 0.

@@ -4,6 +4,7 @@
 //!
 //! `ta40-macros` is a thin proc-macro wrapper around [`derive_robot`].
 
+pub mod analysis;
 pub mod attr;
 pub mod chain;
 pub mod convert;

@@ -50,3 +50,22 @@ impl DhRow {
         crate::spatial::dh_matrix(theta, d, self.a, self.alpha)
     }
 }
+
+/// Where DH frame k sits in the URDF the model was compiled from (empty for DH tables):
+/// what an exporter needs to write a calibrated URDF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrdfFrame {
+    /// The link that carries DH frame k: the base link for k = 0, else moving joint k's child.
+    pub link: &'static str,
+    /// The chain joint (moving or fixed) that leaves this link towards the tip; `None` at the tip.
+    pub outgoing_joint: Option<&'static str>,
+    /// The link's frame expressed in DH frame k (`G_k`, constant).
+    pub link_in_dh: nalgebra::Isometry3<f64>,
+}
+
+/// The kind of description a model was compiled from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DescriptionKind {
+    Urdf,
+    DhYaml,
+}

@@ -30,7 +30,7 @@ pub use error_id::{ErrorComponent, ErrorId, Measurement};
 pub use error_model::ErrorModel;
 pub use error_transform::{error_transform, exp_and_left_jacobian};
 pub use fixed::{FixedMatrix, FixedVector};
-pub use joint::{DhRow, JointKind, JointSpec};
+pub use joint::{DescriptionKind, DhRow, JointKind, JointSpec, UrdfFrame};
 pub use pose::pose_from_columns;
 pub use robot::Robot;
 

@@ -13,7 +13,7 @@ use quote::quote;
 use symbolic::lit;
 
 /// Everything generated for one `#[derive(Robot)]`.
-pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> TokenStream {
+pub fn expand_robot(ident: &syn::Ident, attr: &RobotAttr, loaded: &Loaded) -> TokenStream {
     let m = &loaded.model;
     let n = m.dof();
     let name = &m.name;
@@ -47,8 +47,15 @@ pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> T
     let fr_stmts = &fr.emitter.stmts;
     let fr_out = fr.frames.iter().map(|f| f.to_isometry());
 
+    let file = attr.source.path();
+    let kind = match attr.source {
+        crate::attr::Source::Urdf { .. } => quote!(::ta40_model::DescriptionKind::Urdf),
+        crate::attr::Source::Dh { .. } => quote!(::ta40_model::DescriptionKind::DhYaml),
+    };
+    let urdf_frames = urdf_frames_tokens(loaded);
+    let n_urdf = if loaded.chain.is_some() { n + 1 } else { 0 };
+
     quote! {
-        const _: &[u8] = include_bytes!(#path);
 
         #[doc = #table_doc]
         impl #ident {
@@ -56,6 +63,12 @@ pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> T
             pub const NAME: &'static str = #name;
             /// Number of moving joints.
             pub const DOF: usize = #n;
+            /// The description file as the attribute names it.
+            pub const DESCRIPTION_FILE: &'static str = #file;
+            /// The description's text (embedded, so cargo rebuilds when the file changes).
+            pub const DESCRIPTION: &'static str = include_str!(#path);
+            /// Where each DH frame sits in the source URDF (empty for a DH table).
+            pub const URDF_FRAMES: [::ta40_model::UrdfFrame; #n_urdf] = [#(#urdf_frames),*];
             /// Joint names, kinds and limits, base to tip.
             pub const JOINTS: [::ta40_model::JointSpec; #n] = [#(#joints),*];
             /// The standard DH table (θ⁰, d⁰, a, α in metres and radians).
@@ -85,6 +98,9 @@ pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> T
         impl ::ta40_model::Robot for #ident {
             const NAME: &'static str = #name;
             const DOF: usize = #n;
+            const DESCRIPTION_KIND: ::ta40_model::DescriptionKind = #kind;
+            const DESCRIPTION_FILE: &'static str = #file;
+            const DESCRIPTION: &'static str = Self::DESCRIPTION;
             type Joints = [f64; #n];
             type Frames = [::ta40_model::nalgebra::Isometry3<f64>; #n + 1];
             fn joints() -> &'static [::ta40_model::JointSpec] {
@@ -95,6 +111,9 @@ pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> T
             }
             fn base() -> ::ta40_model::nalgebra::Isometry3<f64> {
                 Self::BASE
+            }
+            fn urdf_frames() -> &'static [::ta40_model::UrdfFrame] {
+                &Self::URDF_FRAMES
             }
             fn tool() -> ::ta40_model::nalgebra::Isometry3<f64> {
                 Self::TOOL
@@ -109,6 +128,29 @@ pub fn expand_robot(ident: &syn::Ident, _attr: &RobotAttr, loaded: &Loaded) -> T
             }
         }
     }
+}
+
+/// `G_k` for every DH frame of a URDF-derived model: link frame in DH frame k, at q = 0.
+fn urdf_frames_tokens(loaded: &Loaded) -> Vec<TokenStream> {
+    let Some(chain) = &loaded.chain else {
+        return Vec::new();
+    };
+    let zero = vec![0.0; loaded.model.dof()];
+    let dh = loaded.model.frames(&zero);
+    chain
+        .links
+        .iter()
+        .zip(chain.zero_link_poses())
+        .zip(dh)
+        .map(|(((link, out), l), f)| {
+            let g = iso_tokens(&(f.inverse() * l));
+            let out = match out {
+                Some(j) => quote!(::core::option::Option::Some(#j)),
+                None => quote!(::core::option::Option::None),
+            };
+            quote!(::ta40_model::UrdfFrame { link: #link, outgoing_joint: #out, link_in_dh: #g })
+        })
+        .collect()
 }
 
 fn kind_tokens(k: JointKind) -> TokenStream {

@@ -158,7 +158,11 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
 
     let mut pending = Isometry3::identity();
     let mut joints = Vec::new();
-    for k in path {
+    let mut links = vec![(
+        base.clone(),
+        path.first().map(|&k| robot.joints[k].name.clone()),
+    )];
+    for (pos, &k) in path.iter().enumerate() {
         let j = &robot.joints[k];
         let at = format!("name=\"{}\"", j.name);
         let bad = |msg: String| err_at(&at, format!("joint `{}`: {msg}", j.name));
@@ -216,6 +220,10 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             axis: Unit::new_normalize(axis),
             limits,
         });
+        links.push((
+            j.child.link.clone(),
+            path.get(pos + 1).map(|&k| robot.joints[k].name.clone()),
+        ));
         pending = Isometry3::identity();
     }
     if joints.is_empty() {
@@ -228,6 +236,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
         name: robot.name.clone(),
         joints,
         tip: pending,
+        links,
     })
 }
 

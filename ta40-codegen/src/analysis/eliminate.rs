@@ -1,0 +1,167 @@
+//! The analytic redundancy elimination of DESIGN.md §4 (source §2.5–2.7, generalised).
+//!
+//! The reduction is kept as one linear row per full-vector index, `ε*_j = Σ c·ε_i`, starting from
+//! the identity. Removing an error whose column satisfies `J_j = Σ_k a_k J_k` (the kept columns
+//! `J_k`) adds `a_k · row_j` to every `row_k`, so `Σ_j J_j ε*_j` is unchanged at every step and at
+//! the end `J_e ε = G_e ε*` holds exactly (to rounding) for every ε and q — Eq. 2.5.6.
+//!
+//! Column identities used (frame i−1 in terms of frame i, `c = cos α_i`, `s = sin α_i`, `a = a_i`;
+//! they follow from `z_{i−1} = s·y_i + c·z_i` and `o_i − o_{i−1} = a·x_i + d_i·z_{i−1}`):
+//! * `J_z,(i−1) = s·J_y,i + c·J_z,i` (Eq. 2.5.2), every joint;
+//! * `J_r,(i−1) = a·c·J_y,i − a·s·J_z,i + s·J_s,i + c·J_r,i` (Eq. 2.5.3), every joint;
+//! * prismatic joint i (θ_i constant): `x_{i−1} = cθ·x_i − sθ·c·y_i + sθ·s·z_i` and
+//!   `y_{i−1} = sθ·x_i + cθ·c·y_i − cθ·s·z_i`, hence the same for the translation columns.
+//!
+//! Position only, measured point `P` (tool origin, `p_tool` in frame n):
+//! * rotation column of frame n, position rows: `R_n (e_j × p_tool)`, i.e. `t*_n += ω_n × p_tool`;
+//! * while joint i is revolute and `P` — constant in frame i — is on joint i's axis, `P = h·z_{i−1}`
+//!   from `o_{i−1}` and `J_s,(i−1) = h·J_x,(i−1)`, `J_p,(i−1) = −h·J_y,(i−1)` (Eq. 2.6.2–2.6.3).
+
+use super::{Component, ErrorSpace, Measurement, Reduction};
+use crate::dh::{DhModel, JointKind};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+/// Distance (metres) within which the measured point counts as lying on a joint axis in the
+/// position-only walk back. Descriptions are snapped to 1e-9 by the converter, so this separates
+/// "on the axis by construction" from any real offset.
+pub const ON_AXIS_TOL: f64 = 1e-9;
+
+/// Fold coefficients smaller than this are rounding noise (e.g. `cos(π/2) ≈ 6e-17`) and dropped,
+/// as are trigonometric values of that size.
+pub const COEF_EPS: f64 = 1e-14;
+
+/// `(sin, cos)` with rounding noise at multiples of π/2 snapped to exact 0 / ±1.
+fn sin_cos(x: f64) -> (f64, f64) {
+    let snap = |v: f64| {
+        if v.abs() < COEF_EPS {
+            0.0
+        } else if (v.abs() - 1.0).abs() < COEF_EPS {
+            v.signum()
+        } else {
+            v
+        }
+    };
+    let (s, c) = x.sin_cos();
+    (snap(s), snap(c))
+}
+
+/// Linear rows over the full vector, one per full index; `None` = removed or not a parameter.
+struct Rows(Vec<Option<BTreeMap<usize, f64>>>);
+
+impl Rows {
+    fn new(space: &ErrorSpace) -> Rows {
+        Rows(
+            (0..space.len())
+                .map(|i| space.exists(i).then(|| BTreeMap::from([(i, 1.0)])))
+                .collect(),
+        )
+    }
+
+    /// Removes error `from` (if it is still a parameter), folding `coef · row(from)` into each
+    /// target row: `J_from = Σ coef·J_to`. A zero coefficient adds nothing (a zero column, such as
+    /// a frame-n rotation with the point at frame n's origin, is simply removed).
+    fn fold(&mut self, from: usize, targets: &[(usize, f64)]) {
+        let Some(src) = self.0[from].take() else {
+            return;
+        };
+        for &(to, coef) in targets {
+            if coef == 0.0 {
+                continue;
+            }
+            let dst = self.0[to]
+                .as_mut()
+                .expect("fold target must be a kept error (rules fold only into kept columns)");
+            for (&i, &v) in &src {
+                *dst.entry(i).or_insert(0.0) += coef * v;
+            }
+        }
+    }
+
+    fn into_reduction(self, kind: Measurement) -> Reduction {
+        let mut kept = Vec::new();
+        let mut rows = Vec::new();
+        for (i, row) in self.0.into_iter().enumerate() {
+            if let Some(row) = row {
+                kept.push(i);
+                rows.push(
+                    row.into_iter()
+                        .filter(|&(j, c)| j == i || c.abs() >= COEF_EPS)
+                        .collect(),
+                );
+            }
+        }
+        Reduction { kind, kept, rows }
+    }
+}
+
+/// The analytic rules of DESIGN §4 for `kind`; with `relative_to_base`, frame 0 has no errors and
+/// nothing is folded from it.
+pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> Reduction {
+    let space = ErrorSpace::of(model, relative_to_base);
+    let n = model.dof();
+    let mut rows = Rows::new(&space);
+    use Component::{P, R, S, X, Y, Z};
+
+    // Full-pose sweep, base to tip: fold frame i−1 into frame i.
+    for (idx, joint) in model.joints.iter().enumerate() {
+        let (prev, cur) = (idx, idx + 1);
+        let (s, c) = sin_cos(joint.alpha);
+        let a = joint.a;
+        let at = |comp: Component| comp.at(cur);
+        rows.fold(Z.at(prev), &[(at(Y), s), (at(Z), c)]);
+        rows.fold(
+            R.at(prev),
+            &[(at(Y), a * c), (at(Z), -a * s), (at(S), s), (at(R), c)],
+        );
+        if joint.kind == JointKind::Prismatic {
+            let (st, ct) = sin_cos(joint.theta);
+            rows.fold(
+                X.at(prev),
+                &[(at(X), ct), (at(Y), -st * c), (at(Z), st * s)],
+            );
+            rows.fold(
+                Y.at(prev),
+                &[(at(X), st), (at(Y), ct * c), (at(Z), -ct * s)],
+            );
+        }
+    }
+
+    if kind == Measurement::Position {
+        // Frame n's rotations act on the point only through ω_n × p_tool.
+        let p = model.tool.translation.vector;
+        rows.fold(S.at(n), &[(X.at(n), p.z), (Z.at(n), -p.x)]);
+        rows.fold(R.at(n), &[(X.at(n), -p.y), (Y.at(n), p.x)]);
+        rows.fold(P.at(n), &[(Y.at(n), -p.z), (Z.at(n), p.y)]);
+
+        // Walk back while the point is on a revolute joint's axis.
+        let mut point = p; // P in frame i
+        for (idx, joint) in model.joints.iter().enumerate().rev() {
+            let Some(h) = on_axis_height(joint, &point) else {
+                break;
+            };
+            let prev = idx; // frame i−1
+                            // With relative_to_base and i = 1 these do not exist: fold() does nothing.
+            rows.fold(S.at(prev), &[(X.at(prev), h)]);
+            rows.fold(P.at(prev), &[(Y.at(prev), -h)]);
+            point = Vector3::new(0.0, 0.0, h);
+        }
+    }
+    rows.into_reduction(kind)
+}
+
+/// For a revolute joint i and a point `p` fixed in frame i: if the point lies on joint i's axis
+/// (z_{i−1} through o_{i−1}) within [`ON_AXIS_TOL`], its coordinate h along that axis from o_{i−1}.
+fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>) -> Option<f64> {
+    if joint.kind != JointKind::Revolute {
+        return None;
+    }
+    // Frame i−1 coordinates at θ = 0: Tz(d)·Tx(a)·Rx(α)·p; the axis test does not depend on θ.
+    let (s, c) = sin_cos(joint.alpha);
+    let v = Vector3::new(
+        joint.a + p.x,
+        c * p.y - s * p.z,
+        joint.d + s * p.y + c * p.z,
+    );
+    (v.x.hypot(v.y) <= ON_AXIS_TOL).then_some(v.z)
+}

@@ -1,0 +1,135 @@
+//! The error chain and its analytic identification Jacobian (DESIGN.md §3).
+//!
+//! Exact error transform (agrees with Eq. 2.4.2 to first order):
+//! `E_i = Trans(x, y, z) · Rot(exp([ω]×))`, `ω = (p, s, r)` — translate first, then rotate about the
+//! translated origin, both in frame i. To first order this is `I + [ω]×` with translation (x, y, z).
+//!
+//! `J_e(q, ε)` is the exact derivative of the end-effector pose at `ε` with respect to `ε`, in the
+//! world frame: `Δp = p(ε + δ) − p(ε)`, `R(ε + δ) = exp([δφ]×)·R(ε)`, `[Δp; δφ] = J_e δ + O(δ²)`.
+//! At ε = 0 it is DESIGN §3's formula (translation column `[R_k e_j; 0]`, rotation column
+//! `[(R_k e_j) × (p_t − o_k); R_k e_j]`). At ε ≠ 0, with `F_k = B·E_0·A_1⋯A_k` the frame *before* its
+//! error (rotation `R_k`, origin `o_k`) and `(t_k, ω_k)` its error: translation column `[R_k e_j; 0]`,
+//! rotation column `[u × (p_t − (o_k + R_k t_k)); u]` with `u = R_k·J_l(ω_k)·e_j`, where `J_l` is the
+//! left Jacobian of SO(3) (`exp(ω + δ) = exp([J_l(ω) δ]×)·exp(ω) + O(δ²)`).
+
+use super::Component;
+use crate::dh::DhModel;
+use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+/// The exact error transform of one frame from its six entries `(x, y, z, s, r, p)`:
+/// `Trans(x, y, z) · Rot(exp([ω]×))` with `ω = (p, s, r)`.
+pub fn error_transform(e: &[f64]) -> Isometry3<f64> {
+    let t = Vector3::new(e[0], e[1], e[2]);
+    let w = rotation_vector(e);
+    Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_scaled_axis(w))
+}
+
+/// `ω = (p, s, r)` of one frame's six entries.
+fn rotation_vector(e: &[f64]) -> Vector3<f64> {
+    Vector3::new(
+        e[Component::P.index()],
+        e[Component::S.index()],
+        e[Component::R.index()],
+    )
+}
+
+/// `T(q, ε) = B·E_0·A_1·E_1⋯A_n·E_n·T_tool` — the runtime reference for the generated code.
+/// `eps` is the full vector (6(n+1) entries, frame-major; zeros in frame 0 for `relative_to_base`).
+pub fn fk_with_errors(model: &DhModel, q: &[f64], eps: &[f64]) -> Isometry3<f64> {
+    let n = model.dof();
+    assert_eq!(
+        q.len(),
+        n,
+        "fk_with_errors: q has {} entries, expected {n}",
+        q.len()
+    );
+    assert_eq!(
+        eps.len(),
+        6 * (n + 1),
+        "fk_with_errors: ε must have 6(n+1) entries"
+    );
+    let mut t = model.base * error_transform(&eps[0..6]);
+    for (i, (joint, &qi)) in model.joints.iter().zip(q).enumerate() {
+        t = t * joint.transform(qi) * error_transform(&eps[6 * (i + 1)..6 * (i + 2)]);
+    }
+    t * model.tool
+}
+
+/// Left Jacobian of SO(3): `J_l(ω) = I + (1 − cos θ)/θ²·[ω]× + (θ − sin θ)/θ³·[ω]×²`, θ = |ω|
+/// (series below θ = 1e-3, exact to rounding there).
+pub fn left_jacobian_so3(w: &Vector3<f64>) -> Matrix3<f64> {
+    let th2 = w.norm_squared();
+    let th = th2.sqrt();
+    let (a, b) = if th < 1e-3 {
+        (
+            0.5 - th2 / 24.0 + th2 * th2 / 720.0,
+            1.0 / 6.0 - th2 / 120.0 + th2 * th2 / 5040.0,
+        )
+    } else {
+        ((1.0 - th.cos()) / th2, (th - th.sin()) / (th2 * th))
+    };
+    let k = w.cross_matrix();
+    Matrix3::identity() + k * a + k * k * b
+}
+
+/// Analytic `J_e` (6 × 6(n+1), DESIGN §3 columns, rows `[Δp; δφ]` in the world frame), evaluated on
+/// the chain `T(q, ε)` with `eps` (`None` = nominal). See the module documentation for the exact
+/// error transform and the columns at ε ≠ 0.
+pub fn error_jacobian(model: &DhModel, q: &[f64], eps: Option<&[f64]>) -> DMatrix<f64> {
+    let n = model.dof();
+    assert_eq!(
+        q.len(),
+        n,
+        "error_jacobian: q has {} entries, expected {n}",
+        q.len()
+    );
+    if let Some(e) = eps {
+        assert_eq!(
+            e.len(),
+            6 * (n + 1),
+            "error_jacobian: ε must have 6(n+1) entries"
+        );
+    }
+    let frame_eps = |k: usize| eps.map(|e| &e[6 * k..6 * k + 6]);
+
+    // Frames before their errors, F_k, and the tool point.
+    let mut pre = Vec::with_capacity(n + 1);
+    let mut t = model.base;
+    for k in 0..=n {
+        pre.push(t);
+        if let Some(e) = frame_eps(k) {
+            t *= error_transform(e);
+        }
+        if k < n {
+            t *= model.joints[k].transform(q[k]);
+        }
+    }
+    let p_t = (t * model.tool).translation.vector;
+
+    let mut j = DMatrix::zeros(6, 6 * (n + 1));
+    for (k, f) in pre.iter().enumerate() {
+        let r = f.rotation.to_rotation_matrix();
+        let r = r.matrix();
+        let (centre, jl) = match frame_eps(k) {
+            Some(e) => (
+                f.translation.vector + r * Vector3::new(e[0], e[1], e[2]),
+                r * left_jacobian_so3(&rotation_vector(e)),
+            ),
+            None => (f.translation.vector, *r),
+        };
+        let lever = p_t - centre;
+        for c in Component::ALL {
+            let col = 6 * k + c.index();
+            if c.is_rotation() {
+                let u = jl.column(c.axis()).into_owned();
+                let dp = u.cross(&lever);
+                j.fixed_view_mut::<3, 1>(0, col).copy_from(&dp);
+                j.fixed_view_mut::<3, 1>(3, col).copy_from(&u);
+            } else {
+                j.fixed_view_mut::<3, 1>(0, col)
+                    .copy_from(&r.column(c.axis()));
+            }
+        }
+    }
+    j
+}

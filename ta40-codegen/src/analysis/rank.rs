@@ -1,0 +1,244 @@
+//! The numerical identifiability proof the macro runs after the analytic elimination.
+//!
+//! Stacked identification Jacobian over `configs` deterministic configurations
+//! ([`DhModel::sample_q`]`(0..configs)`, within the joint limits), evaluated on the nominal chain:
+//! * rows: pose → all 6 rows of each `J_e`, with the 3 orientation rows multiplied by the arm's
+//!   [`characteristic_length`] `L` (so that they are in metres like the position rows); position →
+//!   the top 3 rows;
+//! * columns: the existing errors only (6(n+1), or 6n with `relative_to_base`), each scaled to unit
+//!   Euclidean norm; a column whose norm is below `1e-12 ×` the largest column norm is identically
+//!   zero up to rounding and is set to exactly zero instead (scaling it up would invent rank);
+//! * numerical rank: the number of singular values (nalgebra SVD) greater than
+//!   [`RANK_RTOL`]` · σ_max`.
+//!
+//! The proof holds when the rank of the stacked full Jacobian equals the analytic count and the
+//! stacked `G_e` (the kept columns) has full column rank. It also re-checks the identity
+//! `J_e = G_e·M` column by column on the stacked matrices (Eq. 2.5.6 for every ε).
+
+use super::{error_jacobian, error_name, ErrorSpace, Measurement, Reduction};
+use crate::dh::{DhModel, JointKind};
+use nalgebra::DMatrix;
+
+/// Relative tolerance of the numerical rank: σ counts when `σ > RANK_RTOL · σ_max` (columns unit
+/// norm). Exact redundancies give σ/σ_max ≈ 1e-15; genuine ones in real descriptions are ≥ 1e-4.
+pub const RANK_RTOL: f64 = 1e-9;
+
+/// Columns with a norm below this fraction of the largest are treated as exactly zero.
+const ZERO_COLUMN: f64 = 1e-12;
+
+/// Largest relative residual of `J_e = G_e·M` (stacked) that still counts as rounding.
+const IDENTITY_TOL: f64 = 1e-9;
+
+/// Outcome of [`check_identifiability`] for one measurement kind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RankCheck {
+    pub kind: Measurement,
+    /// Number of independent errors the analytic rules keep (`reduction.kept.len()`).
+    pub analytic: usize,
+    /// Numerical rank of the stacked full Jacobian restricted to the existing errors.
+    pub numerical_rank: usize,
+    /// Numerical rank of the stacked `G_e` (kept columns).
+    pub g_rank: usize,
+    /// Smallest singular value of the stacked, column-normalised `G_e` (dimensionless; compare with
+    /// its largest, ≤ √count, to get the conditioning).
+    pub smallest_singular_value_g: f64,
+    /// Full indices of the columns concerned when they disagree (empty when the check passes):
+    /// kept columns in a null vector of `G_e`, removed columns outside its range, and columns whose
+    /// fold coefficients do not reproduce them.
+    pub suspects: Vec<usize>,
+    /// Number of configurations stacked.
+    pub configs: usize,
+    /// Largest `|J_e − G_e·M|` over the stacked matrices, relative to the largest `|J_e|` entry.
+    pub identity_residual: f64,
+}
+
+impl RankCheck {
+    /// The proof holds: numerical rank = analytic count = rank of `G_e`, and `J_e = G_e·M`.
+    pub fn is_ok(&self) -> bool {
+        self.numerical_rank == self.analytic
+            && self.g_rank == self.analytic
+            && self.identity_residual <= IDENTITY_TOL
+    }
+
+    /// A compile-error message naming the description, the kind, both numbers and the errors
+    /// concerned.
+    pub fn message(&self, description: &str) -> String {
+        let names: Vec<String> = self.suspects.iter().map(|&i| error_name(i)).collect();
+        let mut m = format!(
+            "{description}: {} measurement: the redundancy elimination keeps {} independent errors \
+             but the stacked identification Jacobian over {} configurations has numerical rank {} \
+             (rank of G_e {}, smallest singular value {:.3e})",
+            self.kind.label(),
+            self.analytic,
+            self.configs,
+            self.numerical_rank,
+            self.g_rank,
+            self.smallest_singular_value_g,
+        );
+        if self.identity_residual > IDENTITY_TOL {
+            m += &format!(
+                "; J_e = G_e·M fails (relative residual {:.3e})",
+                self.identity_residual
+            );
+        }
+        if !names.is_empty() {
+            m += &format!("; errors concerned: {}", names.join(", "));
+        }
+        m
+    }
+}
+
+/// A length typical of the arm, used to make rotation and translation comparable:
+/// Σ(|a_i| + |d_i|) + the prismatic strokes (largest |limit|) + |tool offset|, or 1 m if that is 0.
+pub fn characteristic_length(model: &DhModel) -> f64 {
+    let links: f64 = model
+        .joints
+        .iter()
+        .map(|j| {
+            let stroke = match j.kind {
+                JointKind::Prismatic => {
+                    let (lo, hi) = j.sample_range();
+                    lo.abs().max(hi.abs())
+                }
+                JointKind::Revolute => 0.0,
+            };
+            j.a.abs() + j.d.abs() + stroke
+        })
+        .sum();
+    let l = links + model.tool.translation.vector.norm();
+    if l > 1e-9 {
+        l
+    } else {
+        1.0
+    }
+}
+
+/// The stacked nominal Jacobian over `configs` configurations: `rows` rows per configuration
+/// (orientation rows scaled by `len`), all 6(n+1) columns.
+fn stacked(model: &DhModel, kind: Measurement, configs: usize, len: f64) -> DMatrix<f64> {
+    let r = kind.rows();
+    let cols = 6 * (model.dof() + 1);
+    let mut s = DMatrix::zeros(r * configs, cols);
+    for k in 0..configs {
+        let q = model.sample_q(k as u64);
+        let mut j = error_jacobian(model, &q, None);
+        if kind == Measurement::Pose {
+            j.rows_mut(3, 3).scale_mut(len);
+        }
+        s.view_mut((r * k, 0), (r, cols)).copy_from(&j.rows(0, r));
+    }
+    s
+}
+
+/// Scales every column to unit norm (numerically zero columns become exactly zero).
+fn normalise_columns(m: &mut DMatrix<f64>) {
+    let norms: Vec<f64> = m.column_iter().map(|c| c.norm()).collect();
+    let max = norms.iter().cloned().fold(0.0, f64::max);
+    for (mut c, &nrm) in m.column_iter_mut().zip(&norms) {
+        if nrm > ZERO_COLUMN * max && nrm > 0.0 {
+            c /= nrm;
+        } else {
+            c.fill(0.0);
+        }
+    }
+}
+
+/// Singular values (any order), their maximum, and the numerical rank.
+fn rank_of(sv: &nalgebra::DVector<f64>) -> (usize, f64) {
+    let max = sv.iter().cloned().fold(0.0, f64::max);
+    let rank = sv
+        .iter()
+        .filter(|&&s| s > RANK_RTOL * max && s > 0.0)
+        .count();
+    (rank, max)
+}
+
+/// Compile-time identifiability proof: stack J (pose: 6 rows; position: top 3 rows) over `configs`
+/// (≥ 30 for the proof) deterministic configurations, scale as described in the module
+/// documentation, and compare numerical ranks with the analytic count. Ok when
+/// `numerical_rank == analytic == g_rank` (see [`RankCheck::is_ok`]).
+pub fn check_identifiability(
+    model: &DhModel,
+    red: &Reduction,
+    relative_to_base: bool,
+    configs: usize,
+) -> RankCheck {
+    let space = ErrorSpace::of(model, relative_to_base);
+    let existing = space.existing();
+    let kind = red.kind;
+    let raw = stacked(model, kind, configs, characteristic_length(model));
+
+    // Identity J_e = G_e·M on the stacked matrices, every existing column.
+    let g_raw = red.select_columns(&raw);
+    let rebuilt = &g_raw * red.matrix(space.len());
+    let scale = raw.amax().max(f64::MIN_POSITIVE);
+    let mut suspects = Vec::new();
+    let mut identity_residual: f64 = 0.0;
+    for &i in &existing {
+        let r = (raw.column(i) - rebuilt.column(i)).amax() / scale;
+        if r > IDENTITY_TOL {
+            suspects.push(i);
+        }
+        identity_residual = identity_residual.max(r);
+    }
+
+    let mut full = raw.select_columns(existing.iter());
+    normalise_columns(&mut full);
+    let (numerical_rank, _) = rank_of(&full.clone().singular_values());
+
+    let mut g = red.select_columns(&raw);
+    normalise_columns(&mut g);
+    let want_vectors = red.kept.len() != numerical_rank || numerical_rank != g.ncols();
+    let svd = g.clone().svd(want_vectors, want_vectors);
+    let (g_rank, g_max) = rank_of(&svd.singular_values);
+    let smallest_singular_value_g = svd.singular_values.iter().cloned().fold(
+        if red.kept.is_empty() {
+            0.0
+        } else {
+            f64::INFINITY
+        },
+        f64::min,
+    );
+
+    if want_vectors {
+        let (u, v_t) = (svd.u.as_ref().unwrap(), svd.v_t.as_ref().unwrap());
+        // Kept columns taking part in a null vector of G_e.
+        for (row, &s) in v_t.row_iter().zip(svd.singular_values.iter()) {
+            if s <= RANK_RTOL * g_max {
+                for (j, &v) in row.iter().enumerate() {
+                    if v.abs() > 1e-6 {
+                        suspects.push(red.kept[j]);
+                    }
+                }
+            }
+        }
+        // Removed columns that G_e's range does not contain.
+        let range: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&k| svd.singular_values[k] > RANK_RTOL * g_max)
+            .collect();
+        let basis = u.select_columns(range.iter());
+        for (pos, &i) in existing.iter().enumerate() {
+            if red.kept.binary_search(&i).is_ok() {
+                continue;
+            }
+            let c = full.column(pos);
+            let residual = c - &basis * (basis.transpose() * c);
+            if residual.norm() > 1e-6 {
+                suspects.push(i);
+            }
+        }
+    }
+    suspects.sort_unstable();
+    suspects.dedup();
+
+    RankCheck {
+        kind,
+        analytic: red.kept.len(),
+        numerical_rank,
+        g_rank,
+        smallest_singular_value_g,
+        suspects,
+        configs,
+        identity_residual,
+    }
+}
