@@ -1,11 +1,14 @@
 //! Token generation: constants, straight-line FK and frames, the `Robot` impl.
 
+pub mod errors;
 pub mod frames;
 pub mod symbolic;
 
 use crate::attr::RobotAttr;
 use crate::dh::{DhModel, JointKind};
 use crate::load::Loaded;
+use crate::validate::Validated;
+use errors::{error_items, ErrorLayout};
 use frames::unroll;
 use nalgebra::Isometry3;
 use proc_macro2::TokenStream;
@@ -13,9 +16,20 @@ use quote::quote;
 use symbolic::lit;
 
 /// Everything generated for one `#[derive(Robot)]`.
-pub fn expand_robot(ident: &syn::Ident, attr: &RobotAttr, loaded: &Loaded) -> TokenStream {
+pub fn expand_robot(
+    ident: &syn::Ident,
+    attr: &RobotAttr,
+    loaded: &Loaded,
+    proven: &Validated,
+) -> TokenStream {
     let m = &loaded.model;
     let n = m.dof();
+    let layout = ErrorLayout {
+        n,
+        base_errors: !attr.relative_to_base,
+    };
+    let errs = error_items(ident, m, &layout, &proven.pose, &proven.position);
+    let (err_inherent, err_impl) = (errs.inherent, errs.trait_impl);
     let name = &m.name;
     let path = loaded.abs_path.to_string_lossy().into_owned();
     let joints = m.joints.iter().map(|j| {
@@ -58,6 +72,7 @@ pub fn expand_robot(ident: &syn::Ident, attr: &RobotAttr, loaded: &Loaded) -> To
     quote! {
 
         #[doc = #table_doc]
+        #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
         impl #ident {
             /// The robot's name from its description.
             pub const NAME: &'static str = #name;
@@ -93,8 +108,13 @@ pub fn expand_robot(ident: &syn::Ident, attr: &RobotAttr, loaded: &Loaded) -> To
                 #(#fr_stmts)*
                 [#(#fr_out),*]
             }
+
+            #err_inherent
         }
 
+        #err_impl
+
+        #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
         impl ::ta40_model::Robot for #ident {
             const NAME: &'static str = #name;
             const DOF: usize = #n;
