@@ -1,0 +1,93 @@
+//! TA-40 error model: the generated `J_e` (6 × 42) and `G_e` (pose 6 × 30, position 3 × 25) vs
+//! central finite differences of the generated `fk_with_errors` vs a runtime analytic `J_e` over
+//! the DH table (ta40-codegen's analysis, the code the macro's identifiability proof runs), with
+//! the generated FK as the yardstick.
+//!
+//! `cargo bench -p ta40-tests --bench error_model -- --warm-up-time 1 --measurement-time 3`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use ta40_codegen::analysis;
+use ta40_model::nalgebra::SMatrix;
+use ta40_model::{ErrorModel, Robot, Ta40};
+use ta40_tests::sample;
+
+const N_Q: usize = 64;
+
+/// The TA-40's DH model as the codegen library holds it, read from the same URDF.
+fn runtime_model() -> ta40_codegen::dh::DhModel {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let src = ta40_codegen::attr::Source::Urdf {
+        path: "urdf/ta40.urdf".into(),
+        base: Some("base_link".into()),
+        tip: Some("tool0".into()),
+    };
+    ta40_codegen::load::load(&src, std::path::Path::new(root))
+        .expect("ta40.urdf loads")
+        .model
+}
+
+fn fd_jacobian(q: &[f64; 6]) -> SMatrix<f64, 6, 42> {
+    let h = 1e-7;
+    let zero = [0.0; 42];
+    let mut j = SMatrix::<f64, 6, 42>::zeros();
+    for c in 0..42 {
+        let (mut p, mut m) = (zero, zero);
+        p[c] = h;
+        m[c] = -h;
+        let (tp, tm) = (Ta40::fk_with_errors(q, &p), Ta40::fk_with_errors(q, &m));
+        let dp = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
+        let dr = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h);
+        for r in 0..3 {
+            j[(r, c)] = dp[r];
+            j[(r + 3, c)] = dr[r];
+        }
+    }
+    j
+}
+
+fn bench(c: &mut Criterion) {
+    let qs = sample::random_qs::<Ta40>(0x3e, N_Q);
+    let model = runtime_model();
+    for q in &qs {
+        let g = Ta40::error_jacobian(q);
+        let r = analysis::error_jacobian(&model, q, None);
+        let diff =
+            (ta40_model::nalgebra::DMatrix::from_column_slice(6, 42, g.as_slice()) - &r).norm();
+        assert!(diff < 1e-12, "runtime and generated J_e differ by {diff:e}");
+        assert!((fd_jacobian(q) - g).norm() < 1e-6 * g.norm());
+    }
+    let mut grp = c.benchmark_group("ta40_error_model");
+    macro_rules! case {
+        ($name:literal, $f:expr) => {
+            grp.bench_function($name, |b| {
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % N_Q;
+                    black_box($f(black_box(&qs[i])))
+                })
+            });
+        };
+    }
+    case!("fk (generated)", |q| Ta40::fk(q));
+    case!("J_e (generated)", |q| Ta40::error_jacobian(q));
+    case!("G_e pose (generated)", |q| Ta40::independent_jacobian_pose(
+        q
+    ));
+    case!("G_e position (generated)", |q| {
+        Ta40::independent_jacobian_position(q)
+    });
+    case!("J_e at estimate (generated)", |q| Ta40::error_jacobian_at(
+        q,
+        &[1e-3; 42]
+    ));
+    case!("J_e runtime analytic (DH table)", |q: &[f64; 6]| {
+        analysis::error_jacobian(&model, q, None)
+    });
+    case!("J_e finite differences", |q| fd_jacobian(q));
+    grp.finish();
+    let _ = <Ta40 as Robot>::DOF;
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
