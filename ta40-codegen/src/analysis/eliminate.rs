@@ -23,8 +23,9 @@ use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
 /// Distance (metres) within which the measured point counts as lying on a joint axis in the
-/// position-only walk back. Descriptions are snapped to 1e-9 by the converter, so this separates
-/// "on the axis by construction" from any real offset.
+/// position-only walk back: far above the rounding of a converted URDF (the converter snaps to
+/// 1e-13) and far below any offset a real arm is built with. It matches [`super::RANK_RTOL`] for
+/// arms of metre size: an offset δ leaves the folded columns independent only by about δ/L.
 pub const ON_AXIS_TOL: f64 = 1e-9;
 
 /// Fold coefficients smaller than this are rounding noise (e.g. `cos(π/2) ≈ 6e-17`) and dropped,
@@ -140,8 +141,9 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
             let Some(h) = on_axis_height(joint, &point) else {
                 break;
             };
-            let prev = idx; // frame i−1
-                            // With relative_to_base and i = 1 these do not exist: fold() does nothing.
+            // Frame i−1 = idx. With relative_to_base and i = 1 these do not exist: fold() does
+            // nothing.
+            let prev = idx;
             rows.fold(S.at(prev), &[(X.at(prev), h)]);
             rows.fold(P.at(prev), &[(Y.at(prev), -h)]);
             point = Vector3::new(0.0, 0.0, h);

@@ -95,14 +95,16 @@ pub fn error_jacobian(model: &DhModel, q: &[f64], eps: Option<&[f64]>) -> DMatri
     // Frames before their errors, F_k, and the tool point.
     let mut pre = Vec::with_capacity(n + 1);
     let mut t = model.base;
-    for k in 0..=n {
-        pre.push(t);
+    pre.push(t);
+    for (k, (joint, &qk)) in model.joints.iter().zip(q).enumerate() {
         if let Some(e) = frame_eps(k) {
             t *= error_transform(e);
         }
-        if k < n {
-            t *= model.joints[k].transform(q[k]);
-        }
+        t *= joint.transform(qk);
+        pre.push(t);
+    }
+    if let Some(e) = frame_eps(n) {
+        t *= error_transform(e);
     }
     let p_t = (t * model.tool).translation.vector;
 

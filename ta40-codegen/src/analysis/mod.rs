@@ -156,7 +156,8 @@ pub struct Reduction {
     pub kind: Measurement,
     /// Kept (independent) full-vector indices, ascending (frame-major order preserved).
     pub kept: Vec<usize>,
-    /// ε* = M ε: row j gives ε*_j as Σ coef·ε[index] over the full vector (includes (kept[j], 1.0)).
+    /// ε* = M ε: row j gives ε*_j as Σ coef·`ε[index]` over the full vector (includes
+    /// `(kept[j], 1.0)`).
     pub rows: Vec<Vec<(usize, f64)>>,
 }
 

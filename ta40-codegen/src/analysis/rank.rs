@@ -8,7 +8,8 @@
 //! * columns: the existing errors only (6(n+1), or 6n with `relative_to_base`), each scaled to unit
 //!   Euclidean norm; a column whose norm is below `1e-12 ×` the largest column norm is identically
 //!   zero up to rounding and is set to exactly zero instead (scaling it up would invent rank);
-//! * numerical rank: the number of singular values (nalgebra SVD) greater than
+//! * numerical rank: the number of singular values (nalgebra SVD, after a Householder QR that
+//!   reduces the tall stack to its square R factor — same singular values) greater than
 //!   [`RANK_RTOL`]` · σ_max`.
 //!
 //! The proof holds when the rank of the stacked full Jacobian equals the analytic count and the
@@ -20,7 +21,9 @@ use crate::dh::{DhModel, JointKind};
 use nalgebra::DMatrix;
 
 /// Relative tolerance of the numerical rank: σ counts when `σ > RANK_RTOL · σ_max` (columns unit
-/// norm). Exact redundancies give σ/σ_max ≈ 1e-15; genuine ones in real descriptions are ≥ 1e-4.
+/// norm). Exact redundancies give σ/σ_max ≲ 1e-15; over 3000 random and special-value DH tables
+/// (the property-test generators, n ≤ 8) the smallest σ/σ_max of a kept `G_e` was 3.5e-3, and the
+/// table models of DESIGN.md §4 are all above 1e-2 — six orders of margin on either side.
 pub const RANK_RTOL: f64 = 1e-9;
 
 /// Columns with a norm below this fraction of the largest are treated as exactly zero.
@@ -182,29 +185,38 @@ pub fn check_identifiability(
         identity_residual = identity_residual.max(r);
     }
 
-    let mut full = raw.select_columns(existing.iter());
-    normalise_columns(&mut full);
-    let (numerical_rank, _) = rank_of(&full.clone().singular_values());
+    // Columns ordered [kept | removed]: one Householder QR, A = Q·R, gives both spectra, since
+    // σ(A) = σ(R) and the kept block G = Q₁·R₁₁ (R₁₁ = the leading k × k block). Reducing the tall
+    // stack to a square R first keeps the (unoptimised, in a dev build) proc macro fast.
+    let k = red.kept.len();
+    let removed: Vec<usize> = existing
+        .iter()
+        .copied()
+        .filter(|i| red.kept.binary_search(i).is_err())
+        .collect();
+    let order: Vec<usize> = red.kept.iter().chain(&removed).copied().collect();
+    let mut a = raw.select_columns(order.iter());
+    normalise_columns(&mut a);
+    let r = if a.nrows() > a.ncols() { a.qr().r() } else { a };
+    let (numerical_rank, _) = rank_of(&r.clone().singular_values());
+    let r11 = r.view((0, 0), (k.min(r.nrows()), k)).into_owned();
+    let sv = r11.clone().singular_values();
+    let (g_rank, _) = rank_of(&sv);
+    let smallest_singular_value_g = if k == 0 || r11.nrows() < k {
+        0.0
+    } else {
+        sv.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
 
-    let mut g = red.select_columns(&raw);
-    normalise_columns(&mut g);
-    let want_vectors = red.kept.len() != numerical_rank || numerical_rank != g.ncols();
-    let svd = g.clone().svd(want_vectors, want_vectors);
-    let (g_rank, g_max) = rank_of(&svd.singular_values);
-    let smallest_singular_value_g = svd.singular_values.iter().cloned().fold(
-        if red.kept.is_empty() {
-            0.0
-        } else {
-            f64::INFINITY
-        },
-        f64::min,
-    );
-
-    if want_vectors {
+    if numerical_rank != k || g_rank != k {
+        let short = r11.nrows() < k;
+        let svd = r11.svd(true, true);
         let (u, v_t) = (svd.u.as_ref().unwrap(), svd.v_t.as_ref().unwrap());
-        // Kept columns taking part in a null vector of G_e.
+        let g_max = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+        let small = |s: f64| s <= RANK_RTOL * g_max;
+        // Kept columns taking part in a null vector of G_e (V of R₁₁ is V of G_e).
         for (row, &s) in v_t.row_iter().zip(svd.singular_values.iter()) {
-            if s <= RANK_RTOL * g_max {
+            if small(s) {
                 for (j, &v) in row.iter().enumerate() {
                     if v.abs() > 1e-6 {
                         suspects.push(red.kept[j]);
@@ -212,18 +224,22 @@ pub fn check_identifiability(
                 }
             }
         }
-        // Removed columns that G_e's range does not contain.
+        if short {
+            // Fewer rows than kept columns: every kept column is in a null vector.
+            suspects.extend(&red.kept);
+        }
+        // Removed columns outside G_e's range: residual ‖R₁₂ − UUᵀR₁₂‖² + ‖R₂₂‖² (Q orthonormal).
         let range: Vec<usize> = (0..svd.singular_values.len())
-            .filter(|&k| svd.singular_values[k] > RANK_RTOL * g_max)
+            .filter(|&i| !small(svd.singular_values[i]))
             .collect();
         let basis = u.select_columns(range.iter());
-        for (pos, &i) in existing.iter().enumerate() {
-            if red.kept.binary_search(&i).is_ok() {
-                continue;
-            }
-            let c = full.column(pos);
-            let residual = c - &basis * (basis.transpose() * c);
-            if residual.norm() > 1e-6 {
+        let top = k.min(r.nrows());
+        for (pos, &i) in removed.iter().enumerate() {
+            let col = r.column(k + pos);
+            let c12 = col.rows(0, top);
+            let inside = (c12 - &basis * (basis.transpose() * c12)).norm_squared();
+            let outside = col.rows(top, r.nrows() - top).norm_squared();
+            if (inside + outside).sqrt() > 1e-6 {
                 suspects.push(i);
             }
         }
