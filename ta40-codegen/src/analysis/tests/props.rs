@@ -211,7 +211,8 @@ fn special_model() -> impl Strategy<Value = DhModel> {
 }
 
 /// Draws `count` models from `strategy` and prints every disagreement between the rules and the
-/// numerical rank (none found so far: 2 × 4000 random and 2 × 4000 special-value tables).
+/// numerical rank, both kinds (none found so far: 4000 random and 4000 special-value tables,
+/// i.e. 16000 checks).
 fn explore(strategy: impl Strategy<Value = DhModel>, count: usize) {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, TestRunner};
