@@ -1,0 +1,458 @@
+//! Identification of the independent errors `ε*` from a measurement set.
+//!
+//! * [`Method::Linear`]: the source's one-shot linear least squares (Eq. 2.4.6–2.4.7): stack
+//!   `G_e(q)` and `ΔX = X_measured ⊖ X_nominal` over all poses and solve `G_t ε* = ΔX_t` once.
+//! * [`Method::GaussNewton`] and [`Method::LevenbergMarquardt`] (the default): re-linearise on
+//!   the current estimate with `independent_jacobian_*_at(q, expand(ε̂*))` and residuals from
+//!   `fk_with_errors(q, expand(ε̂*))` until every component of the step is below
+//!   [`IdentifyOptions::step_tolerance`] times its standard deviation.
+//!
+//! Rows are weighted by `1/σ` ([`Weights`], or the rows' own σ columns); with a
+//! [`RobustLoss`] the converged least-squares estimate is refined by IRLS. Every linear solve goes
+//! through the incremental QR of the stacked system and an SVD of its small triangular factor
+//! (see [`crate::system`]); the covariance `σ̂²(GᵀG)⁻¹` comes from the same factors.
+//!
+//! ```no_run
+//! use ta40_calib::data::MeasurementSet;
+//! use ta40_calib::identify::{identify, IdentifyOptions};
+//! use ta40_model::Ta40;
+//! let data = MeasurementSet::<Ta40>::read_csv("measurements.csv")?.set;
+//! let id = identify(&data, &IdentifyOptions::pose())?;
+//! for p in id.parameters() {
+//!     println!("{} = {:+.6} ± {:.6}", p.id, p.value, p.sigma);
+//! }
+//! # Ok::<(), ta40_calib::Error>(())
+//! ```
+
+use crate::data::MeasurementSet;
+use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
+use crate::kind::kind_name;
+use crate::robust::RobustLoss;
+use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
+use crate::Error;
+use std::fmt;
+use std::marker::PhantomData;
+use ta40_model::{ErrorId, ErrorModel, Measurement};
+
+/// The solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// One linear step at the initial estimate (the source's method).
+    Linear,
+    /// Undamped Gauss–Newton iterations.
+    GaussNewton,
+    /// Gauss–Newton with Levenberg–Marquardt damping (in scaled coordinates): steps that do not
+    /// lower the cost are rejected and the damping raised.
+    #[default]
+    LevenbergMarquardt,
+}
+
+/// Options of [`identify`]. Start from [`IdentifyOptions::pose`] or
+/// [`IdentifyOptions::position`] and change fields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyOptions {
+    /// Which rows to use (a full-pose set can be identified position-only).
+    pub kind: Measurement,
+    pub method: Method,
+    /// Declared σ of the measurements (row weights `1/σ`).
+    pub weights: Weights,
+    pub robust: RobustLoss,
+    pub scaling: ColumnScaling,
+    /// Maximum number of steps (per phase: least squares, then robust refinement).
+    pub max_iterations: usize,
+    /// Converged when every `|δε*_j| ≤ step_tolerance · σ_j` (σ_j the parameter's standard
+    /// deviation from the declared weights).
+    pub step_tolerance: f64,
+    /// Relative singular-value threshold of the rank test.
+    pub rank_tolerance: f64,
+    /// Initial damping of Levenberg–Marquardt, relative to `σ_max²` of the scaled G.
+    pub initial_damping: f64,
+    /// Starting estimate `ε*` (default zero: the nominal model).
+    pub initial: Option<Vec<f64>>,
+}
+
+impl IdentifyOptions {
+    /// Full-pose identification with the defaults.
+    pub fn pose() -> Self {
+        IdentifyOptions {
+            kind: Measurement::Pose,
+            method: Method::default(),
+            weights: Weights::default(),
+            robust: RobustLoss::None,
+            scaling: ColumnScaling::default(),
+            max_iterations: 30,
+            step_tolerance: 1e-4,
+            rank_tolerance: DEFAULT_RANK_TOLERANCE,
+            initial_damping: 1e-6,
+            initial: None,
+        }
+    }
+
+    /// Position-only identification with the defaults.
+    pub fn position() -> Self {
+        IdentifyOptions {
+            kind: Measurement::Position,
+            ..Self::pose()
+        }
+    }
+
+    /// The same options with another method.
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    fn check(&self, p: usize) -> Result<(), Error> {
+        self.weights.check()?;
+        self.robust.check()?;
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(self.step_tolerance) {
+            return Err(Error::invalid("step tolerance", "must be positive"));
+        }
+        if !(positive(self.rank_tolerance) && self.rank_tolerance < 1.0) {
+            return Err(Error::invalid("rank tolerance", "must be in (0, 1)"));
+        }
+        if !(self.initial_damping.is_finite() && self.initial_damping >= 0.0) {
+            return Err(Error::invalid("initial damping", "must be ≥ 0"));
+        }
+        if self.max_iterations == 0 {
+            return Err(Error::invalid("max iterations", "must be at least 1"));
+        }
+        if let Some(init) = &self.initial {
+            if init.len() != p {
+                return Err(Error::invalid(
+                    "initial estimate",
+                    format!("{} values for {p} parameters", init.len()),
+                ));
+            }
+            if !init.iter().all(|v| v.is_finite()) {
+                return Err(Error::invalid("initial estimate", "not finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> Self {
+        Self::pose()
+    }
+}
+
+/// One identified parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parameter {
+    pub id: ErrorId,
+    /// Estimate (m or rad).
+    pub value: f64,
+    /// Standard deviation `σ̂·sqrt((GᵀG)⁻¹_jj)` (m or rad).
+    pub sigma: f64,
+}
+
+/// The state after one step (entry 0: the starting estimate).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct IterationRecord {
+    pub iteration: usize,
+    /// `Σ 2·rows·ρ(u)`: the weighted sum of squares (without a robust loss).
+    pub cost: f64,
+    /// RMS of `‖Δp‖` over the poses (m).
+    pub rms_position: f64,
+    /// RMS of `‖δφ‖` (rad), full-pose identification only.
+    pub rms_orientation: Option<f64>,
+    /// Largest `|δε*_j|/σ_j` of the step that led here (0 for the start).
+    pub step: f64,
+    /// Levenberg–Marquardt damping used for that step (relative to `σ_max²`).
+    pub damping: f64,
+    /// Whether the robust loss was active.
+    pub robust: bool,
+}
+
+/// Why the iteration stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Termination {
+    /// [`Method::Linear`]: one step by definition.
+    SingleStep,
+    /// The step fell below the tolerance.
+    StepBelowTolerance,
+    /// Levenberg–Marquardt found no step that lowers the cost (a minimum to machine precision).
+    NoImprovement,
+    /// The iteration limit was reached first.
+    MaxIterations,
+}
+
+/// The result of [`identify`].
+pub struct Identification<R: ErrorModel> {
+    pub kind: Measurement,
+    pub method: Method,
+    /// `ε̂*`, in the order of [`ErrorModel::kept`] for `kind`.
+    pub estimate: Vec<f64>,
+    /// Standard deviation of each estimate.
+    pub sigma: Vec<f64>,
+    /// A-posteriori standard deviation of unit weight `σ̂ = sqrt(cost/(rows − parameters))`:
+    /// ≈ 1 when the declared σ's are right.
+    pub sigma0: f64,
+    /// Steps taken (accepted).
+    pub iterations: usize,
+    /// Evaluations of the stacked system (steps tried, including rejected ones).
+    pub evaluations: usize,
+    pub termination: Termination,
+    /// `true` unless the iteration limit was hit.
+    pub converged: bool,
+    pub history: Vec<IterationRecord>,
+    /// Conditioning at the last linearisation.
+    pub diagnostics: Diagnostics,
+    /// Final robust weight of each pose (all 1 without a robust loss).
+    pub pose_weights: Vec<f64>,
+    _robot: PhantomData<fn() -> R>,
+}
+
+impl<R: ErrorModel> Clone for Identification<R> {
+    fn clone(&self) -> Self {
+        Identification {
+            kind: self.kind,
+            method: self.method,
+            estimate: self.estimate.clone(),
+            sigma: self.sigma.clone(),
+            sigma0: self.sigma0,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+            termination: self.termination,
+            converged: self.converged,
+            history: self.history.clone(),
+            diagnostics: self.diagnostics.clone(),
+            pose_weights: self.pose_weights.clone(),
+            _robot: PhantomData,
+        }
+    }
+}
+
+impl<R: ErrorModel> fmt::Debug for Identification<R> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Identification")
+            .field("robot", &R::NAME)
+            .field("kind", &self.kind)
+            .field("method", &self.method)
+            .field("parameters", &self.parameters())
+            .field("sigma0", &self.sigma0)
+            .field("iterations", &self.iterations)
+            .field("termination", &self.termination)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<R: ErrorModel> Identification<R> {
+    /// The identified error ids ([`ErrorModel::kept`]).
+    pub fn ids(&self) -> &'static [ErrorId] {
+        R::kept(self.kind)
+    }
+
+    /// Id, value and σ of every parameter.
+    pub fn parameters(&self) -> Vec<Parameter> {
+        self.ids()
+            .iter()
+            .zip(&self.estimate)
+            .zip(&self.sigma)
+            .map(|((&id, &value), &sigma)| Parameter { id, value, sigma })
+            .collect()
+    }
+
+    /// The full error vector `expand(ε̂*)`, to evaluate the calibrated arm with
+    /// `fk_with_errors`.
+    pub fn errors(&self) -> R::Errors {
+        R::expand_dyn(self.kind, &self.estimate).expect("estimate has the kind's length")
+    }
+
+    /// The last history entry: the fit at the estimate.
+    pub fn final_record(&self) -> &IterationRecord {
+        self.history
+            .last()
+            .expect("history starts with the initial state")
+    }
+}
+
+/// The kind of a set and the kind asked for must fit (full pose needs orientations).
+pub(crate) fn check_kind<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    kind: Measurement,
+) -> Result<(), Error> {
+    if kind == Measurement::Pose && set.kind() == Measurement::Position {
+        return Err(Error::KindMismatch {
+            requested: kind_name(kind),
+            available: kind_name(set.kind()),
+        });
+    }
+    Ok(())
+}
+
+/// RMS of position and orientation errors of an assembled set.
+fn rms(a: &Assembled) -> (f64, Option<f64>) {
+    let n = a.residuals.len().max(1) as f64;
+    let p = a
+        .residuals
+        .iter()
+        .map(|r| r.position.norm_squared())
+        .sum::<f64>();
+    let o = a
+        .residuals
+        .iter()
+        .map(|r| r.orientation.map(|o| o.norm_squared()))
+        .sum::<Option<f64>>();
+    ((p / n).sqrt(), o.map(|o| (o / n).sqrt()))
+}
+
+/// Identifies `ε*` from `set` (see the module documentation).
+///
+/// Errors: a kind mismatch, invalid options, a rank-deficient data set ([`Error::RankDeficient`]
+/// naming the parameters), or a numerical failure (a diverging iteration).
+pub fn identify<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    options: &IdentifyOptions,
+) -> Result<Identification<R>, Error> {
+    let kind = options.kind;
+    let ids = R::kept(kind);
+    let p = ids.len();
+    options.check(p)?;
+    check_kind(set, kind)?;
+    let expand = |e: &[f64]| R::expand_dyn(kind, e).expect("estimate has the kind's length");
+    let eval = |est: &[f64], robust: RobustLoss| {
+        assemble(set, kind, &expand(est), &options.weights, robust, true)
+    };
+    let factor = |a: &Assembled| -> Result<(Factor, Diagnostics), Error> {
+        let tri = a.tri.as_ref().expect("assembled with the Jacobian");
+        let f = Factor::new(tri, options.scaling)?;
+        let d = Diagnostics::from_factor(&f, kind, ids, set.len(), a.rows, options.rank_tolerance)?;
+        Ok((f, d))
+    };
+    let record = |a: &Assembled, iteration: usize, step: f64, damping: f64, robust: bool| {
+        let (rp, ro) = rms(a);
+        IterationRecord {
+            iteration,
+            cost: a.cost,
+            rms_position: rp,
+            rms_orientation: ro,
+            step,
+            damping,
+            robust,
+        }
+    };
+
+    let mut est = options.initial.clone().unwrap_or_else(|| vec![0.0; p]);
+    // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
+    let mut sys = eval(&est, RobustLoss::None);
+    let (mut fac, mut diag) = factor(&sys)?;
+    let mut history = vec![record(&sys, 0, 0.0, 0.0, false)];
+    let mut at_est: Option<Assembled> = None;
+    let mut iterations = 0;
+    let mut evaluations = 1;
+    let mut termination = Termination::MaxIterations;
+
+    // Phase 0: least squares; phase 1: robust refinement (only with a robust loss).
+    let phases: &[RobustLoss] = if options.robust.is_none() {
+        &[RobustLoss::None]
+    } else {
+        &[RobustLoss::None, options.robust]
+    };
+    'phases: for (phase, &loss) in phases.iter().enumerate() {
+        let robust = loss != RobustLoss::None;
+        if phase > 0 {
+            // Re-weight at the least-squares estimate.
+            sys = eval(&est, loss);
+            evaluations += 1;
+            (fac, diag) = factor(&sys)?;
+            at_est = None;
+            history.push(record(&sys, iterations, 0.0, 0.0, true));
+        }
+        let mut damping = match options.method {
+            Method::LevenbergMarquardt => options.initial_damping,
+            _ => 0.0,
+        };
+        let mut steps = 0;
+        termination = Termination::MaxIterations;
+        while steps < options.max_iterations {
+            let smax2 = fac.s[0] * fac.s[0];
+            let (delta, _predicted) = fac.step(damping * smax2, p);
+            let unit = fac.unit_sigma();
+            let size = delta
+                .iter()
+                .zip(&unit)
+                .map(|(d, s)| (d / s).abs())
+                .fold(0.0, f64::max);
+            if !size.is_finite() {
+                return Err(Error::Numerical("the step is not finite".into()));
+            }
+            let trial: Vec<f64> = est.iter().zip(&delta).map(|(e, d)| e + d).collect();
+            let small = size <= options.step_tolerance;
+            if options.method == Method::Linear || small {
+                // Last step: the fit at the new estimate needs no new linearisation.
+                let a = assemble(set, kind, &expand(&trial), &options.weights, loss, false);
+                evaluations += 1;
+                if options.method == Method::LevenbergMarquardt && a.cost > sys.cost {
+                    termination = Termination::NoImprovement;
+                    break;
+                }
+                est = trial;
+                iterations += 1;
+                history.push(record(&a, iterations, size, damping, robust));
+                at_est = Some(a);
+                termination = if options.method == Method::Linear {
+                    Termination::SingleStep
+                } else {
+                    Termination::StepBelowTolerance
+                };
+                if options.method == Method::Linear {
+                    break 'phases;
+                }
+                break;
+            }
+            let next = eval(&trial, loss);
+            evaluations += 1;
+            if !next.cost.is_finite() {
+                return Err(Error::Numerical(
+                    "the iteration diverged (non-finite residuals)".into(),
+                ));
+            }
+            if options.method == Method::LevenbergMarquardt && next.cost > sys.cost {
+                // Rejected: raise the damping and retry from the same point.
+                damping = if damping == 0.0 { 1e-6 } else { damping * 10.0 };
+                if damping > 1e12 {
+                    termination = Termination::NoImprovement;
+                    break;
+                }
+                continue;
+            }
+            est = trial;
+            steps += 1;
+            iterations += 1;
+            sys = next;
+            (fac, diag) = factor(&sys)?;
+            at_est = None;
+            history.push(record(&sys, iterations, size, damping, robust));
+            damping /= 10.0;
+        }
+    }
+    let sys = at_est.unwrap_or(sys);
+    let dof = sys.rows.saturating_sub(p);
+    let sigma0 = if dof > 0 {
+        (sys.weighted_ss / dof as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    let sigma = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
+    Ok(Identification {
+        kind,
+        method: options.method,
+        estimate: est,
+        sigma,
+        sigma0,
+        iterations,
+        evaluations,
+        converged: termination != Termination::MaxIterations,
+        termination,
+        history,
+        diagnostics: diag,
+        pose_weights: sys.pose_weights,
+        _robot: PhantomData,
+    })
+}

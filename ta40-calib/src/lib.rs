@@ -1,0 +1,68 @@
+//! Calibration runtime of ta40, generic over the generated error model
+//! ([`ta40_model::ErrorModel`]): any `#[derive(Robot)]` arm works.
+//!
+//! The pipeline, one module per step:
+//!
+//! | step | module | main items |
+//! |---|---|---|
+//! | measurements (CSV) | [`data`] | [`MeasurementSet`], [`data::Sample`], [`data::Loaded`] |
+//! | simulated campaigns | [`simulate`] | [`Simulator`], [`SimConfig`], [`simulate::GroundTruth`] |
+//! | tracker → world | [`register`] | [`register::register`], [`register::fit_rigid`] |
+//! | identification | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
+//! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
+//! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
+//! | calibrated model (YAML) | [`model_io`] | [`CalibratedModel`] |
+//!
+//! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
+//! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
+//! `R_measured = exp([δφ]×)·R_model`; the identified vector is the reduced `ε*` of the
+//! measurement kind, `ε = expand(ε*)` is what `fk_with_errors` takes. Files are written to new
+//! paths only ([`Overwrite`]); user data never causes a panic, errors are [`Error`].
+//!
+//! ```
+//! use ta40_calib::{identify, validate, IdentifyOptions, SimConfig, Simulator};
+//! use ta40_calib::simulate::NoiseModel;
+//! use ta40_model::{Measurement, Ta40};
+//!
+//! // A simulated TA-40 with 1 mm / 1 mrad errors, measured with 10 µm noise.
+//! let config = SimConfig {
+//!     seed: 3,
+//!     noise: NoiseModel::Gaussian { position: 1e-5, orientation: 1e-5 },
+//!     ..SimConfig::default()
+//! };
+//! let sim = Simulator::<Ta40>::new(config)?;
+//! let train = sim.sample(60, 0)?.data;
+//! let test = sim.sample(30, 1)?.data;
+//!
+//! let id = identify::identify(&train, &IdentifyOptions::pose())?;
+//! assert!(id.converged);
+//! let c = validate::compare(&test, Measurement::Pose, &id.errors())?;
+//! assert!(c.after.stats.position.rms < 3e-5);
+//! assert!(c.before.stats.position.rms > 50.0 * c.after.stats.position.rms);
+//! # Ok::<(), ta40_calib::Error>(())
+//! ```
+
+pub mod data;
+pub mod diagnostics;
+mod error;
+pub mod identify;
+pub mod kind;
+pub mod model_io;
+pub mod named;
+pub mod output;
+mod qr;
+pub mod register;
+pub mod residual;
+pub mod robust;
+pub mod simulate;
+pub mod system;
+pub mod transform;
+pub mod validate;
+
+pub use data::MeasurementSet;
+pub use diagnostics::Diagnostics;
+pub use error::Error;
+pub use identify::{Identification, IdentifyOptions, Method};
+pub use model_io::CalibratedModel;
+pub use output::Overwrite;
+pub use simulate::{SimConfig, Simulator};

@@ -1,0 +1,262 @@
+//! The stacked, weighted, column-scaled linearised system `W·G_t·δε* = W·ΔX_t` of a measurement
+//! set at an error estimate (Eq. 2.4.6 with `G_e` in place of `J_e`), and its factorisation.
+//!
+//! Rows: for each pose, `G_e(q, ε̂)` (6 rows for full pose, 3 for position only) and
+//! `ΔX = measured ⊖ fk_with_errors(q, ε̂)`, each row divided by its σ (the row's own
+//! `sigma_p`/`sigma_r` or the declared [`Weights`]) and multiplied by the square root of the
+//! pose's robust weight. The rows are folded into a triangular factor by incremental Householder
+//! QR as they are produced (memory independent of the number of poses); the columns are then
+//! scaled (`R·D⁻¹`) and the small triangle is decomposed by SVD, which gives the solution,
+//! the singular values for the diagnostics and `(GᵀG)⁻¹ = D⁻¹·V·S⁻²·Vᵀ·D⁻¹` — never an explicit
+//! inverse of the normal matrix.
+
+use crate::data::MeasurementSet;
+use crate::qr::{IncrementalQr, Triangular};
+use crate::residual::Residual;
+use crate::robust::RobustLoss;
+use crate::Error;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use ta40_model::{ErrorModel, FixedMatrix, Measurement};
+
+/// Declared measurement standard deviations (per coordinate); rows are weighted by `1/σ`.
+/// A row's own `sigma_p`/`sigma_r` (see [`crate::data`]) takes precedence.
+///
+/// Their ratio sets the relative weight of position and orientation; their absolute size only
+/// matters for the step tolerance and the robust-loss thresholds, since the reported standard
+/// deviations are scaled by the a-posteriori `σ̂`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Weights {
+    /// σ of each position coordinate (m).
+    pub position: f64,
+    /// σ of each orientation component (rad).
+    pub orientation: f64,
+}
+
+impl Default for Weights {
+    /// 10 µm and 10 µrad: a laser tracker at a few metres.
+    fn default() -> Self {
+        Weights {
+            position: 1e-5,
+            orientation: 1e-5,
+        }
+    }
+}
+
+impl Weights {
+    pub(crate) fn check(&self) -> Result<(), Error> {
+        for (what, v) in [
+            ("position", self.position),
+            ("orientation", self.orientation),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::invalid(
+                    "weights",
+                    format!("the {what} σ must be positive, not {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How the columns of the stacked `G` are scaled before it is solved and analysed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ColumnScaling {
+    /// Every column to unit Euclidean norm (Jacobi scaling): singular values and condition
+    /// number are independent of the parameters' units. The default.
+    #[default]
+    UnitNorm,
+    /// No scaling: singular values in the (whitened) units of the columns.
+    None,
+}
+
+/// A set evaluated at one estimate: residuals, costs and (optionally) the factor.
+pub(crate) struct Assembled {
+    pub tri: Option<Triangular>,
+    pub residuals: Vec<Residual>,
+    /// Robust weight of each pose (all 1 without a robust loss).
+    pub pose_weights: Vec<f64>,
+    /// `Σ 2·rows·ρ(u_i)`: the weighted sum of squares without a robust loss.
+    pub cost: f64,
+    /// `Σ w_i·‖W·ΔX_i‖²`, the reweighted sum of squares.
+    pub weighted_ss: f64,
+    pub rows: usize,
+}
+
+/// Evaluates `set` at the full error vector `eps`; with `jacobian`, also factors the system.
+pub(crate) fn assemble<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+    weights: &Weights,
+    robust: RobustLoss,
+    jacobian: bool,
+) -> Assembled {
+    let p = R::independent_count(kind);
+    let rows_per = kind.rows();
+    let mut qr = jacobian.then(|| IncrementalQr::new(p));
+    let mut residuals = Vec::with_capacity(set.len());
+    let mut pose_weights = Vec::with_capacity(set.len());
+    let (mut cost, mut weighted_ss) = (0.0, 0.0);
+    for s in set.iter() {
+        let model = R::fk_with_errors(&s.q, eps);
+        let res = Residual::of(s, kind, &model);
+        let wp = 1.0 / s.sigma_position.unwrap_or(weights.position);
+        let wr = 1.0 / s.sigma_orientation.unwrap_or(weights.orientation);
+        let mut rhs = [0.0; 6];
+        for (r, v) in rhs.iter_mut().zip(&res.position) {
+            *r = v * wp;
+        }
+        if let Some(o) = &res.orientation {
+            for (r, v) in rhs[3..].iter_mut().zip(o) {
+                *r = v * wr;
+            }
+        }
+        let ss: f64 = rhs[..rows_per].iter().map(|v| v * v).sum();
+        let u = (ss / rows_per as f64).sqrt();
+        let w = robust.weight(u);
+        cost += 2.0 * rows_per as f64 * robust.rho(u);
+        weighted_ss += w * ss;
+        if let Some(qr) = qr.as_mut() {
+            let sw = w.sqrt();
+            let mut push = |g: &[f64]| {
+                for (row, b) in rhs[..rows_per].iter().enumerate() {
+                    let rw = sw * if row < 3 { wp } else { wr };
+                    qr.push_row((0..p).map(|c| g[c * rows_per + row] * rw), b * sw);
+                }
+            };
+            match kind {
+                Measurement::Pose => {
+                    push(R::independent_jacobian_pose_at(&s.q, eps).as_slice());
+                }
+                Measurement::Position => {
+                    push(R::independent_jacobian_position_at(&s.q, eps).as_slice());
+                }
+            }
+        }
+        residuals.push(res);
+        pose_weights.push(w);
+    }
+    Assembled {
+        tri: qr.map(IncrementalQr::finish),
+        residuals,
+        pose_weights,
+        cost,
+        weighted_ss,
+        rows: set.len() * rows_per,
+    }
+}
+
+/// `R·D⁻¹ = U·S·Vᵀ` with the transformed right-hand side `Uᵀc`.
+pub(crate) struct Factor {
+    /// Column scale `D` (column norms of G for [`ColumnScaling::UnitNorm`]; 1 for a zero column).
+    pub scale: Vec<f64>,
+    /// Singular values of the scaled G, descending.
+    pub s: Vec<f64>,
+    /// Right singular vectors (columns), in scaled coordinates.
+    pub v: DMatrix<f64>,
+    /// `Uᵀ·(Qᵀb)[..n]`.
+    pub uc: DVector<f64>,
+    /// `‖b‖² − ‖(Qᵀb)[..n]‖²`: the part of the residual no step can remove.
+    pub rest: f64,
+}
+
+impl Factor {
+    pub fn new(tri: &Triangular, scaling: ColumnScaling) -> Result<Self, Error> {
+        let n = tri.r.ncols();
+        if !(tri.r.iter().all(|v| v.is_finite()) && tri.c.iter().all(|v| v.is_finite())) {
+            return Err(Error::Numerical(
+                "the stacked Jacobian or residual is not finite".into(),
+            ));
+        }
+        let scale: Vec<f64> = (0..n)
+            .map(|j| match scaling {
+                ColumnScaling::None => 1.0,
+                ColumnScaling::UnitNorm => {
+                    let d = tri.r.column(j).norm();
+                    if d > 0.0 {
+                        d
+                    } else {
+                        1.0
+                    }
+                }
+            })
+            .collect();
+        let mut rs = tri.r.clone();
+        for (j, d) in scale.iter().enumerate() {
+            rs.column_mut(j).unscale_mut(*d);
+        }
+        let svd = nalgebra::SVD::try_new(rs, true, true, f64::EPSILON, 0)
+            .ok_or_else(|| Error::Numerical("the SVD did not converge".into()))?;
+        let (u, vt) = match (svd.u, svd.v_t) {
+            (Some(u), Some(vt)) => (u, vt),
+            _ => return Err(Error::Numerical("the SVD gave no singular vectors".into())),
+        };
+        Ok(Factor {
+            scale,
+            s: svd.singular_values.iter().copied().collect(),
+            v: vt.transpose(),
+            uc: u.transpose() * &tri.c,
+            rest: tri.rest,
+        })
+    }
+
+    /// Number of singular values above `rel_tol·σ_max` (0 for an all-zero G).
+    pub fn rank(&self, rel_tol: f64) -> usize {
+        let smax = self.s.first().copied().unwrap_or(0.0);
+        if smax <= 0.0 {
+            return 0;
+        }
+        self.s.iter().filter(|&&s| s > rel_tol * smax).count()
+    }
+
+    /// The damped step `δ` minimising `‖Gδ − b‖² + λ‖Dδ‖²` over the first `rank` singular
+    /// directions, and the predicted weighted sum of squares after it.
+    pub fn step(&self, lambda: f64, rank: usize) -> (Vec<f64>, f64) {
+        let n = self.scale.len();
+        let mut y = DVector::zeros(n);
+        let mut predicted = self.rest;
+        for k in 0..n {
+            let (s, c) = (self.s[k], self.uc[k]);
+            if k < rank {
+                let f = s / (s * s + lambda);
+                y.axpy(f * c, &self.v.column(k), 1.0);
+                let left = c * lambda / (s * s + lambda);
+                predicted += left * left;
+            } else {
+                predicted += c * c;
+            }
+        }
+        let step = y.iter().zip(&self.scale).map(|(y, d)| y / d).collect();
+        (step, predicted)
+    }
+
+    /// `sqrt(diag((GᵀG)⁻¹))` in the parameters' units: the standard deviations for unit-variance
+    /// whitened residuals.
+    pub fn unit_sigma(&self) -> Vec<f64> {
+        (0..self.scale.len())
+            .map(|j| {
+                let var: f64 = (0..self.s.len())
+                    .map(|k| (self.v[(j, k)] / self.s[k]).powi(2))
+                    .sum();
+                var.sqrt() / self.scale[j]
+            })
+            .collect()
+    }
+
+    /// For each parameter, the length of its projection onto the null space spanned by the right
+    /// singular vectors beyond `rank` (scaled coordinates): 1 = not identifiable at all.
+    pub fn null_weights(&self, rank: usize) -> Vec<f64> {
+        (0..self.scale.len())
+            .map(|j| {
+                (rank..self.s.len())
+                    .map(|k| self.v[(j, k)].powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect()
+    }
+}

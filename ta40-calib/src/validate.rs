@@ -1,0 +1,238 @@
+//! Validation: position and orientation error statistics before (nominal model) and after
+//! calibration, per-pose residual tables, and k-fold cross-validation.
+//!
+//! Evaluate on poses that were not used for identification: the identification set's own
+//! residuals shrink with every added parameter, held-out residuals do not.
+
+use crate::data::MeasurementSet;
+use crate::identify::{check_kind, identify, IdentifyOptions};
+use crate::output::{self, Overwrite};
+use crate::residual::Residual;
+use crate::Error;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use std::io::{self, Write};
+use std::path::Path;
+use ta40_model::{ErrorModel, FixedVector, Measurement};
+
+/// RMS, mean and maximum of a list of non-negative errors.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Stat {
+    pub rms: f64,
+    pub mean: f64,
+    pub max: f64,
+}
+
+impl Stat {
+    /// Of `values` (zeros for an empty list).
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Stat {
+        let (mut n, mut s, mut s2, mut m) = (0usize, 0.0, 0.0, 0.0f64);
+        for v in values {
+            n += 1;
+            s += v;
+            s2 += v * v;
+            m = m.max(v);
+        }
+        let d = n.max(1) as f64;
+        Stat {
+            rms: (s2 / d).sqrt(),
+            mean: s / d,
+            max: m,
+        }
+    }
+}
+
+/// Error statistics of a set against one model.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ErrorStats {
+    pub poses: usize,
+    /// `‖Δp‖` (m).
+    pub position: Stat,
+    /// `‖δφ‖` (rad), for full-pose evaluation.
+    pub orientation: Option<Stat>,
+}
+
+impl ErrorStats {
+    pub fn of(residuals: &[Residual]) -> ErrorStats {
+        let has_o = !residuals.is_empty() && residuals.iter().all(|r| r.orientation.is_some());
+        ErrorStats {
+            poses: residuals.len(),
+            position: Stat::of(residuals.iter().map(Residual::position_error)),
+            orientation: has_o
+                .then(|| Stat::of(residuals.iter().filter_map(Residual::orientation_error))),
+        }
+    }
+}
+
+/// The residual of every pose and their statistics, for one model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    pub residuals: Vec<Residual>,
+    pub stats: ErrorStats,
+}
+
+/// Evaluates `set` against the arm with full errors `eps` (zeros: the nominal model).
+pub fn evaluate<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+) -> Result<Evaluation, Error> {
+    check_kind(set, kind)?;
+    let residuals: Vec<Residual> = set
+        .iter()
+        .map(|s| Residual::of(s, kind, &R::fk_with_errors(&s.q, eps)))
+        .collect();
+    let stats = ErrorStats::of(&residuals);
+    Ok(Evaluation { residuals, stats })
+}
+
+/// A set evaluated before (nominal) and after calibration (with `eps`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    pub kind: Measurement,
+    pub before: Evaluation,
+    pub after: Evaluation,
+}
+
+/// [`evaluate`] at the nominal model and at `eps`.
+pub fn compare<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+) -> Result<Comparison, Error> {
+    Ok(Comparison {
+        kind,
+        before: evaluate(set, kind, &R::Errors::zeros())?,
+        after: evaluate(set, kind, eps)?,
+    })
+}
+
+impl Comparison {
+    /// RMS position error before / after.
+    pub fn improvement(&self) -> f64 {
+        self.before.stats.position.rms / self.after.stats.position.rms
+    }
+
+    /// The per-pose table as CSV: `pose` (0-based row of the set), then for `before` and
+    /// `after`: `dx, dy, dz` (m, measured − model, world frame), `position` (‖Δp‖) and, for
+    /// full-pose data, `drx, dry, drz` (rad, world-frame rotation vector) and `orientation`.
+    /// Values are written exactly (shortest round-trip form).
+    pub fn write_to(&self, mut w: impl Write) -> io::Result<()> {
+        let pose = self.kind == Measurement::Pose
+            && self.before.stats.orientation.is_some()
+            && self.after.stats.orientation.is_some();
+        let mut head = vec!["pose".to_string()];
+        for when in ["before", "after"] {
+            for c in ["dx", "dy", "dz", "position"] {
+                head.push(format!("{when}_{c}"));
+            }
+            if pose {
+                for c in ["drx", "dry", "drz", "orientation"] {
+                    head.push(format!("{when}_{c}"));
+                }
+            }
+        }
+        writeln!(w, "{}", head.join(","))?;
+        for (i, (b, a)) in self
+            .before
+            .residuals
+            .iter()
+            .zip(&self.after.residuals)
+            .enumerate()
+        {
+            let mut f = vec![i.to_string()];
+            for r in [b, a] {
+                let p = r.position;
+                f.extend([p.x, p.y, p.z, p.norm()].map(|v| format!("{v:?}")));
+                if pose {
+                    let o = r.orientation.unwrap_or_default();
+                    f.extend([o.x, o.y, o.z, o.norm()].map(|v| format!("{v:?}")));
+                }
+            }
+            writeln!(w, "{}", f.join(","))?;
+        }
+        Ok(())
+    }
+
+    /// Writes [`Self::write_to`]'s table to a new file.
+    pub fn write_csv(&self, path: impl AsRef<Path>, overwrite: Overwrite) -> Result<(), Error> {
+        output::write_with(path.as_ref(), overwrite, |w| self.write_to(w))
+    }
+}
+
+/// `k` disjoint folds of `0..n` (sizes differ by at most one), shuffled with `seed`.
+pub fn folds(n: usize, k: usize, seed: u64) -> Result<Vec<Vec<usize>>, Error> {
+    if k < 2 || k > n {
+        return Err(Error::invalid(
+            "k-fold",
+            format!("k = {k} must be between 2 and the number of poses ({n})"),
+        ));
+    }
+    let mut idx: Vec<usize> = (0..n).collect();
+    idx.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
+    let mut out = vec![Vec::new(); k];
+    for (j, i) in idx.into_iter().enumerate() {
+        out[j % k].push(i);
+    }
+    out.iter_mut().for_each(|f| f.sort_unstable());
+    Ok(out)
+}
+
+/// One fold of a cross-validation: identified on the other folds, evaluated on this one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fold {
+    /// Rows of the set held out.
+    pub held_out: Vec<usize>,
+    /// Held-out statistics at the nominal model and at the fold's estimate.
+    pub before: ErrorStats,
+    pub after: ErrorStats,
+    pub estimate: Vec<f64>,
+    pub iterations: usize,
+    pub converged: bool,
+}
+
+/// The result of [`k_fold`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossValidation {
+    pub folds: Vec<Fold>,
+    /// All held-out residuals pooled (every pose once), before and after.
+    pub before: ErrorStats,
+    pub after: ErrorStats,
+}
+
+/// k-fold cross-validation of [`identify`] with `options` on `set`.
+pub fn k_fold<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    k: usize,
+    seed: u64,
+    options: &IdentifyOptions,
+) -> Result<CrossValidation, Error> {
+    let parts = folds(set.len(), k, seed)?;
+    let mut out = Vec::with_capacity(k);
+    let (mut all_b, mut all_a) = (Vec::new(), Vec::new());
+    for (f, test) in parts.iter().enumerate() {
+        let train: Vec<usize> = parts
+            .iter()
+            .enumerate()
+            .filter(|(g, _)| *g != f)
+            .flat_map(|(_, p)| p.iter().copied())
+            .collect();
+        let id = identify(&set.subset(&train), options)?;
+        let c = compare(&set.subset(test), options.kind, &id.errors())?;
+        all_b.extend(c.before.residuals.iter().copied());
+        all_a.extend(c.after.residuals.iter().copied());
+        out.push(Fold {
+            held_out: test.clone(),
+            before: c.before.stats,
+            after: c.after.stats,
+            estimate: id.estimate,
+            iterations: id.iterations,
+            converged: id.converged,
+        });
+    }
+    Ok(CrossValidation {
+        folds: out,
+        before: ErrorStats::of(&all_b),
+        after: ErrorStats::of(&all_a),
+    })
+}
