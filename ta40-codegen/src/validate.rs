@@ -1,7 +1,7 @@
 //! Validation before anything is emitted: the analytic elimination (DESIGN.md §4) and its
 //! numerical proof (rank of the stacked identification Jacobian), for both measurement kinds.
 
-use crate::analysis::{check_identifiability, eliminate, error_name, Measurement, Reduction};
+use crate::analysis::{check_identifiability, eliminate, Measurement, Reduction};
 use crate::dh::DhModel;
 use crate::error::DescError;
 
@@ -15,7 +15,9 @@ pub struct Validated {
     pub position: Reduction,
 }
 
-/// Runs the elimination for both kinds and fails when the numerical rank disagrees.
+/// Runs the elimination for both kinds and fails when the numerical rank disagrees: the build
+/// then stops with a message naming the description, the kind, both numbers and the errors
+/// concerned, rather than generating a singular model.
 pub fn validate(
     file: &str,
     model: &DhModel,
@@ -25,22 +27,12 @@ pub fn validate(
     let position = eliminate(model, Measurement::Position, relative_to_base);
     for red in [&pose, &position] {
         let chk = check_identifiability(model, red, relative_to_base, PROOF_CONFIGS);
-        if chk.numerical_rank != chk.analytic || chk.g_rank != chk.analytic {
-            let kind = match red.kind {
-                Measurement::Pose => "full-pose",
-                Measurement::Position => "position-only",
-            };
-            let names: Vec<String> = chk.suspects.iter().map(|&i| error_name(i)).collect();
+        if !chk.is_ok() {
             return Err(DescError::new(
                 file,
                 format!(
-                    "identifiability proof failed for {kind} measurements: the analytic elimination keeps {} errors, \
-                     but the stacked identification Jacobian over {PROOF_CONFIGS} configurations has numerical rank {} \
-                     (the kept columns G_e: rank {}); parameters concerned: {}",
-                    chk.analytic,
-                    chk.numerical_rank,
-                    chk.g_rank,
-                    if names.is_empty() { "(none singled out)".to_string() } else { names.join(", ") }
+                    "identifiability proof failed: {}",
+                    chk.message(&format!("robot `{}`", model.name))
                 ),
             ));
         }
