@@ -1,1 +1,21 @@
+//! Cross-crate tests of ta40: derived models for every description in `urdf/`, independent
+//! oracles, and helpers shared by the integration tests (`tests/`), the compile-fail suite
+//! (`ui/`) and the benchmarks (`benches/`).
+//!
+//! The models need `ta40-model` alone (`#[derive(ta40_model::Robot)]`), as a user crate that
+//! swaps the description would write them; see [`models`].
 
+pub mod compare;
+pub mod models;
+pub mod oracle;
+pub mod sample;
+
+pub use models::{
+    Description, FixedContinuous, GripperTree, Model, Puma560, Puma560OffsetTool, Puma560Tool,
+    Scara, SkewTilted, Stanford, Ta40Dh, Ta40Urdf, Ur5, NAMES,
+};
+
+/// Tolerance of the FK identities (DESIGN.md §7): metres.
+pub const TOL_M: f64 = 1e-12;
+/// Tolerance of the FK identities: radians.
+pub const TOL_RAD: f64 = 1e-12;

@@ -1,0 +1,108 @@
+//! TA-40 forward kinematics: the generated straight-line `Ta40::fk` vs a plain runtime DH loop
+//! over the same table (nalgebra isometries) vs the `k` crate on the same URDF.
+//!
+//! `cargo bench -p ta40-tests --bench fk -- --warm-up-time 1 --measurement-time 3`
+//!
+//! Every variant evaluates the same 64 seeded random configurations in turn; the inputs and the
+//! outputs go through `black_box`. Before timing, the three are checked to agree (1e-12).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use ta40_model::{Robot, Ta40};
+use ta40_tests::oracle::dh::dh_loop_isometry;
+use ta40_tests::sample;
+
+const N_Q: usize = 64;
+const URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../urdf/ta40.urdf");
+
+fn qs() -> Vec<[f64; 6]> {
+    sample::random_qs::<Ta40>(0xbe4c, N_Q)
+}
+
+/// The `k` chain on ta40.urdf, evaluated as its documentation shows: set the joint positions,
+/// update the transforms, read the tool0 link's world pose.
+struct KChain {
+    chain: k::Chain<f64>,
+    tool0: k::Node<f64>,
+}
+
+impl KChain {
+    fn new() -> KChain {
+        let chain = k::Chain::<f64>::from_urdf_file(URDF).expect("k reads ta40.urdf");
+        let tool0 = chain.find_link("tool0").expect("tool0 link").clone();
+        KChain { chain, tool0 }
+    }
+
+    fn fk(&self, q: &[f64; 6]) -> k::nalgebra::Isometry3<f64> {
+        self.chain
+            .set_joint_positions(q)
+            .expect("6 joints within limits");
+        self.chain.update_transforms();
+        self.tool0.world_transform().expect("updated")
+    }
+}
+
+/// The three implementations agree before any of them is timed.
+fn check(kc: &KChain, qs: &[[f64; 6]]) {
+    for q in qs {
+        let g = Ta40::fk(q);
+        let r = dh_loop_isometry(Ta40::dh(), &Ta40::BASE, &Ta40::TOOL, q);
+        let kt = kc.fk(q);
+        let kp = kt.translation.vector;
+        let kq = kt.rotation.quaternion();
+        let k_as_ours = ta40_model::nalgebra::Isometry3::from_parts(
+            ta40_model::nalgebra::Translation3::new(kp.x, kp.y, kp.z),
+            ta40_model::nalgebra::UnitQuaternion::new_unchecked(
+                ta40_model::nalgebra::Quaternion::new(kq.w, kq.i, kq.j, kq.k),
+            ),
+        );
+        for (what, other) in [("runtime DH loop", r), ("k", k_as_ours)] {
+            let dp = (g.translation.vector - other.translation.vector).norm();
+            let dr = g.rotation.angle_to(&other.rotation);
+            assert!(
+                dp < 1e-12 && dr < 1e-12,
+                "{what} differs at {q:?}: {dp:e} m, {dr:e} rad"
+            );
+        }
+    }
+}
+
+fn bench_fk(c: &mut Criterion) {
+    let qs = qs();
+    let kc = KChain::new();
+    check(&kc, &qs);
+    let rows = Ta40::dh();
+    let (base, tool) = (Ta40::base(), Ta40::tool());
+
+    let mut g = c.benchmark_group("ta40_fk");
+    g.bench_function("generated", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N_Q;
+            black_box(Ta40::fk(black_box(&qs[i])))
+        })
+    });
+    g.bench_function("runtime_dh_loop", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N_Q;
+            black_box(dh_loop_isometry(
+                black_box(rows),
+                &base,
+                &tool,
+                black_box(&qs[i]),
+            ))
+        })
+    });
+    g.bench_function("k_crate", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N_Q;
+            black_box(kc.fk(black_box(&qs[i])))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_fk);
+criterion_main!(benches);

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<!-- compile-fail case: the <joint> element is never closed. -->
+<robot name="xml_syntax">
+  <link name="base_link"/>
+  <link name="link_1"/>
+  <joint name="joint_1" type="revolute">
+    <parent link="base_link"/>
+    <child link="link_1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+</robot>

@@ -1,0 +1,6 @@
+// YAML syntax error: `alpha: 90.0: 0.0`.
+#[derive(ta40_model::Robot)]
+#[robot(dh = "ui/descriptions/yaml_syntax.dh.yaml")]
+pub struct Arm;
+
+fn main() {}
