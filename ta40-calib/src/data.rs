@@ -16,7 +16,8 @@
 //!
 //! With the quaternion columns the set is a full-pose set ([`Measurement::Pose`]), without them a
 //! position-only set. A sigma cell may be empty: that row then uses the identification's default
-//! weight. Lines starting with `#` are comments; blank lines are skipped. Values must be finite
+//! weight. Lines starting with `#` are comments; blank lines are skipped; fields are trimmed and
+//! may be wrapped in double quotes (without commas inside). Values must be finite
 //! numbers; the quaternion's norm must be 1 within 1e-6 (it is stored as written and normalised
 //! where it is used, so that writing it back is exact).
 //!
@@ -180,8 +181,8 @@ pub enum DataErrorKind {
         has: &'static str,
         kind: &'static str,
     },
-    #[error("unreadable CSV: {0}")]
-    Csv(String),
+    #[error("the input could not be read: {0}")]
+    Read(String),
 }
 
 /// A data error with its place: `line 7: column `x`: `1,5` is not a number`.
@@ -449,38 +450,29 @@ impl<R: Robot> MeasurementSet<R> {
     }
 
     /// Parses CSV from any reader. Never panics, whatever the bytes.
-    pub fn from_reader(reader: impl io::Read) -> Result<Loaded<R>, DataError> {
-        let mut rdr = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .flexible(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(reader);
-        let mut rec = csv::ByteRecord::new();
-        let csv_err = |e: csv::Error| DataError {
-            location: Location::Line(e.position().map_or(1, |p| p.line())),
-            kind: DataErrorKind::Csv(e.to_string()),
-        };
-        if !rdr.read_byte_record(&mut rec).map_err(csv_err)? {
-            return Err(DataError {
-                location: Location::Line(1),
-                kind: DataErrorKind::NoHeader,
-            });
-        }
-        let header_line = rec.position().map_or(1, |p| p.line());
-        let header = Header::parse::<R>(&rec).map_err(|kind| DataError {
+    pub fn from_reader(mut reader: impl io::Read) -> Result<Loaded<R>, DataError> {
+        let mut bytes = Vec::new();
+        reader.read_to_end(&mut bytes).map_err(|e| DataError {
+            location: Location::Line(1),
+            kind: DataErrorKind::Read(e.to_string()),
+        })?;
+        let mut lines = csv_lines(&bytes);
+        let (header_line, fields) = lines.next().ok_or(DataError {
+            location: Location::Line(1),
+            kind: DataErrorKind::NoHeader,
+        })?;
+        let header = Header::parse::<R>(&fields).map_err(|kind| DataError {
             location: Location::Line(header_line),
             kind,
         })?;
         let mut samples = Vec::new();
         let mut warnings = Vec::new();
-        while rdr.read_byte_record(&mut rec).map_err(csv_err)? {
-            let line = rec.position().map_or(0, |p| p.line());
+        for (line, fields) in lines {
             let at = |kind| DataError {
                 location: Location::Line(line),
                 kind,
             };
-            let s = header.row::<R>(&rec).map_err(at)?;
+            let s = header.row::<R>(&fields).map_err(at)?;
             check_sample(header.kind(), &s).map_err(at)?;
             warnings.extend(limit_warnings_of(samples.len(), Some(line), &s));
             samples.push(s);
@@ -598,10 +590,10 @@ struct Header {
 }
 
 impl Header {
-    fn parse<R: Robot>(rec: &csv::ByteRecord) -> Result<Header, DataErrorKind> {
+    fn parse<R: Robot>(rec: &[&[u8]]) -> Result<Header, DataErrorKind> {
         let mut columns = Vec::with_capacity(rec.len());
         let mut names = Vec::with_capacity(rec.len());
-        for field in rec.iter() {
+        for field in rec {
             let name = String::from_utf8_lossy(field).to_lowercase();
             let col =
                 Column::parse(&name).ok_or_else(|| DataErrorKind::UnknownColumn(name.clone()))?;
@@ -658,7 +650,7 @@ impl Header {
         }
     }
 
-    fn row<R: Robot>(&self, rec: &csv::ByteRecord) -> Result<Sample<R>, DataErrorKind> {
+    fn row<R: Robot>(&self, rec: &[&[u8]]) -> Result<Sample<R>, DataErrorKind> {
         if rec.len() != self.columns.len() {
             return Err(DataErrorKind::WrongFieldCount {
                 expected: self.columns.len(),
@@ -693,6 +685,33 @@ impl Header {
             sigma_orientation: sr,
         })
     }
+}
+
+/// The data lines of CSV text: `(1-based line number, fields)`, skipping blank lines and `#`
+/// comments. Fields are split at commas and trimmed; a field wrapped in double quotes loses
+/// them (numbers and column names need no quoting, so quoted commas are not supported).
+fn csv_lines(bytes: &[u8]) -> impl Iterator<Item = (u64, Vec<&[u8]>)> {
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .filter_map(|(i, line)| {
+            let line = line.trim_ascii();
+            if line.is_empty() || line[0] == b'#' {
+                return None;
+            }
+            let fields = line
+                .split(|&b| b == b',')
+                .map(|f| {
+                    let f = f.trim_ascii();
+                    match f {
+                        [b'"', inner @ .., b'"'] => inner.trim_ascii(),
+                        _ => f,
+                    }
+                })
+                .collect();
+            Some((i as u64 + 1, fields))
+        })
 }
 
 fn parse_number(field: &[u8], column: &str) -> Result<f64, DataErrorKind> {

@@ -67,7 +67,7 @@ impl IncrementalQr {
         for j in 0..w {
             let (head, tail) = self.block.split_at_mut((j + 1) * BLOCK_ROWS);
             let vj = &head[j * BLOCK_ROWS..j * BLOCK_ROWS + m];
-            let sigma: f64 = vj.iter().map(|v| v * v).sum();
+            let sigma = dot(vj, vj);
             if sigma == 0.0 {
                 continue;
             }
@@ -79,7 +79,7 @@ impl IncrementalQr {
             for k in (j + 1)..w {
                 let ck = &mut tail[(k - j - 1) * BLOCK_ROWS..(k - j - 1) * BLOCK_ROWS + m];
                 let rjk = self.r[j * w + k];
-                let dot: f64 = vj.iter().zip(ck.iter()).map(|(a, b)| a * b).sum();
+                let dot = dot(vj, ck);
                 let s = tau * (v0 * rjk + dot);
                 self.r[j * w + k] = rjk - s * v0;
                 for (c, a) in ck.iter_mut().zip(vj) {
@@ -103,6 +103,22 @@ impl IncrementalQr {
             rest: rho * rho,
         }
     }
+}
+
+/// `a·b` with eight independent partial sums (a plain fold is one serial chain of additions,
+/// which the compiler may not reorder; this one vectorises).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    acc.iter().sum::<f64>() + tail
 }
 
 #[cfg(test)]
