@@ -310,6 +310,16 @@ pub fn identify<R: ErrorModel>(
     set: &MeasurementSet<R>,
     options: &IdentifyOptions,
 ) -> Result<Identification<R>, Error> {
+    identify_with_progress(set, options, &mut |_| {})
+}
+
+/// [`identify`], calling `progress` with every new history entry (the start, each accepted
+/// step): for a progress bar or a log.
+pub fn identify_with_progress<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
     let kind = options.kind;
     let ids = R::kept(kind);
     let p = ids.len();
@@ -343,6 +353,7 @@ pub fn identify<R: ErrorModel>(
     let mut sys = eval(&est, RobustLoss::None);
     let (mut fac, mut diag) = factor(&sys)?;
     let mut history = vec![record(&sys, 0, 0.0, 0.0, false)];
+    progress(&history[0]);
     let mut at_est: Option<Assembled> = None;
     let mut iterations = 0;
     let mut evaluations = 1;
@@ -363,6 +374,7 @@ pub fn identify<R: ErrorModel>(
             (fac, diag) = factor(&sys)?;
             at_est = None;
             history.push(record(&sys, iterations, 0.0, 0.0, true));
+            progress(history.last().expect("just pushed"));
         }
         let mut damping = match options.method {
             Method::LevenbergMarquardt => options.initial_damping,
@@ -395,6 +407,7 @@ pub fn identify<R: ErrorModel>(
                 est = trial;
                 iterations += 1;
                 history.push(record(&a, iterations, size, damping, robust));
+                progress(history.last().expect("just pushed"));
                 at_est = Some(a);
                 termination = if options.method == Method::Linear {
                     Termination::SingleStep
@@ -429,6 +442,7 @@ pub fn identify<R: ErrorModel>(
             (fac, diag) = factor(&sys)?;
             at_est = None;
             history.push(record(&sys, iterations, size, damping, robust));
+            progress(history.last().expect("just pushed"));
             damping /= 10.0;
         }
     }

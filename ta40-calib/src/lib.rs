@@ -12,6 +12,7 @@
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
 //! | calibrated model (YAML) | [`model_io`] | [`CalibratedModel`] |
+//! | all of the above for one data set | [`calibrate`] | [`calibrate::calibrate`], [`calibrate::Calibration`] |
 //!
 //! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
 //! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
@@ -42,6 +43,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+pub mod calibrate;
 pub mod data;
 pub mod diagnostics;
 mod error;

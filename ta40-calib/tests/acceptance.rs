@@ -83,6 +83,11 @@ fn recovers(kind: Measurement, seed: u64, count: usize) {
 
     let c = compare(&holdout, kind, &id.errors()).unwrap();
     let (before, after) = (c.before.stats.position.rms, c.after.stats.position.rms);
+    eprintln!(
+        "{kind:?}: held-out RMS ‖Δp‖ {before:.3e} → {after:.3e} m ({:.2}× the noise floor), {} iterations",
+        after / noise_level(),
+        id.iterations
+    );
     assert!(after <= 1.5 * noise_level(), "after {after}");
     assert!(before >= 50.0 * after, "before {before} after {after}");
     if kind == Measurement::Pose {
@@ -143,6 +148,11 @@ fn large_errors_need_iterations_and_converge_to_the_noise_floor() {
         assert!(it_fit <= 1.5 * noise_level(), "{it_fit}");
         let c_it = compare(&holdout, Measurement::Pose, &it.errors()).unwrap();
         let c_lin = compare(&holdout, Measurement::Pose, &lin.errors()).unwrap();
+        eprintln!(
+            "10 mm / 10 mrad, {method:?}: {} iterations, fit {it_fit:.3e} m, held-out {:.3e} m; \
+             one linear step: fit {lin_fit:.3e} m, held-out {:.3e} m",
+            it.iterations, c_it.after.stats.position.rms, c_lin.after.stats.position.rms
+        );
         assert!(c_it.after.stats.position.rms <= 1.5 * noise_level());
         // One linear step: visibly above it.
         assert!(

@@ -210,3 +210,34 @@ fn invalid_options_are_errors() {
     };
     assert!(Simulator::<Ta40>::new(cfg).is_err());
 }
+
+#[test]
+fn calibrate_end_to_end_with_registration() {
+    use ta40_calib::calibrate::{calibrate, CalibrationOptions};
+    use ta40_calib::simulate::TrackerPlacement;
+    let cfg = SimConfig {
+        tracker: TrackerPlacement::Random,
+        ..gaussian(67)
+    };
+    let sim = Simulator::<Ta40>::new(cfg).unwrap();
+    let (train, test) = (
+        sim.sample(120, 0).unwrap().data,
+        sim.sample(60, 1).unwrap().data,
+    );
+    let options = CalibrationOptions {
+        register: true,
+        ..CalibrationOptions::default()
+    };
+    let mut seen = 0;
+    let c = calibrate(&train, Some(&test), &options, &mut |_| seen += 1).unwrap();
+    assert_eq!(seen, c.identification.history.len());
+    let h = c.holdout.as_ref().unwrap();
+    assert!(h.after.stats.position.rms <= 1.5 * 3f64.sqrt() * NOISE);
+    let table = c.summary_table();
+    eprintln!("{table}");
+    assert_eq!(table.lines().count(), 6);
+    assert!(table.contains("held-out after"));
+    let model = c.model();
+    assert!(model.registration.is_some());
+    model.check::<Ta40>().unwrap();
+}
