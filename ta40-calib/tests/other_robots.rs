@@ -77,7 +77,7 @@ fn stanford() {
 
 #[test]
 fn ta40_relative_to_base() {
-    assert!(!Ta40Relative::BASE_ERRORS);
+    const { assert!(!Ta40Relative::BASE_ERRORS) };
     calibrates::<Ta40Relative>(
         75,
         Measurement::Pose,

@@ -241,3 +241,24 @@ fn calibrate_end_to_end_with_registration() {
     assert!(model.registration.is_some());
     model.check::<Ta40>().unwrap();
 }
+
+#[test]
+fn empty_and_extreme_data_are_errors_not_panics() {
+    use ta40_calib::data::Sample;
+    use ta40_calib::MeasurementSet;
+    use ta40_model::nalgebra::{Isometry3, Vector3};
+    let empty = MeasurementSet::<Ta40>::empty(Measurement::Pose);
+    match identify(&empty, &IdentifyOptions::pose()) {
+        Err(Error::RankDeficient(r)) => assert_eq!((r.rank, r.unidentifiable.len()), (0, 30)),
+        other => panic!("{other:?}"),
+    }
+    assert!(ta40_calib::register::register(&empty).is_err());
+    let huge = Isometry3::translation(1e300, -1e300, 1e300);
+    let samples = (0..10)
+        .map(|i| Sample::pose([0.1 * i as f64; 6], &huge))
+        .collect();
+    let set = MeasurementSet::<Ta40>::new(Measurement::Pose, samples).unwrap();
+    assert!(identify(&set, &IdentifyOptions::pose()).is_err());
+    let bad = Sample::<Ta40>::position([0.0; 6], Vector3::new(f64::NAN, 0.0, 0.0));
+    assert!(MeasurementSet::new(Measurement::Position, vec![bad]).is_err());
+}
