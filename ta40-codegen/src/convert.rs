@@ -14,7 +14,7 @@
 //!   So a tool frame aligned with axis n gives a pure-translation `T_tool`.
 
 use crate::chain::{AxisLine, Chain};
-use crate::dh::{DhJoint, DhModel, JointKind};
+use crate::dh::{DhJoint, DhModel};
 use crate::error::DescError;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -191,9 +191,15 @@ fn closest_params(
     ((rz - rw * c) / denom, (rz * c - rw) / denom)
 }
 
+/// Lengths within rounding of 0, or of a decimal with at most 12 places (0.08499999999999996 →
+/// 0.085), are snapped: the table then reads as the file was written.
 fn snap_len(v: f64) -> f64 {
     if v.abs() < SNAP_TOL {
-        0.0
+        return 0.0;
+    }
+    let decimal = (v * 1e12).round() / 1e12;
+    if (decimal - v).abs() <= 4.0 * f64::EPSILON * v.abs() {
+        decimal
     } else {
         v
     }
@@ -214,9 +220,4 @@ pub fn snap_angle(v: f64) -> f64 {
     } else {
         v
     }
-}
-
-/// Kind of each joint, for callers that only have the chain.
-pub fn kinds(chain: &Chain) -> Vec<JointKind> {
-    chain.joints.iter().map(|j| j.kind).collect()
 }

@@ -31,7 +31,7 @@ pub use error_model::ErrorModel;
 pub use error_transform::{error_transform, exp_and_left_jacobian};
 pub use fixed::{FixedMatrix, FixedVector};
 pub use joint::{DescriptionKind, DhRow, JointKind, JointSpec, UrdfFrame};
-pub use pose::pose_from_columns;
+pub use pose::{pose_from_columns, sin_cos};
 pub use robot::Robot;
 
 /// The TA-40 with the **assumed** nominal geometry of DESIGN.md §6 (the manufacturer's table is

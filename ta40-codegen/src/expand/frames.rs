@@ -33,7 +33,17 @@ impl SymFrame {
     pub fn constant(t: &Isometry3<f64>) -> SymFrame {
         let m = t.rotation.to_rotation_matrix();
         let m = m.matrix();
-        let c = |v: f64| Lin::constant(if v.abs() < 1e-16 { 0.0 } else { v });
+        // Entries within 1e-15 of 0 or ±1 are rounding of an exact value (e.g. sin(π) = 1.2e-16
+        // from rpy = 3.141592653589793): fold them so dead terms drop.
+        let c = |v: f64| {
+            Lin::constant(if v.abs() < 1e-15 {
+                0.0
+            } else if (v.abs() - 1.0).abs() < 1e-15 {
+                v.signum()
+            } else {
+                v
+            })
+        };
         SymFrame {
             cols: [0, 1, 2].map(|j| [0, 1, 2].map(|i| c(m[(i, j)]))),
             p: [0, 1, 2].map(|i| c(t.translation.vector[i])),
@@ -89,7 +99,7 @@ impl SymFrame {
                     let t = lit(j.theta);
                     quote!((#qi + #t))
                 };
-                e.push(quote!(let (#si, #ci) = #arg.sin_cos();));
+                e.push(quote!(let (#si, #ci) = ::ta40_model::sin_cos(#arg);));
                 (Lin::var(&cn), Lin::var(&sn))
             }
             JointKind::Prismatic => {
