@@ -55,6 +55,9 @@ pub enum Error {
     /// The computation produced NaN or infinity (diverging iteration, extreme data).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// The calibrated URDF cannot be written (a description the exporter cannot edit).
+    #[error("URDF export: {0}")]
+    Urdf(String),
 }
 
 impl Error {

@@ -12,6 +12,7 @@
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
 //! | calibrated model (YAML) | [`model_io`] | [`CalibratedModel`] |
+//! | calibrated model (URDF) | [`export_urdf`] | [`export_urdf::export_urdf`], [`export_urdf::calibrated_urdf`] |
 //! | all of the above for one data set | [`calibrate`] | [`calibrate::calibrate`], [`calibrate::Calibration`] |
 //!
 //! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
@@ -47,6 +48,7 @@ pub mod calibrate;
 pub mod data;
 pub mod diagnostics;
 mod error;
+pub mod export_urdf;
 pub mod identify;
 pub mod kind;
 pub mod model_io;
