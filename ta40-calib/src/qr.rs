@@ -1,9 +1,11 @@
-//! Incremental Householder QR of a tall least-squares system `[A | b]`, row block by row block.
+//! Incremental QR of a tall least-squares system `[A | b]`, row block by row block, with
+//! nalgebra's Householder QR.
 //!
-//! Only the (n+1)×(n+1) triangular factor is kept: memory does not grow with the number of rows,
-//! and the work is `≈ 2·m·(n+1)²` flops for m rows, linear in the number of measured poses. The
-//! orthogonal factor is never formed. Householder QR is backward stable column by column, so
-//! the column scaling applied afterwards (`R·D⁻¹` is the factor of `A·D⁻¹`) loses nothing.
+//! Only the (n+1)×(n+1) triangular factor is kept: each block of rows is stacked under the
+//! current triangle and refactorised, `[R; block] = Q'·R'`. Memory does not grow with the number
+//! of rows and the work is linear in the number of measured poses. The orthogonal factor is never
+//! formed. Householder QR is backward stable column by column, so the column scaling applied
+//! afterwards (`R·D⁻¹` is the factor of `A·D⁻¹`) loses nothing.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -14,10 +16,9 @@ const BLOCK_ROWS: usize = 256;
 pub(crate) struct IncrementalQr {
     /// Columns of `[A | b]`: unknowns + 1.
     w: usize,
-    /// Upper triangle of `[R | Qᵀb]`, row-major, w × w.
-    r: Vec<f64>,
-    /// Pending rows, column-major, `BLOCK_ROWS` × w.
-    block: Vec<f64>,
+    /// `[R | Qᵀb]` stacked over the pending rows: the first `w` rows hold the triangle, the next
+    /// `filled` rows the block not yet folded in.
+    stack: DMatrix<f64>,
     filled: usize,
 }
 
@@ -34,8 +35,7 @@ impl IncrementalQr {
         let w = unknowns + 1;
         IncrementalQr {
             w,
-            r: vec![0.0; w * w],
-            block: vec![0.0; BLOCK_ROWS * w],
+            stack: DMatrix::zeros(w + BLOCK_ROWS, w),
             filled: 0,
         }
     }
@@ -43,82 +43,45 @@ impl IncrementalQr {
     /// Appends the row `a·x = b` (`a` has the number of unknowns given to [`Self::new`]).
     #[inline]
     pub fn push_row(&mut self, a: impl IntoIterator<Item = f64>, b: f64) {
-        let i = self.filled;
+        let i = self.w + self.filled;
         let mut n = 0;
         for (k, v) in a.into_iter().enumerate() {
-            self.block[k * BLOCK_ROWS + i] = v;
+            self.stack[(i, k)] = v;
             n = k + 1;
         }
         debug_assert_eq!(n, self.w - 1);
-        self.block[(self.w - 1) * BLOCK_ROWS + i] = b;
+        self.stack[(i, self.w - 1)] = b;
         self.filled += 1;
         if self.filled == BLOCK_ROWS {
             self.flush();
         }
     }
 
-    /// Folds the pending rows into the triangle: one Householder reflection per column, acting on
-    /// that column's diagonal entry of R and the block's column.
+    /// Folds the pending rows into the triangle: QR of `[R; block]`, keep the new `R`.
     fn flush(&mut self) {
         let (w, m) = (self.w, self.filled);
         if m == 0 {
             return;
         }
-        for j in 0..w {
-            let (head, tail) = self.block.split_at_mut((j + 1) * BLOCK_ROWS);
-            let vj = &head[j * BLOCK_ROWS..j * BLOCK_ROWS + m];
-            let sigma = dot(vj, vj);
-            if sigma == 0.0 {
-                continue;
-            }
-            let x0 = self.r[j * w + j];
-            let norm = (x0 * x0 + sigma).sqrt();
-            let alpha = if x0 > 0.0 { -norm } else { norm };
-            let v0 = x0 - alpha;
-            let tau = 2.0 / (v0 * v0 + sigma);
-            for k in (j + 1)..w {
-                let ck = &mut tail[(k - j - 1) * BLOCK_ROWS..(k - j - 1) * BLOCK_ROWS + m];
-                let rjk = self.r[j * w + k];
-                let dot = dot(vj, ck);
-                let s = tau * (v0 * rjk + dot);
-                self.r[j * w + k] = rjk - s * v0;
-                for (c, a) in ck.iter_mut().zip(vj) {
-                    *c -= s * a;
-                }
-            }
-            self.r[j * w + j] = alpha;
-        }
+        let used = self.stack.rows(0, w + m).into_owned();
+        let r = used.qr().r();
+        self.stack.view_mut((0, 0), (w, w)).copy_from(&r);
         self.filled = 0;
     }
 
     pub fn finish(mut self) -> Triangular {
         self.flush();
         let (w, n) = (self.w, self.w - 1);
-        let r = DMatrix::from_fn(n, n, |i, j| if j >= i { self.r[i * w + j] } else { 0.0 });
-        let c = DVector::from_fn(n, |i, _| self.r[i * w + n]);
-        let rho = self.r[n * w + n];
+        let r = self.stack.view((0, 0), (n, n)).upper_triangle();
+        let c = DVector::from_fn(n, |i, _| self.stack[(i, n)]);
+        let rho = self.stack[(n, n)];
+        debug_assert!(w == n + 1);
         Triangular {
             r,
             c,
             rest: rho * rho,
         }
     }
-}
-
-/// `a·b` with eight independent partial sums (a plain fold is one serial chain of additions,
-/// which the compiler may not reorder; this one vectorises).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for k in 0..8 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
-    acc.iter().sum::<f64>() + tail
 }
 
 #[cfg(test)]
