@@ -14,7 +14,7 @@ pub struct Loaded {
     pub model: DhModel,
     /// The URDF chain the model came from (None for a DH table).
     pub chain: Option<Chain>,
-    /// Absolute path, for `include_bytes!` so that cargo rebuilds when the file changes.
+    /// Absolute path, for `include_str!` so that cargo rebuilds when the file changes.
     pub abs_path: PathBuf,
 }
 

@@ -1,5 +1,5 @@
 //! Cargo rebuilds a crate when its description changes (the macro embeds the file with
-//! `include_bytes!`, so rustc records it in the crate's dep-info).
+//! `include_str!`, so rustc records it in the crate's dep-info).
 //!
 //! Two checks:
 //! - `dep_info_lists_the_descriptions`: this crate's own dep-info names every description its
