@@ -12,6 +12,7 @@ pub mod convert;
 pub mod dh;
 pub mod error;
 pub mod expand;
+pub mod ik;
 pub mod load;
 pub mod parse;
 pub mod validate;

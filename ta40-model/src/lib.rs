@@ -21,6 +21,7 @@ mod error_id;
 mod error_model;
 mod error_transform;
 mod fixed;
+pub mod ik;
 mod joint;
 mod pose;
 mod robot;

@@ -30,6 +30,7 @@ pub fn expand_robot(
     };
     let errs = error_items(ident, m, &layout, &proven.pose, &proven.position);
     let (err_inherent, err_impl) = (errs.inherent, errs.trait_impl);
+    let ik = crate::ik::ik_items(ident, m);
     let name = &m.name;
     let path = loaded.abs_path.to_string_lossy().into_owned();
     let joints = m.joints.iter().map(|j| {
@@ -113,6 +114,8 @@ pub fn expand_robot(
         }
 
         #err_impl
+
+        #ik
 
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
         impl ::ta40_model::Robot for #ident {

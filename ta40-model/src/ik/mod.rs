@@ -1,0 +1,64 @@
+//! Inverse kinematics (source §2.8, DESIGN.md §5 last erratum): numerical IK for every
+//! description, the analytic solver the macro generates for arms with a spherical wrist, and
+//! calibrated IK / error compensation (source Fig. 6).
+//!
+//! | what | items |
+//! |---|---|
+//! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
+//! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
+//! | analytic, generated for Pieper arms | [`AnalyticIk`], [`Solutions`], [`pieper`] |
+//! | polynomial root finding | [`poly`] |
+//! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
+//!
+//! Conventions (DESIGN.md §3): metres and radians; a pose residual is `[Δp; δφ]` with
+//! `Δp = p_target − p` and `R_target = exp([δφ]×)·R` (world frame).
+//!
+//! ```
+//! use ta40_model::ik::{self, AnalyticIk, IkOptions, IkTarget};
+//! use ta40_model::{Robot, Ta40};
+//!
+//! let q = [0.3, 0.4, -0.5, 0.6, 0.7, 0.8];
+//! let target = Ta40::fk(&q);
+//! // Generated analytic solver: all solutions (up to 8), nearest to the seed first.
+//! let sols = Ta40::ik_all(&target, Some(&q));
+//! assert!(sols.len() >= 2);
+//! assert!(sols[0].iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9));
+//! // Numerical solver, generic over any Robot.
+//! let s = ik::solve::<Ta40>(&IkTarget::Pose(target), &IkOptions::default(), Some(&[0.0; 6])).unwrap();
+//! assert!(s.position_residual < 1e-10 && s.orientation_residual < 1e-10);
+//! assert!(<Ta40 as AnalyticIk>::HAS_ANALYTIC_IK);
+//! ```
+
+mod calibrated;
+mod jacobian;
+mod numerical;
+pub mod pieper;
+pub mod poly;
+mod solutions;
+
+pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, CalibratedIk};
+pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
+pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
+pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
+
+use crate::Robot;
+use nalgebra::Isometry3;
+
+/// The analytic IK the macro generates (implemented for every `#[derive(Robot)]`).
+///
+/// [`Self::HAS_ANALYTIC_IK`] is true when the description satisfies Pieper's condition in the
+/// form the generator handles: six revolute joints whose last three axes meet in one point
+/// (a spherical wrist: `a4 = a5 = 0`, `d5 = 0`, `sin α4 ≠ 0`, `sin α5 ≠ 0`, checked on the DH
+/// table with a tolerance). Other descriptions return `None` and use [`solve`].
+pub trait AnalyticIk: Robot {
+    /// Whether [`Self::ik_analytic`] solves (a spherical-wrist 6R arm).
+    const HAS_ANALYTIC_IK: bool;
+    /// All joint solutions for the tool pose `target` (world frame), at most
+    /// [`MAX_SOLUTIONS`], within the joint limits (revolute angles shifted by 2π when that
+    /// brings them inside), nearest to `seed` first when one is given. `None` when the arm has
+    /// no analytic solver; an empty list when the pose is out of reach.
+    fn ik_analytic(
+        target: &Isometry3<f64>,
+        seed: Option<&Self::Joints>,
+    ) -> Option<Solutions<Self::Joints>>;
+}

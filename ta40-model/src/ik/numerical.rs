@@ -1,0 +1,356 @@
+//! Numerical IK: damped least squares with Levenberg–Marquardt damping control, joint-limit
+//! projection and deterministic restarts, over the generated FK and the geometric Jacobian.
+
+// Matrix and polynomial code indexes rows and columns explicitly.
+#![allow(clippy::needless_range_loop)]
+
+use super::jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
+use crate::{FixedVector, JointKind, JointSpec, Robot};
+use core::fmt;
+use nalgebra::{Isometry3, Vector3};
+
+/// What the tool must reach.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IkTarget {
+    /// Full pose of the tool frame (world).
+    Pose(Isometry3<f64>),
+    /// Position of the tool point only (world); orientation free.
+    Position(Vector3<f64>),
+}
+
+impl IkTarget {
+    fn rows(&self) -> usize {
+        match self {
+            IkTarget::Pose(_) => 6,
+            IkTarget::Position(_) => 3,
+        }
+    }
+
+    /// `[Δp; δφ]` (δφ = 0 for a position target).
+    pub fn residual(&self, actual: &Isometry3<f64>) -> [f64; 6] {
+        match self {
+            IkTarget::Pose(t) => pose_residual(t, actual),
+            IkTarget::Position(p) => {
+                let d = p - actual.translation.vector;
+                [d.x, d.y, d.z, 0.0, 0.0, 0.0]
+            }
+        }
+    }
+}
+
+/// Settings of the numerical solver. `Default` suits arms of about a metre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkOptions {
+    /// Converged when ‖Δp‖ ≤ this (m) …
+    pub position_tolerance: f64,
+    /// … and ‖δφ‖ ≤ this (rad; ignored for position targets).
+    pub orientation_tolerance: f64,
+    /// Iterations per start.
+    pub max_iterations: usize,
+    /// Extra starts after the first, from deterministic pseudo-random configurations inside
+    /// the limits (seeded by [`Self::rng_seed`]).
+    pub restarts: usize,
+    pub rng_seed: u64,
+    /// Initial Levenberg–Marquardt damping λ (m²): the step solves `(J Jᵀ + λ I) y = e`, `Δq = Jᵀ y`.
+    pub initial_damping: f64,
+    /// Largest joint step per iteration (rad or m, max-norm); longer steps are scaled down.
+    pub max_step: f64,
+    /// Metres per radian when position and orientation residuals are weighed together.
+    pub orientation_weight: f64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            position_tolerance: 1e-12,
+            orientation_tolerance: 1e-12,
+            max_iterations: 100,
+            restarts: 16,
+            rng_seed: 0x7a40_1c0d_e5ee_d001,
+            initial_damping: 1e-3,
+            max_step: 0.5,
+            orientation_weight: 1.0,
+        }
+    }
+}
+
+/// A converged solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution<J> {
+    pub q: J,
+    /// ‖Δp‖ at `q` (m).
+    pub position_residual: f64,
+    /// ‖δφ‖ at `q` (rad; 0 for position targets).
+    pub orientation_residual: f64,
+    /// Iterations of the successful start.
+    pub iterations: usize,
+    /// Which start converged (0 = the seed).
+    pub start: usize,
+}
+
+/// Why the numerical solver gave no solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IkError<J> {
+    /// No start converged: the target is out of reach (or out of the limits). `best` is the
+    /// configuration with the smallest residual found, and its residuals.
+    Unreachable {
+        best: J,
+        position_residual: f64,
+        orientation_residual: f64,
+    },
+    /// The chain has more joints than [`MAX_DOF`].
+    TooManyJoints(usize),
+}
+
+impl<J: fmt::Debug> fmt::Display for IkError<J> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IkError::Unreachable {
+                position_residual,
+                orientation_residual,
+                ..
+            } => write!(
+                f,
+                "target not reached: best residual {position_residual:.3e} m, {orientation_residual:.3e} rad"
+            ),
+            IkError::TooManyJoints(n) => write!(f, "{n} joints: the solver handles at most {MAX_DOF}"),
+        }
+    }
+}
+
+impl<J: fmt::Debug> std::error::Error for IkError<J> {}
+
+/// Numerical IK of `R` on its generated `frames` (FK and geometric Jacobian in one call).
+///
+/// The first start is `seed` (or the middle of the limits); then [`IkOptions::restarts`]
+/// deterministic pseudo-random starts. Joint values stay inside the limits (each step is
+/// projected onto them).
+pub fn solve<R: Robot>(
+    target: &IkTarget,
+    opts: &IkOptions,
+    seed: Option<&R::Joints>,
+) -> Result<IkSolution<R::Joints>, IkError<R::Joints>> {
+    solve_with(R::joints(), geometric_jacobian::<R>, target, opts, seed)
+}
+
+/// Numerical IK over any chain: `eval(q)` returns the tool pose and the geometric Jacobian
+/// (e.g. of the errored chain, see [`super::CalibratedChain`]).
+pub fn solve_with<J: FixedVector>(
+    joints: &[JointSpec],
+    mut eval: impl FnMut(&J) -> (Isometry3<f64>, Jacobian),
+    target: &IkTarget,
+    opts: &IkOptions,
+    seed: Option<&J>,
+) -> Result<IkSolution<J>, IkError<J>> {
+    let n = joints.len();
+    if n > MAX_DOF {
+        return Err(IkError::TooManyJoints(n));
+    }
+    let mut rng = SplitMix(opts.rng_seed);
+    let mut best: Option<(f64, J, [f64; 6])> = None;
+    for start in 0..=opts.restarts {
+        let q0 = match (start, seed) {
+            (0, Some(s)) => *s,
+            (0, None) => middle(joints),
+            _ => random_q(joints, &mut rng),
+        };
+        let run = lm(joints, &mut eval, target, opts, project(joints, q0));
+        if converged(target, opts, &run.2) {
+            let (p, o) = norms(&run.2);
+            return Ok(IkSolution {
+                q: run.1,
+                position_residual: p,
+                orientation_residual: o,
+                iterations: run.3,
+                start,
+            });
+        }
+        if best.as_ref().is_none_or(|b| run.0 < b.0) {
+            best = Some((run.0, run.1, run.2));
+        }
+    }
+    let (_, q, e) = best.expect("at least one start");
+    let (p, o) = norms(&e);
+    Err(IkError::Unreachable {
+        best: q,
+        position_residual: p,
+        orientation_residual: o,
+    })
+}
+
+fn norms(e: &[f64; 6]) -> (f64, f64) {
+    let p = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+    let o = (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt();
+    (p, o)
+}
+
+fn converged(target: &IkTarget, opts: &IkOptions, e: &[f64; 6]) -> bool {
+    let (p, o) = norms(e);
+    p <= opts.position_tolerance
+        && (matches!(target, IkTarget::Position(_)) || o <= opts.orientation_tolerance)
+}
+
+fn cost(target: &IkTarget, opts: &IkOptions, e: &[f64; 6]) -> f64 {
+    let w = opts.orientation_weight;
+    let (p, o) = norms(e);
+    match target {
+        IkTarget::Pose(_) => p * p + w * w * o * o,
+        IkTarget::Position(_) => p * p,
+    }
+}
+
+/// One Levenberg–Marquardt run: (cost, q, residual, iterations).
+fn lm<J: FixedVector>(
+    joints: &[JointSpec],
+    eval: &mut impl FnMut(&J) -> (Isometry3<f64>, Jacobian),
+    target: &IkTarget,
+    opts: &IkOptions,
+    mut q: J,
+) -> (f64, J, [f64; 6], usize) {
+    let m = target.rows();
+    let w = opts.orientation_weight;
+    let (x, mut jac) = eval(&q);
+    let mut e = target.residual(&x);
+    let mut c = cost(target, opts, &e);
+    let mut lambda = opts.initial_damping;
+    let mut it = 0;
+    while it < opts.max_iterations && !converged(target, opts, &e) {
+        it += 1;
+        // Weighted rows: orientation rows scaled by w.
+        let row = |col: &[f64; 6], r: usize| if r >= 3 { w * col[r] } else { col[r] };
+        let mut a = [[0.0f64; 6]; 6];
+        for col in &jac.cols[..jac.n] {
+            for r in 0..m {
+                let jr = row(col, r);
+                for s in 0..=r {
+                    a[r][s] += jr * row(col, s);
+                }
+            }
+        }
+        for r in 0..m {
+            a[r][r] += lambda;
+            for s in 0..r {
+                a[s][r] = a[r][s];
+            }
+        }
+        let mut b = [0.0; 6];
+        for r in 0..m {
+            b[r] = if r >= 3 { w * e[r] } else { e[r] };
+        }
+        let Some(y) = cholesky_solve(&mut a, &b, m) else {
+            lambda *= 10.0;
+            continue;
+        };
+        let mut dq = [0.0; MAX_DOF];
+        let mut big = 0.0f64;
+        for (i, col) in jac.cols[..jac.n].iter().enumerate() {
+            dq[i] = (0..m).map(|r| row(col, r) * y[r]).sum();
+            big = big.max(dq[i].abs());
+        }
+        let scale = if big > opts.max_step {
+            opts.max_step / big
+        } else {
+            1.0
+        };
+        let mut qn = q;
+        for (i, v) in qn.as_mut().iter_mut().enumerate() {
+            *v += scale * dq[i];
+        }
+        let qn = project(joints, qn);
+        let (xn, jn) = eval(&qn);
+        let en = target.residual(&xn);
+        let cn = cost(target, opts, &en);
+        if cn < c {
+            (q, e, c, jac) = (qn, en, cn, jn);
+            lambda = (lambda * 0.1).max(1e-15);
+        } else {
+            lambda *= 10.0;
+            if lambda > 1e6 {
+                break;
+            }
+        }
+    }
+    (c, q, e, it)
+}
+
+/// In-place Cholesky of the leading `m × m` block and solve; `None` when not positive definite.
+fn cholesky_solve(a: &mut [[f64; 6]; 6], b: &[f64; 6], m: usize) -> Option<[f64; 6]> {
+    for j in 0..m {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if d <= 0.0 || !d.is_finite() {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        for i in j + 1..m {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    let mut y = [0.0; 6];
+    for i in 0..m {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * y[k];
+        }
+        y[i] = s / a[i][i];
+    }
+    for i in (0..m).rev() {
+        let mut s = y[i];
+        for k in i + 1..m {
+            s -= a[k][i] * y[k];
+        }
+        y[i] = s / a[i][i];
+    }
+    Some(y)
+}
+
+/// Clamps every joint with limits into them.
+fn project<J: FixedVector>(joints: &[JointSpec], mut q: J) -> J {
+    for (v, j) in q.as_mut().iter_mut().zip(joints) {
+        if let Some((lo, hi)) = j.limits {
+            *v = v.clamp(lo, hi);
+        }
+    }
+    q
+}
+
+fn middle<J: FixedVector>(joints: &[JointSpec]) -> J {
+    let mut q = J::zeros();
+    for (v, j) in q.as_mut().iter_mut().zip(joints) {
+        *v = j.limits.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi));
+    }
+    q
+}
+
+fn random_q<J: FixedVector>(joints: &[JointSpec], rng: &mut SplitMix) -> J {
+    let mut q = J::zeros();
+    for (v, j) in q.as_mut().iter_mut().zip(joints) {
+        let (lo, hi) = match (j.limits, j.kind) {
+            (Some(l), _) => l,
+            (None, JointKind::Revolute) => (-core::f64::consts::PI, core::f64::consts::PI),
+            (None, JointKind::Prismatic) => (-1.0, 1.0),
+        };
+        *v = lo + (hi - lo) * rng.unit();
+    }
+    q
+}
+
+/// SplitMix64: the deterministic restart sequence.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

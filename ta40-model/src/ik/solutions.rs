@@ -1,0 +1,184 @@
+//! A fixed-capacity list of IK solutions and the joint-limit wrapping they go through.
+
+use crate::{FixedVector, JointKind, JointSpec};
+use core::f64::consts::{PI, TAU};
+
+/// Most solutions an analytic solver returns (a 6R arm with a spherical wrist has ≤ 8).
+pub const MAX_SOLUTIONS: usize = 8;
+
+/// Up to [`MAX_SOLUTIONS`] joint vectors, without heap allocation. Derefs to a slice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solutions<J: FixedVector> {
+    items: [J; MAX_SOLUTIONS],
+    len: usize,
+}
+
+impl<J: FixedVector> Default for Solutions<J> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<J: FixedVector> Solutions<J> {
+    pub fn new() -> Self {
+        Solutions {
+            items: [J::zeros(); MAX_SOLUTIONS],
+            len: 0,
+        }
+    }
+
+    /// Appends `q`; returns false (and drops it) when the list is full.
+    pub fn push(&mut self, q: J) -> bool {
+        if self.len == MAX_SOLUTIONS {
+            return false;
+        }
+        self.items[self.len] = q;
+        self.len += 1;
+        true
+    }
+
+    /// Appends `q` unless an entry already equals it within `tol` (max-abs, joint units).
+    pub fn push_unique(&mut self, q: J, tol: f64) -> bool {
+        let dup = self.as_slice().iter().any(|p| {
+            p.as_ref()
+                .iter()
+                .zip(q.as_ref())
+                .all(|(a, b)| (a - b).abs() <= tol)
+        });
+        !dup && self.push(q)
+    }
+
+    pub fn as_slice(&self) -> &[J] {
+        &self.items[..self.len]
+    }
+
+    /// Sorts by Euclidean joint-space distance to `seed`, nearest first (stable).
+    pub fn sort_by_distance(&mut self, seed: &J) {
+        let d = |q: &J| -> f64 {
+            q.as_ref()
+                .iter()
+                .zip(seed.as_ref())
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum()
+        };
+        // Insertion sort: at most 8 entries.
+        for i in 1..self.len {
+            let mut j = i;
+            while j > 0 && d(&self.items[j]) < d(&self.items[j - 1]) {
+                self.items.swap(j, j - 1);
+                j -= 1;
+            }
+        }
+    }
+}
+
+impl<J: FixedVector> core::ops::Deref for Solutions<J> {
+    type Target = [J];
+    fn deref(&self) -> &[J] {
+        self.as_slice()
+    }
+}
+
+impl<'a, J: FixedVector> IntoIterator for &'a Solutions<J> {
+    type Item = &'a J;
+    type IntoIter = core::slice::Iter<'a, J>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.as_slice().iter()
+    }
+}
+
+/// Slack allowed at a joint limit (joint units) before a value counts as outside.
+pub const LIMIT_SLACK: f64 = 1e-10;
+
+/// Brings `q` inside the joint's limits, `None` when it cannot be.
+///
+/// A revolute angle may be shifted by a multiple of 2π: the representative inside the limits
+/// nearest to `prefer` (the seed's value; without one, the angle in (−π, π] or the one nearest to
+/// it). A value within [`LIMIT_SLACK`] outside a limit is clamped onto it. A prismatic value
+/// is only checked.
+#[inline]
+pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {
+    if j.kind == JointKind::Prismatic {
+        return match j.limits {
+            Some((lo, hi)) if q < lo - LIMIT_SLACK || q > hi + LIMIT_SLACK => None,
+            Some((lo, hi)) => Some(q.clamp(lo, hi)),
+            None => Some(q),
+        };
+    }
+    // The representative nearest to the preferred value (or to 0).
+    let p = prefer.unwrap_or(0.0);
+    let mut best = q + TAU * ((p - q) / TAU).round();
+    if prefer.is_none() && best <= -PI {
+        best += TAU;
+    }
+    let Some((lo, hi)) = j.limits else {
+        return Some(best);
+    };
+    let fits = |v: f64| v >= lo - LIMIT_SLACK && v <= hi + LIMIT_SLACK;
+    if !fits(best) {
+        // The nearest other representatives on either side.
+        let (up, down) = (best + TAU, best - TAU);
+        best = match (fits(up), fits(down)) {
+            (true, true) if (up - p).abs() <= (down - p).abs() => up,
+            (true, true) | (false, true) => down,
+            (true, false) => up,
+            (false, false) => {
+                // Limits wider than 4π are not wrapped further than one turn from the seed.
+                let k = ((lo - best) / TAU).ceil();
+                let v = best + TAU * k;
+                if fits(v) {
+                    v
+                } else {
+                    return None;
+                }
+            }
+        };
+    }
+    Some(best.clamp(lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rev(limits: Option<(f64, f64)>) -> JointSpec {
+        JointSpec {
+            name: "j",
+            kind: JointKind::Revolute,
+            limits,
+        }
+    }
+
+    #[test]
+    fn wraps_into_limits() {
+        let j = rev(Some((-PI, PI)));
+        assert!((wrap_into_limits(&j, 3.5, None).unwrap() - (3.5 - TAU)).abs() < 1e-15);
+        let j = rev(Some((-0.5, 2.0)));
+        assert_eq!(wrap_into_limits(&j, 2.5, None), None);
+        assert!((wrap_into_limits(&j, 1.0 + TAU, None).unwrap() - 1.0).abs() < 1e-15);
+        // Wide limits: the seed picks the representative.
+        let j = rev(Some((-4.6, 4.6)));
+        assert!((wrap_into_limits(&j, -2.8, Some(3.0)).unwrap() - (-2.8 + TAU)).abs() < 1e-15);
+        assert!((wrap_into_limits(&j, -2.8, None).unwrap() + 2.8).abs() < 1e-15);
+        // Continuous: nearest to the seed.
+        let j = rev(None);
+        assert!((wrap_into_limits(&j, 0.1, Some(12.0)).unwrap() - (0.1 + 2.0 * TAU)).abs() < 1e-12);
+        // Slack at a limit is clamped.
+        let j = rev(Some((0.0, 1.0)));
+        assert_eq!(wrap_into_limits(&j, 1.0 + 1e-12, None), Some(1.0));
+    }
+
+    #[test]
+    fn list_sorts_and_dedupes() {
+        let mut s = Solutions::<[f64; 2]>::new();
+        assert!(s.push([3.0, 0.0]));
+        assert!(s.push([1.0, 0.0]));
+        assert!(!s.push_unique([1.0, 1e-12], 1e-9));
+        s.sort_by_distance(&[0.0, 0.0]);
+        assert_eq!(s.as_slice(), &[[1.0, 0.0], [3.0, 0.0]]);
+        for _ in 0..10 {
+            s.push([0.0; 2]);
+        }
+        assert_eq!(s.len(), MAX_SOLUTIONS);
+    }
+}
