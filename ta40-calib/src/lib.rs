@@ -13,7 +13,9 @@
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
 //! | calibrated model (YAML) | [`model_io`] | [`CalibratedModel`] |
 //! | calibrated model (URDF) | [`export_urdf`] | [`export_urdf::export_urdf`], [`export_urdf::calibrated_urdf`] |
+//! | HTML report (SVG charts) | [`report`] | [`report::render`], [`report::write_html`], [`report::ReportContext`] |
 //! | all of the above for one data set | [`calibrate`] | [`calibrate::calibrate`], [`calibrate::Calibration`] |
+//! | the `ta40-calib` command line, for any robot | [`cli`] | [`cli::run`] |
 //!
 //! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
 //! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
@@ -45,6 +47,7 @@
 //! ```
 
 pub mod calibrate;
+pub mod cli;
 pub mod data;
 pub mod diagnostics;
 mod error;
@@ -56,6 +59,7 @@ pub mod named;
 pub mod output;
 mod qr;
 pub mod register;
+pub mod report;
 pub mod residual;
 pub mod robust;
 pub mod simulate;

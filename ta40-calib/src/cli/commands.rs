@@ -1,0 +1,360 @@
+//! `simulate`, `calibrate`, `validate`, `export`, and the output helpers `demo` shares.
+
+use super::progress::{show_iteration, Progress};
+use super::{CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, ValidateArgs};
+use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
+use crate::data::{LimitWarning, MeasurementSet};
+use crate::export_urdf::write_urdf;
+use crate::identify::IdentifyOptions;
+use crate::model_io::CalibratedModel;
+use crate::named::values_for;
+use crate::output::Overwrite;
+use crate::report::{write_html, ReportContext};
+use crate::simulate::{GroundTruth, Simulation, Simulator};
+use crate::validate::{compare, ErrorStats};
+use crate::Error;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use ta40_model::{DescriptionKind, ErrorModel, Measurement};
+
+/// At most this many joint-limit warnings are printed per file.
+const MAX_WARNINGS: usize = 10;
+
+/// Refuses an output folder that is a file or already has something in it (a missing folder is
+/// fine: [`create_out_dir`] makes it once there is something to write).
+pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(CliError::Usage(format!(
+                "{}: exists and is not a folder",
+                dir.display()
+            )));
+        }
+        let mut entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+        if entries.next().is_some() {
+            return Err(CliError::Usage(format!(
+                "{}: the output folder exists and is not empty; choose a new one (nothing is \
+                 overwritten)",
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Checks `dir` again and creates it (with its parents) when missing.
+pub(super) fn create_out_dir(dir: &Path) -> Result<(), CliError> {
+    check_out_dir(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    Ok(())
+}
+
+/// Prints joint-limit warnings of a loaded file on stderr.
+fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
+    for w in warnings.iter().take(MAX_WARNINGS) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    if warnings.len() > MAX_WARNINGS {
+        eprintln!(
+            "warning: {}: {} more joint values outside their limits",
+            path.display(),
+            warnings.len() - MAX_WARNINGS
+        );
+    }
+}
+
+/// Reads a measurement CSV (warnings on stderr).
+pub(super) fn read_set<R: ErrorModel>(path: &Path) -> Result<MeasurementSet<R>, CliError> {
+    let loaded = MeasurementSet::<R>::read_csv(path)?;
+    warn_limits(path, &loaded.warnings);
+    Ok(loaded.set)
+}
+
+/// A before/after table in the layout of [`Calibration::summary_table`].
+pub(super) fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{:<14} {:>6}  {:>27}  {:>27}",
+        "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
+    );
+    let cells = |s: &crate::validate::Stat| {
+        format!(
+            "{:>8.1} {:>8.1} {:>9.1}",
+            s.rms * 1e6,
+            s.mean * 1e6,
+            s.max * 1e6
+        )
+    };
+    for (name, s) in rows {
+        let o = s
+            .orientation
+            .as_ref()
+            .map(cells)
+            .unwrap_or_else(|| format!("{:>27}", "–"));
+        let _ = writeln!(t, "{name:<14} {:>6}  {}  {o}", s.poses, cells(&s.position));
+    }
+    t
+}
+
+/// The identification options of the command line for a measurement kind.
+pub(super) fn identify_options(kind: Measurement, solver: &SolverArgs) -> IdentifyOptions {
+    IdentifyOptions {
+        kind,
+        method: solver.method.into(),
+        max_iterations: solver.max_iterations,
+        ..IdentifyOptions::pose()
+    }
+}
+
+/// Registration (optional), identification with a progress bar, validation.
+pub(super) fn calibrate_with_progress<R: ErrorModel>(
+    data: &MeasurementSet<R>,
+    holdout: Option<&MeasurementSet<R>>,
+    options: &CalibrationOptions,
+    progress: Progress,
+) -> Result<Calibration<R>, CliError> {
+    let pb = progress.iterations(options.identify.max_iterations);
+    let c = run_calibration(data, holdout, options, &mut |r| show_iteration(&pb, r));
+    pb.finish_and_clear();
+    Ok(c?)
+}
+
+/// The true `ε*` of a ground-truth file for `kind` (the exactly equivalent / best-fitting one).
+pub(super) fn truth_for<R: ErrorModel>(
+    truth: &GroundTruth,
+    kind: Measurement,
+) -> Result<Vec<f64>, CliError> {
+    // Checks the robot and the full error names as well.
+    truth.errors::<R>()?;
+    let named = match kind {
+        Measurement::Pose => &truth.equivalent_reduced_pose,
+        Measurement::Position => &truth.equivalent_reduced_position,
+    };
+    Ok(values_for::<R>("ground truth", R::kept(kind), named)?)
+}
+
+/// Writes the outputs of a calibration into `dir` (which [`create_out_dir`] made) and returns
+/// the paths written.
+pub(super) fn write_outputs<R: ErrorModel>(
+    dir: &Path,
+    c: &Calibration<R>,
+    ctx: &ReportContext,
+) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = Vec::new();
+    let never = Overwrite::Never;
+    let model = c.model();
+    let p = dir.join("calibrated.yaml");
+    model.write_yaml(&p, never)?;
+    files.push(p);
+    let p = dir.join("calibrated.urdf");
+    write_urdf::<R>(&model, &p, never)?;
+    files.push(p);
+    let p = dir.join("residuals_identification.csv");
+    c.training.write_csv(&p, never)?;
+    files.push(p);
+    if let Some(h) = &c.holdout {
+        let p = dir.join("residuals_holdout.csv");
+        h.write_csv(&p, never)?;
+        files.push(p);
+    }
+    let p = dir.join("summary.txt");
+    crate::output::write_with(&p, never, |w| {
+        std::io::Write::write_all(w, c.summary_table().as_bytes())
+    })?;
+    files.push(p);
+    let p = dir.join("report.html");
+    write_html(&p, c, ctx, never)?;
+    files.push(p);
+    Ok(files)
+}
+
+/// What a written file is, for the listing printed after a command.
+fn describe(path: &Path) -> &'static str {
+    match path.file_name().and_then(|n| n.to_str()).unwrap_or("") {
+        "report.html" => "HTML report (charts, diagnostics, parameters)",
+        "calibrated.yaml" => "calibrated model: ε* with σ, full ε",
+        "calibrated.urdf" => "calibrated URDF (reproduces the calibrated FK)",
+        "summary.txt" => "the before/after table",
+        "residuals_identification.csv" => "per-pose residuals, identification set",
+        "residuals_holdout.csv" => "per-pose residuals, held-out set",
+        "identification.csv" => "simulated measurements, identification set",
+        "holdout.csv" => "simulated measurements, held-out set",
+        "ground_truth.yaml" => "the simulated arm's true errors",
+        _ => "",
+    }
+}
+
+/// Prints the list of written files.
+pub(super) fn print_files(dir: &Path, files: &[PathBuf]) {
+    println!("wrote {}/", dir.display());
+    for f in files {
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default();
+        println!("  {name:<30} {}", describe(f));
+    }
+}
+
+/// Simulates data set `stream` with a spinner and writes nothing.
+pub(super) fn simulate_set<R: ErrorModel>(
+    sim: &Simulator<R>,
+    poses: usize,
+    stream: u64,
+    what: &str,
+    progress: Progress,
+) -> Result<Simulation<R>, CliError> {
+    let pb = progress.spinner(format!("simulating {poses} {what} poses"));
+    let s = sim.sample(poses, stream);
+    pb.finish_and_clear();
+    Ok(s?)
+}
+
+/// The ground truth (includes two noiseless fits of the equivalent ε*) with a spinner.
+pub(super) fn ground_truth<R: ErrorModel>(
+    sim: &Simulator<R>,
+    s: &Simulation<R>,
+    progress: Progress,
+) -> Result<GroundTruth, CliError> {
+    let pb = progress.spinner("computing the ground truth (equivalent independent errors)");
+    let t = sim.ground_truth(s);
+    pb.finish_and_clear();
+    Ok(t?)
+}
+
+pub(super) fn simulate<R: ErrorModel>(
+    a: &SimulateArgs,
+    progress: Progress,
+) -> Result<(), CliError> {
+    let truth_path = a.truth.clone().unwrap_or_else(|| {
+        let stem = a
+            .out
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "measurements".into());
+        a.out.with_file_name(format!("{stem}.truth.yaml"))
+    });
+    if truth_path == a.out {
+        return Err(CliError::Usage(
+            "--truth must differ from --out".to_string(),
+        ));
+    }
+    // Refuse before any work.
+    for p in [&a.out, &truth_path] {
+        if p.exists() {
+            return Err(Error::OutputExists(p.clone()).into());
+        }
+    }
+    let sim = Simulator::<R>::new(a.sim.config())?;
+    let s = simulate_set(&sim, a.poses, a.stream, "", progress)?;
+    let truth = ground_truth(&sim, &s, progress)?;
+    s.data.write_csv(&a.out, Overwrite::Never)?;
+    truth.write_yaml(&truth_path, Overwrite::Never)?;
+    println!(
+        "wrote {} ({} {} poses of {}, seed {}, stream {}) and {} (ground truth)",
+        a.out.display(),
+        s.data.len(),
+        crate::kind::kind_name(s.data.kind()),
+        R::NAME,
+        a.sim.seed,
+        a.stream,
+        truth_path.display()
+    );
+    Ok(())
+}
+
+pub(super) fn calibrate<R: ErrorModel>(
+    a: &CalibrateArgs,
+    progress: Progress,
+) -> Result<(), CliError> {
+    check_out_dir(&a.out)?;
+    let data = read_set::<R>(&a.data)?;
+    let holdout = a.holdout.as_deref().map(read_set::<R>).transpose()?;
+    let kind = if a.position_only {
+        Measurement::Position
+    } else {
+        data.kind()
+    };
+    let truth = a
+        .truth
+        .as_deref()
+        .map(|p| GroundTruth::read_yaml(p).map_err(CliError::from))
+        .transpose()?
+        .map(|t| truth_for::<R>(&t, kind))
+        .transpose()?;
+    check_out_dir(&a.out)?;
+    let options = CalibrationOptions {
+        identify: identify_options(kind, &a.solver),
+        register: a.register,
+    };
+    let c = calibrate_with_progress(&data, holdout.as_ref(), &options, progress)?;
+    create_out_dir(&a.out)?;
+    print!("{}", c.summary_table());
+    let mut facts = vec![("data".to_string(), a.data.display().to_string())];
+    if let Some(h) = &a.holdout {
+        facts.push(("held-out data".into(), h.display().to_string()));
+    }
+    let ctx = ReportContext {
+        title: None,
+        facts,
+        truth,
+    };
+    let files = write_outputs(&a.out, &c, &ctx)?;
+    if R::DESCRIPTION_KIND == DescriptionKind::DhYaml {
+        println!("(the description is a DH table: calibrated.urdf is a URDF of the DH chain)");
+    }
+    print_files(&a.out, &files);
+    Ok(())
+}
+
+pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
+    let model = CalibratedModel::read_yaml::<R>(&a.model)?;
+    let mut set = read_set::<R>(&a.data)?;
+    if let (Some(reg), false) = (&model.registration, a.world_frame) {
+        // The model was identified from tracker data registered with this transform.
+        set = set.transformed(&reg.to_isometry().inverse());
+    }
+    let kind = match (model.kind, set.kind()) {
+        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+        _ => Measurement::Position,
+    };
+    let c = compare(&set, kind, &model.full_errors::<R>()?)?;
+    println!(
+        "{}: {} model ({} parameters) on {} ({} poses, {})",
+        R::NAME,
+        crate::kind::kind_name(model.kind),
+        model.parameters.len(),
+        a.data.display(),
+        set.len(),
+        crate::kind::kind_name(kind)
+    );
+    print!(
+        "{}",
+        stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
+    );
+    println!("RMS position error {:.1}× smaller", c.improvement());
+    if let Some(p) = &a.residuals {
+        c.write_csv(p, Overwrite::Never)?;
+        println!("wrote {} (per-pose residuals)", p.display());
+    }
+    Ok(())
+}
+
+pub(super) fn export<R: ErrorModel>(a: &ExportArgs) -> Result<(), CliError> {
+    let model = CalibratedModel::read_yaml::<R>(&a.model)?;
+    let u = write_urdf::<R>(&model, &a.urdf_out, Overwrite::Never)?;
+    println!(
+        "wrote {} (corrected: {})",
+        a.urdf_out.display(),
+        if u.changed.is_empty() {
+            "nothing".to_string()
+        } else {
+            u.changed.join(", ")
+        }
+    );
+    if let Some(t) = &u.added_tip {
+        println!("the calibrated tool frame is the added link {t}");
+    }
+    Ok(())
+}

@@ -1,0 +1,247 @@
+//! `demo`: simulate → calibrate → validate → write everything, in a new folder.
+
+use super::commands::{
+    calibrate_with_progress, check_out_dir, create_out_dir, ground_truth, identify_options,
+    print_files, simulate_set, truth_for, write_outputs,
+};
+use super::{CliError, DemoArgs, Progress};
+use crate::calibrate::CalibrationOptions;
+use crate::output::Overwrite;
+use crate::report::ReportContext;
+use crate::simulate::{NoiseModel, Simulator, TrackerPlacement};
+use crate::Error;
+use std::path::PathBuf;
+use std::time::{SystemTime, UNIX_EPOCH};
+use ta40_model::ErrorModel;
+
+/// What a demo run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoOutcome {
+    /// The output folder.
+    pub dir: PathBuf,
+    /// Every file written, in order.
+    pub files: Vec<PathBuf>,
+    /// Held-out RMS position error before and after calibration (m).
+    pub holdout_rms: (f64, f64),
+    /// Largest `|ε̂* − ε*_true| / σ` over the parameters (world-frame data only).
+    pub max_normalised_deviation: Option<f64>,
+}
+
+/// `YYYYMMDD-HHMMSS` (UTC) of a Unix time.
+fn utc_stamp(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// A new folder `ta40-demo-<UTC time>` (with `-2`, `-3`, … when that exists) in the current
+/// directory, created atomically so that two runs never share one.
+fn new_demo_dir() -> Result<PathBuf, CliError> {
+    let secs = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let base = format!("ta40-demo-{}", utc_stamp(secs));
+    let mut i = 1u64;
+    loop {
+        let name = if i == 1 {
+            base.clone()
+        } else {
+            format!("{base}-{i}")
+        };
+        let p = PathBuf::from(name);
+        match std::fs::create_dir(&p) {
+            Ok(()) => return Ok(p),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => i += 1,
+            Err(e) => return Err(Error::io(&p, e).into()),
+        }
+    }
+}
+
+fn noise_text(n: &NoiseModel) -> String {
+    match n {
+        NoiseModel::None => "noiseless measurements".into(),
+        NoiseModel::Gaussian {
+            position,
+            orientation,
+        } => format!(
+            "Gaussian noise σ {:.1} µm / {:.1} µrad",
+            position * 1e6,
+            orientation * 1e6
+        ),
+        NoiseModel::LaserTracker { orientation } => format!(
+            "laser-tracker noise (σ = MPE/2, MPE = 15 µm + 6 µm/m), orientation σ {:.1} µrad",
+            orientation * 1e6
+        ),
+    }
+}
+
+/// Runs the demo for robot `R` and prints its table and file list.
+pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutcome, CliError> {
+    let config = a.sim.config();
+    // Check everything that can fail on the arguments before creating the folder.
+    let sim = Simulator::<R>::new(config)?;
+    if a.poses == 0 {
+        return Err(CliError::Usage("--poses must be at least 1".into()));
+    }
+    if let Some(d) = &a.out {
+        check_out_dir(d)?;
+    }
+    let kind = config.kind;
+    let registered = config.tracker == TrackerPlacement::Random;
+    println!(
+        "{} calibration demo (simulated arm, seed {}): {} identification + {} held-out poses, {}",
+        R::NAME,
+        config.seed,
+        a.poses,
+        a.holdout,
+        match kind {
+            ta40_model::Measurement::Pose => "full pose measured",
+            ta40_model::Measurement::Position => "position only measured",
+        }
+    );
+    println!(
+        "true errors σ {:.3} mm / {:.3} mrad, {}{}",
+        config.true_errors.sigma_translation * 1e3,
+        config.true_errors.sigma_rotation * 1e3,
+        noise_text(&config.noise),
+        if registered {
+            ", unknown tracker frame (registered)"
+        } else {
+            ""
+        }
+    );
+    let train = simulate_set(&sim, a.poses, 0, "identification", progress)?;
+    let holdout = (a.holdout > 0)
+        .then(|| simulate_set(&sim, a.holdout, 1, "held-out", progress))
+        .transpose()?;
+    let truth = ground_truth(&sim, &train, progress)?;
+
+    let dir = match &a.out {
+        Some(d) => {
+            create_out_dir(d)?;
+            d.clone()
+        }
+        None => new_demo_dir()?,
+    };
+    let mut files = Vec::new();
+    let p = dir.join("identification.csv");
+    train.data.write_csv(&p, Overwrite::Never)?;
+    files.push(p);
+    if let Some(h) = &holdout {
+        let p = dir.join("holdout.csv");
+        h.data.write_csv(&p, Overwrite::Never)?;
+        files.push(p);
+    }
+    let p = dir.join("ground_truth.yaml");
+    truth.write_yaml(&p, Overwrite::Never)?;
+    files.push(p);
+
+    let options = CalibrationOptions {
+        identify: identify_options(kind, &a.solver),
+        register: registered,
+    };
+    let c = calibrate_with_progress(
+        &train.data,
+        holdout.as_ref().map(|h| &h.data),
+        &options,
+        progress,
+    )?;
+    print!("{}", c.summary_table());
+
+    // After a registration the frame-0 errors absorb its residual: no comparison with the truth.
+    let true_star = (!registered)
+        .then(|| truth_for::<R>(&truth, kind))
+        .transpose()?;
+    let id = &c.identification;
+    let max_dev = true_star.as_ref().map(|t| {
+        id.estimate
+            .iter()
+            .zip(&id.sigma)
+            .zip(t)
+            .map(|((e, s), t)| ((e - t) / s).abs())
+            .fold(0.0, f64::max)
+    });
+    if let Some(d) = max_dev {
+        println!(
+            "{} parameters identified; largest |estimate − truth| = {d:.2} σ",
+            id.estimate.len()
+        );
+    }
+    let holdout_rms = match &c.holdout {
+        Some(h) => {
+            println!(
+                "held-out RMS position error {:.1} µm → {:.2} µm ({:.0}× smaller)",
+                h.before.stats.position.rms * 1e6,
+                h.after.stats.position.rms * 1e6,
+                h.improvement()
+            );
+            (h.before.stats.position.rms, h.after.stats.position.rms)
+        }
+        None => (
+            c.training.before.stats.position.rms,
+            c.training.after.stats.position.rms,
+        ),
+    };
+
+    let ctx = ReportContext {
+        title: Some(format!("{} calibration demo (simulated)", R::NAME)),
+        facts: vec![
+            (
+                "simulation".into(),
+                format!(
+                    "seed {}, true errors σ {} m / {} rad, {}",
+                    config.seed,
+                    config.true_errors.sigma_translation,
+                    config.true_errors.sigma_rotation,
+                    noise_text(&config.noise)
+                ),
+            ),
+            (
+                "data".into(),
+                format!(
+                    "{} identification poses, {} held-out poses (other stream of the same arm)",
+                    a.poses, a.holdout
+                ),
+            ),
+        ],
+        truth: true_star,
+    };
+    files.extend(write_outputs(&dir, &c, &ctx)?);
+    print_files(&dir, &files);
+    Ok(DemoOutcome {
+        dir,
+        files,
+        holdout_rms,
+        max_normalised_deviation: max_dev,
+    })
+}
+
+/// The folder name is a valid UTC time stamp.
+#[cfg(test)]
+mod tests {
+    use super::utc_stamp;
+
+    #[test]
+    fn stamps() {
+        assert_eq!(utc_stamp(0), "19700101-000000");
+        assert_eq!(utc_stamp(951_782_400), "20000229-000000");
+        assert_eq!(utc_stamp(1_700_000_000), "20231114-221320");
+        assert_eq!(utc_stamp(4_102_444_799), "20991231-235959");
+    }
+}

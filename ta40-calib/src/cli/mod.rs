@@ -1,0 +1,353 @@
+//! The `ta40-calib` command line, generic over the robot: the binary runs it for the TA-40, and
+//! any generated arm gets the same commands in a few lines:
+//!
+//! ```no_run
+//! #[derive(ta40_model::Robot)]
+//! #[robot(dh = "../urdf/puma560_tool.dh.yaml")]
+//! struct Puma560;
+//!
+//! fn main() -> std::process::ExitCode {
+//!     ta40_calib::cli::run::<Puma560>()
+//! }
+//! ```
+//!
+//! Commands (each has `--help`):
+//!
+//! | command | what it does |
+//! |---|---|
+//! | `demo` | simulate the arm (1 mm / 1 mrad errors, laser-tracker noise), calibrate, validate on held-out poses, print the table, write report, data, ground truth, calibrated YAML and URDF into a new folder |
+//! | `simulate` | write a simulated measurement CSV and its ground truth (YAML) |
+//! | `calibrate` | identify from a CSV, diagnose, validate, write the report and the calibrated YAML and URDF |
+//! | `validate` | before/after statistics of a calibrated model on a CSV |
+//! | `export` | a calibrated model as URDF |
+//!
+//! Files are only ever created new: an existing output file is an error, and an output folder
+//! must be new or empty. Errors print `error: …` on standard error and exit with status 1
+//! (command-line usage errors: status 2); progress bars go to standard error and are hidden with
+//! `--quiet` or when it is not a terminal.
+
+mod commands;
+mod demo;
+mod progress;
+
+pub use progress::Progress;
+
+use crate::identify::Method;
+use crate::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use ta40_model::{ErrorModel, Measurement};
+
+/// The command line.
+#[derive(Debug, Clone, Parser)]
+#[command(
+    name = "ta40-calib",
+    version,
+    about = "Kinematic calibration of a serial arm from measured tool poses",
+    propagate_version = true
+)]
+pub struct Cli {
+    /// No progress bars (results, warnings and errors are still printed).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Clone, Subcommand)]
+pub enum Command {
+    /// Simulate the arm, calibrate it, validate on held-out poses, write everything into a new folder
+    ///
+    /// The arm gets random geometric errors (σ 1 mm / 1 mrad by default) and is "measured" by a
+    /// simulated laser tracker (σ = MPE/2, MPE = 15 µm + 6 µm/m). Prints the before/after table and
+    /// writes report.html, the data CSVs, the ground truth, calibrated.yaml and calibrated.urdf.
+    Demo(DemoArgs),
+    /// Write a simulated measurement set (CSV) and its ground truth (YAML)
+    ///
+    /// Another data set of the same simulated arm (for validation) is another `--stream` with the
+    /// same `--seed`.
+    Simulate(SimulateArgs),
+    /// Identify the geometric errors from a measurement CSV; write report, calibrated YAML and URDF
+    Calibrate(CalibrateArgs),
+    /// Before/after error statistics of a calibrated model on a measurement CSV
+    Validate(ValidateArgs),
+    /// Write a calibrated model (YAML) as a URDF that reproduces the calibrated kinematics
+    Export(ExportArgs),
+}
+
+/// How the simulated arm and its measurements are made.
+#[derive(Debug, Clone, Args)]
+pub struct SimArgs {
+    /// Seed of the simulation (true errors, configurations, noise)
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// σ of the true translation errors (m)
+    #[arg(long, default_value_t = 1e-3, value_name = "M")]
+    pub sigma_translation: f64,
+    /// σ of the true rotation errors (rad)
+    #[arg(long, default_value_t = 1e-3, value_name = "RAD")]
+    pub sigma_rotation: f64,
+    /// Measurement noise model
+    #[arg(long, value_enum, default_value_t = NoiseKind::Tracker)]
+    pub noise: NoiseKind,
+    /// σ of each position coordinate for `--noise gaussian` (m)
+    #[arg(long, default_value_t = 1e-5, value_name = "M")]
+    pub noise_position: f64,
+    /// σ of each orientation component (rad), for `tracker` and `gaussian` noise
+    #[arg(long, default_value_t = 1e-5, value_name = "RAD")]
+    pub noise_orientation: f64,
+    /// Measure positions only (no orientation columns)
+    #[arg(long)]
+    pub position_only: bool,
+    /// Express the measurements in an unknown (random) tracker frame; calibration then registers them
+    #[arg(long)]
+    pub tracker_frame: bool,
+    /// Fraction of the poses that get a gross error (0…1)
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
+    pub outliers: f64,
+    /// Size of a gross error: position offset (m) and orientation offset (rad)
+    #[arg(long, default_value_t = 1e-3, value_name = "SIZE")]
+    pub outlier_size: f64,
+}
+
+/// The noise models of [`SimArgs`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NoiseKind {
+    /// Laser tracker: σ = MPE/2, MPE = 15 µm + 6 µm/m of distance to the tracker
+    Tracker,
+    /// Isotropic Gaussian (`--noise-position`, `--noise-orientation`)
+    Gaussian,
+    /// Noiseless
+    None,
+}
+
+impl SimArgs {
+    /// The simulation settings.
+    pub fn config(&self) -> SimConfig {
+        let noise = match self.noise {
+            NoiseKind::Tracker => NoiseModel::LaserTracker {
+                orientation: self.noise_orientation,
+            },
+            NoiseKind::Gaussian => NoiseModel::Gaussian {
+                position: self.noise_position,
+                orientation: self.noise_orientation,
+            },
+            NoiseKind::None => NoiseModel::None,
+        };
+        let d = SimConfig::default();
+        SimConfig {
+            seed: self.seed,
+            kind: if self.position_only {
+                Measurement::Position
+            } else {
+                Measurement::Pose
+            },
+            true_errors: TrueErrors {
+                sigma_translation: self.sigma_translation,
+                sigma_rotation: self.sigma_rotation,
+            },
+            noise,
+            outliers: (self.outliers > 0.0).then_some(Outliers {
+                fraction: self.outliers,
+                position: self.outlier_size,
+                orientation: self.outlier_size,
+            }),
+            tracker: if self.tracker_frame {
+                TrackerPlacement::Random
+            } else {
+                d.tracker
+            },
+            ..d
+        }
+    }
+}
+
+/// Options of the identification.
+#[derive(Debug, Clone, Args)]
+pub struct SolverArgs {
+    /// Solver: Levenberg–Marquardt, Gauss–Newton, or the source's single linear step
+    #[arg(long, value_enum, default_value_t = MethodArg::Lm)]
+    pub method: MethodArg,
+    /// Maximum number of iterations
+    #[arg(long, default_value_t = 30, value_name = "N")]
+    pub max_iterations: usize,
+}
+
+/// [`Method`] on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Levenberg–Marquardt (re-linearised, damped)
+    Lm,
+    /// Gauss–Newton (re-linearised)
+    GaussNewton,
+    /// One linear least-squares step at the nominal model
+    Linear,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Lm => Method::LevenbergMarquardt,
+            MethodArg::GaussNewton => Method::GaussNewton,
+            MethodArg::Linear => Method::Linear,
+        }
+    }
+}
+
+/// `demo`.
+#[derive(Debug, Clone, Args)]
+pub struct DemoArgs {
+    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Poses of the identification set
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub poses: usize,
+    /// Poses of the held-out validation set
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub holdout: usize,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+/// `simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// Number of measured poses
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub poses: usize,
+    /// Data-set number: another stream of the same simulated arm (0: identification, 1: held-out…)
+    #[arg(long, default_value_t = 0)]
+    pub stream: u64,
+    /// The measurement CSV to write (a new file)
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The ground truth YAML to write (default: the CSV's name with .truth.yaml)
+    #[arg(long, value_name = "FILE")]
+    pub truth: Option<PathBuf>,
+    #[command(flatten)]
+    pub sim: SimArgs,
+}
+
+/// `calibrate`.
+#[derive(Debug, Clone, Args)]
+pub struct CalibrateArgs {
+    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Held-out measurement CSV for validation (same frame as --data)
+    #[arg(long, value_name = "FILE")]
+    pub holdout: Option<PathBuf>,
+    /// Identify from the positions only (also for full-pose data)
+    #[arg(long)]
+    pub position_only: bool,
+    /// The data is in a tracker's frame: register it to the nominal model first
+    #[arg(long)]
+    pub register: bool,
+    /// Ground truth YAML of simulated data (`simulate` writes it): shown in the report
+    #[arg(long, value_name = "FILE")]
+    pub truth: Option<PathBuf>,
+    /// Output folder (created; must be new or empty)
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+/// `validate`.
+#[derive(Debug, Clone, Args)]
+pub struct ValidateArgs {
+    /// Calibrated model YAML (written by calibrate or demo)
+    #[arg(long, value_name = "FILE")]
+    pub model: PathBuf,
+    /// Measurement CSV
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// The data is in the world frame even though the model was registered from tracker data
+    #[arg(long)]
+    pub world_frame: bool,
+    /// Write the per-pose residuals to this new CSV
+    #[arg(long, value_name = "FILE")]
+    pub residuals: Option<PathBuf>,
+}
+
+/// `export`.
+#[derive(Debug, Clone, Args)]
+pub struct ExportArgs {
+    /// Calibrated model YAML (written by calibrate or demo)
+    #[arg(long, value_name = "FILE")]
+    pub model: PathBuf,
+    /// The URDF to write (a new file)
+    #[arg(long, value_name = "FILE")]
+    pub urdf_out: PathBuf,
+}
+
+/// Why a command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Calib(#[from] crate::Error),
+    #[error("{0}")]
+    Usage(String),
+}
+
+/// The clap command with the robot's name in its description.
+pub fn command<R: ErrorModel>() -> clap::Command {
+    Cli::command().about(format!(
+        "Kinematic calibration of the arm `{}` ({} joints, model compiled from {}) from measured tool poses",
+        R::NAME,
+        R::DOF,
+        R::DESCRIPTION_FILE
+    ))
+}
+
+/// Parses the process's arguments and runs the command for robot `R`.
+pub fn run<R: ErrorModel>() -> ExitCode {
+    run_from::<R, _, _>(std::env::args_os())
+}
+
+/// [`run`] with given arguments (the first is the program name).
+pub fn run_from<R, I, T>(args: I) -> ExitCode
+where
+    R: ErrorModel,
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match command::<R>()
+        .try_get_matches_from(args)
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with status 0, usage errors to stderr with 2.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    match execute::<R>(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs a parsed command line for robot `R` (output on stdout, progress and warnings on stderr).
+pub fn execute<R: ErrorModel>(cli: &Cli) -> Result<(), CliError> {
+    let progress = Progress::new(cli.quiet);
+    match &cli.command {
+        Command::Demo(a) => demo::demo::<R>(a, progress).map(|_| ()),
+        Command::Simulate(a) => commands::simulate::<R>(a, progress),
+        Command::Calibrate(a) => commands::calibrate::<R>(a, progress),
+        Command::Validate(a) => commands::validate::<R>(a),
+        Command::Export(a) => commands::export::<R>(a),
+    }
+}
+
+pub use demo::{demo, DemoOutcome};

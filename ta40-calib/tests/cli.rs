@@ -1,0 +1,366 @@
+//! The command line: the demo end to end (library entry and binary), the simulate → calibrate →
+//! validate → export chain, and user errors (missing file, malformed CSV, existing outputs, bad
+//! arguments) as clear messages on stderr with a non-zero status and no panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use ta40_calib::cli::{execute, Cli};
+use ta40_calib::CalibratedModel;
+use ta40_model::{ErrorModel, Ta40};
+use ta40_tests::compare::pose_error;
+use ta40_tests::oracle::urdf::UrdfOracle;
+
+fn bin(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Exit status, stdout, stderr; stderr never shows a panic.
+fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
+    let o = bin(args, cwd);
+    let (out, err) = (text(&o.stdout), text(&o.stderr));
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{args:?} panicked:\n{err}"
+    );
+    (o.status.code().unwrap_or(-1), out, err)
+}
+
+#[track_caller]
+fn ok(args: &[&str], cwd: &Path) -> String {
+    let (code, out, err) = run(args, cwd);
+    assert_eq!(code, 0, "{args:?} failed:\n{out}\n{err}");
+    out
+}
+
+#[track_caller]
+fn fails(args: &[&str], cwd: &Path, expected: i32) -> String {
+    let (code, out, err) = run(args, cwd);
+    assert_eq!(code, expected, "{args:?}: status {code}\n{out}\n{err}");
+    assert!(
+        out.is_empty() || expected == 2,
+        "{args:?} printed results: {out}"
+    );
+    err
+}
+
+/// The exported URDF of a calibrated model file reproduces its FK (oracle reload, 1e-9).
+fn check_urdf(model: &Path, urdf: &Path) {
+    let m = CalibratedModel::read_yaml::<Ta40>(model).unwrap();
+    let eps = m.full_errors::<Ta40>().unwrap();
+    let oracle = UrdfOracle::from_file(urdf, Some("base_link"), Some("tool0")).unwrap();
+    for q in ta40_tests::sample::random_qs::<Ta40>(5, 50) {
+        let (dp, dr) = pose_error(
+            &oracle.fk(&q),
+            &Ta40::fk_with_errors(&q, &eps).to_homogeneous(),
+        );
+        assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} m, {dr:e} rad");
+    }
+}
+
+#[test]
+fn demo_runs_end_to_end_and_writes_its_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("demo");
+    let dir_s = dir.to_str().unwrap();
+    let cli = <Cli as clap::Parser>::try_parse_from([
+        "ta40-calib",
+        "--quiet",
+        "demo",
+        "--out",
+        dir_s,
+        "--poses",
+        "60",
+        "--holdout",
+        "30",
+    ])
+    .unwrap();
+    execute::<Ta40>(&cli).unwrap();
+    for f in [
+        "identification.csv",
+        "holdout.csv",
+        "ground_truth.yaml",
+        "calibrated.yaml",
+        "calibrated.urdf",
+        "residuals_identification.csv",
+        "residuals_holdout.csv",
+        "summary.txt",
+        "report.html",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert!(html.matches("<svg").count() >= 8, "charts missing");
+    for id in Ta40::kept(ta40_model::Measurement::Pose) {
+        assert!(html.contains(&id.name()), "{id} missing from the report");
+    }
+    for word in [
+        "condition number",
+        "O1",
+        "O4",
+        "held-out set after",
+        "ground truth",
+    ] {
+        assert!(html.contains(word), "{word} missing from the report");
+    }
+    assert!(!html.contains("chart not drawn"));
+    check_urdf(&dir.join("calibrated.yaml"), &dir.join("calibrated.urdf"));
+    let summary = std::fs::read_to_string(dir.join("summary.txt")).unwrap();
+    assert!(summary.contains("held-out after"));
+
+    // A second run into the same (now non-empty) folder is refused; nothing is touched.
+    let before = std::fs::read(dir.join("report.html")).unwrap();
+    let err = fails(
+        &["demo", "--out", dir_s, "--poses", "30", "--holdout", "0"],
+        tmp.path(),
+        1,
+    );
+    assert!(err.contains("not empty"), "{err}");
+    assert_eq!(std::fs::read(dir.join("report.html")).unwrap(), before);
+}
+
+#[test]
+fn demo_binary_prints_the_table_and_picks_a_new_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = [
+        "demo",
+        "--poses",
+        "40",
+        "--holdout",
+        "20",
+        "--position-only",
+    ];
+    let out = ok(&args, tmp.path());
+    for line in [
+        "train before",
+        "train after",
+        "held-out bef.",
+        "held-out after",
+    ] {
+        assert!(out.contains(line), "{line} missing:\n{out}");
+    }
+    assert!(out.contains("25 parameters"), "{out}");
+    ok(&args, tmp.path());
+    // Two runs, two folders ta40-demo-<time>[-2].
+    let dirs: Vec<PathBuf> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(dirs.len(), 2, "{dirs:?}");
+    for d in &dirs {
+        let name = d.file_name().unwrap().to_str().unwrap();
+        assert!(name.starts_with("ta40-demo-"), "{name}");
+        assert!(d.join("report.html").is_file());
+    }
+}
+
+#[test]
+fn simulate_calibrate_validate_export() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let out = ok(
+        &["simulate", "--poses", "80", "--out", "m.csv", "--seed", "4"],
+        cwd,
+    );
+    assert!(out.contains("m.truth.yaml"), "{out}");
+    ok(
+        &[
+            "simulate", "--poses", "30", "--stream", "1", "--out", "h.csv", "--seed", "4",
+        ],
+        cwd,
+    );
+    // The same file again: refused.
+    let err = fails(&["simulate", "--poses", "5", "--out", "m.csv"], cwd, 1);
+    assert!(err.contains("already exists"), "{err}");
+
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "m.csv",
+            "--holdout",
+            "h.csv",
+            "--truth",
+            "m.truth.yaml",
+            "--out",
+            "cal",
+        ],
+        cwd,
+    );
+    assert!(out.contains("held-out after"), "{out}");
+    let html = std::fs::read_to_string(cwd.join("cal/report.html")).unwrap();
+    assert!(html.contains("(value − truth)/σ"));
+    check_urdf(
+        &cwd.join("cal/calibrated.yaml"),
+        &cwd.join("cal/calibrated.urdf"),
+    );
+
+    let out = ok(
+        &[
+            "validate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--data",
+            "h.csv",
+            "--residuals",
+            "r.csv",
+        ],
+        cwd,
+    );
+    assert!(out.contains("before") && out.contains("after"), "{out}");
+    assert!(cwd.join("r.csv").is_file());
+
+    let out = ok(
+        &[
+            "export",
+            "--model",
+            "cal/calibrated.yaml",
+            "--urdf-out",
+            "x.urdf",
+        ],
+        cwd,
+    );
+    assert!(out.contains("joint_6-tool0"), "{out}");
+    check_urdf(&cwd.join("cal/calibrated.yaml"), &cwd.join("x.urdf"));
+    let err = fails(
+        &[
+            "export",
+            "--model",
+            "cal/calibrated.yaml",
+            "--urdf-out",
+            "x.urdf",
+        ],
+        cwd,
+        1,
+    );
+    assert!(
+        err.contains("x.urdf") && err.contains("already exists"),
+        "{err}"
+    );
+
+    // Position-only identification of the same full-pose data: 25 parameters.
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "m.csv",
+            "--position-only",
+            "--out",
+            "pos",
+        ],
+        cwd,
+    );
+    assert!(out.contains("25 parameters"), "{out}");
+    // Into a non-empty folder: refused.
+    let err = fails(&["calibrate", "--data", "m.csv", "--out", "pos"], cwd, 1);
+    assert!(err.contains("not empty"), "{err}");
+}
+
+#[test]
+fn tracker_frame_data_is_registered() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    ok(
+        &[
+            "simulate",
+            "--poses",
+            "80",
+            "--tracker-frame",
+            "--out",
+            "t.csv",
+        ],
+        cwd,
+    );
+    let out = ok(
+        &["calibrate", "--data", "t.csv", "--register", "--out", "cal"],
+        cwd,
+    );
+    assert!(out.contains("converged"), "{out}");
+    let m = CalibratedModel::read_yaml::<Ta40>(cwd.join("cal/calibrated.yaml")).unwrap();
+    assert!(m.registration.is_some());
+    // validate applies the stored registration to tracker-frame data.
+    let out = ok(
+        &[
+            "validate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--data",
+            "t.csv",
+        ],
+        cwd,
+    );
+    let after = out.lines().find(|l| l.starts_with("after")).unwrap();
+    let rms: f64 = after.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!(rms < 60.0, "{out}");
+}
+
+#[test]
+fn user_errors_are_messages_not_panics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    // Missing input file.
+    let err = fails(&["calibrate", "--data", "nope.csv", "--out", "o"], cwd, 1);
+    assert!(err.starts_with("error: nope.csv:"), "{err}");
+    assert!(
+        !cwd.join("o").exists(),
+        "no output folder for a failed read"
+    );
+    // Malformed CSV: the line-numbered message reaches stderr.
+    std::fs::write(
+        cwd.join("bad.csv"),
+        "# a comment line\nq1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,0.99,zero,1.075\n",
+    )
+    .unwrap();
+    let err = fails(&["calibrate", "--data", "bad.csv", "--out", "o"], cwd, 1);
+    assert!(
+        err.contains("bad.csv: line 3: column `y`: `zero` is not a number"),
+        "{err}"
+    );
+    // Too few poses: the rank-deficiency message names parameters.
+    ok(&["simulate", "--poses", "3", "--out", "few.csv"], cwd);
+    let err = fails(&["calibrate", "--data", "few.csv", "--out", "o2"], cwd, 1);
+    assert!(err.contains("rank-deficient"), "{err}");
+    assert!(
+        !cwd.join("o2").exists(),
+        "no output folder for a failed calibration"
+    );
+    // A model file of the wrong shape.
+    std::fs::write(cwd.join("m.yaml"), "robot: someone-else\n").unwrap();
+    let err = fails(
+        &["export", "--model", "m.yaml", "--urdf-out", "o.urdf"],
+        cwd,
+        1,
+    );
+    assert!(err.starts_with("error: m.yaml:"), "{err}");
+    // Invalid option values.
+    let err = fails(&["demo", "--sigma-rotation=-1", "--out", "d"], cwd, 1);
+    assert!(err.contains("invalid"), "{err}");
+    assert!(!cwd.join("d").exists());
+    // Usage errors: clap's message, status 2.
+    let err = fails(&["calibrate", "--out", "o"], cwd, 2);
+    assert!(err.contains("--data"), "{err}");
+    let err = fails(&["frobnicate"], cwd, 2);
+    assert!(err.contains("unrecognized subcommand"), "{err}");
+    let err = fails(&["demo", "--poses", "many"], cwd, 2);
+    assert!(err.contains("invalid value"), "{err}");
+}
+
+#[test]
+fn every_command_has_help() {
+    let tmp = tempfile::tempdir().unwrap();
+    let top = ok(&["--help"], tmp.path());
+    for c in ["demo", "simulate", "calibrate", "validate", "export"] {
+        assert!(top.contains(c), "{c} missing from --help");
+        let h = ok(&[c, "--help"], tmp.path());
+        assert!(h.contains("Usage:"), "{c} --help:\n{h}");
+    }
+    assert!(top.contains("ta40"), "the robot is named: {top}");
+}
