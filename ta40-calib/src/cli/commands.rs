@@ -252,11 +252,11 @@ pub(super) fn simulate<R: ErrorModel>(
     s.data.write_csv(&a.out, Overwrite::Never)?;
     truth.write_yaml(&truth_path, Overwrite::Never)?;
     println!(
-        "wrote {} ({} {} poses of {}, seed {}, stream {}) and {} (ground truth)",
+        "wrote {} ({} poses of {}, {} data, seed {}, stream {}) and {} (ground truth)",
         a.out.display(),
         s.data.len(),
-        crate::kind::kind_name(s.data.kind()),
         R::NAME,
+        crate::kind::kind_name(s.data.kind()),
         a.sim.seed,
         a.stream,
         truth_path.display()

@@ -44,8 +44,10 @@ impl Progress {
             return ProgressBar::hidden();
         }
         let pb = ProgressBar::new(max as u64).with_style(
-            ProgressStyle::with_template("identifying {bar:30} {pos}/{len} iterations, {msg}")
-                .expect("valid template"),
+            ProgressStyle::with_template(
+                "{spinner} identifying: iteration {pos} (at most {len}), {msg} [{elapsed}]",
+            )
+            .expect("valid template"),
         );
         pb.set_message("assembling");
         pb.enable_steady_tick(Duration::from_millis(100));

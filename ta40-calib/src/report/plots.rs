@@ -68,14 +68,24 @@ fn log_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     (lo / 2.0, hi * 2.0)
 }
 
+/// At most this many poses per series are drawn in a per-pose chart (every k-th pose beyond).
+pub const MAX_POSES_DRAWN: usize = 2000;
+
 /// Per-pose error before (red) and after (blue) calibration, log scale (values already in
-/// `unit`). The caption says which colour is which.
+/// `unit`). The caption says which colour is which. Large sets are thinned to
+/// [`MAX_POSES_DRAWN`] evenly spaced poses (the caption says so).
 pub fn per_pose(title: &str, unit: &str, before: &[f64], after: &[f64]) -> String {
     let n = before.len().max(after.len()).max(1);
+    let stride = n.div_ceil(MAX_POSES_DRAWN);
+    let title = if stride > 1 {
+        format!("{title} (one pose in {stride} drawn)")
+    } else {
+        title.to_string()
+    };
     let (lo, hi) = log_range(before.iter().chain(after).copied());
     svg((860, 320), |root| {
         let mut chart = ChartBuilder::on(root)
-            .caption(title, (FONT, 17))
+            .caption(&title, (FONT, 17))
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(64)
@@ -92,6 +102,7 @@ pub fn per_pose(title: &str, unit: &str, before: &[f64], after: &[f64]) -> Strin
                 values
                     .iter()
                     .enumerate()
+                    .step_by(stride)
                     .filter(|(_, v)| v.is_finite() && **v > 0.0)
                     .map(|(i, &v)| Circle::new((i as f64, v), 2, color.filled())),
             )?;
@@ -276,5 +287,13 @@ mod tests {
             assert!(s.starts_with("<svg"), "{s}");
             assert!(s.trim_end().ends_with("</svg>"));
         }
+    }
+
+    #[test]
+    fn large_sets_are_thinned() {
+        let v: Vec<f64> = (0..10 * MAX_POSES_DRAWN).map(|i| 1.0 + i as f64).collect();
+        let s = per_pose("t", "µm", &v, &v);
+        assert!(s.contains("one pose in 10 drawn"));
+        assert!(s.matches("<circle").count() <= 2 * MAX_POSES_DRAWN);
     }
 }
