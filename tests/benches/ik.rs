@@ -1,0 +1,177 @@
+//! TA-40 inverse kinematics: the generated analytic all-solutions IK vs `rs-opw-kinematics`
+//! (same arm through its OPW parameters, see tests/tests/ik_opw.rs) vs the numerical solver, and
+//! calibrated IK (source Fig. 6).
+//!
+//! `cargo bench -p ta40-tests --bench ik -- --warm-up-time 1 --measurement-time 3`
+//!
+//! Every variant runs over the same 64 seeded random reachable poses (FK of configurations
+//! inside the limits) in turn; inputs and outputs go through `black_box`. Before timing, the
+//! analytic solutions are checked (FK(IK(x)) = x) and compared with rs-opw-kinematics'.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rs_opw_kinematics::glam::{DQuat, DVec3};
+use rs_opw_kinematics::kinematic_traits::Kinematics;
+use rs_opw_kinematics::kinematics_impl::OPWKinematics;
+use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
+use rs_opw_kinematics::pose::Pose;
+use std::f64::consts::PI;
+use std::hint::black_box;
+use ta40_model::ik::{self, CalibratedIk, IkOptions, IkTarget};
+use ta40_model::nalgebra::Isometry3;
+use ta40_model::{ErrorModel, FixedVector, Robot, Ta40};
+
+const N: usize = 64;
+
+/// As tests/tests/ik_opw.rs (derivation there).
+fn ta40_opw() -> OPWKinematics {
+    OPWKinematics::new(Parameters {
+        a1: 0.140,
+        a2: -0.085,
+        b: 0.0,
+        c1: 0.290,
+        c2: 0.700,
+        c3: 0.650,
+        c4: 0.200,
+        offsets: [0.0, 0.0, -PI / 2.0, 0.0, 0.0, -PI],
+        sign_corrections: [1; 6],
+        dof: 6,
+    })
+}
+
+fn to_opw(x: &Isometry3<f64>) -> Pose {
+    let t = x.translation.vector;
+    let q = x.rotation.quaternion();
+    Pose::from_parts(DVec3::new(t.x, t.y, t.z), DQuat::from_xyzw(q.i, q.j, q.k, q.w))
+}
+
+struct Rng(u64);
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn qs() -> Vec<[f64; 6]> {
+    let mut r = Rng(0x1c_5eed);
+    (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(Ta40::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                // 0.05 rad inside the limits: the calibrated arm reaches these poses too.
+                *v = lo + 0.05 + (hi - lo - 0.1) * r.unit();
+            }
+            q
+        })
+        .collect()
+}
+
+fn check(qs: &[[f64; 6]], opw: &OPWKinematics) {
+    for q in qs {
+        let x = Ta40::fk(q);
+        let sols = Ta40::ik_all(&x, Some(q));
+        assert!(!sols.is_empty());
+        for s in sols.iter() {
+            let f = Ta40::fk(s);
+            assert!((f.translation.vector - x.translation.vector).norm() < 1e-10);
+            assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
+        }
+        let other = opw.inverse(&to_opw(&x));
+        assert!(other.len() >= sols.len(), "rs-opw-kinematics returns all 8 unfiltered");
+    }
+}
+
+fn bench_ik(c: &mut Criterion) {
+    let qs = qs();
+    let opw = ta40_opw();
+    check(&qs, &opw);
+    let poses: Vec<Isometry3<f64>> = qs.iter().map(Ta40::fk).collect();
+    let opw_poses: Vec<Pose> = poses.iter().map(to_opw).collect();
+    // Warm-start seeds 0.05 rad away from the solution, as in tracking.
+    let near: Vec<[f64; 6]> = qs.iter().map(|q| q.map(|v| v + 0.05)).collect();
+
+    let mut g = c.benchmark_group("ta40_ik");
+    g.bench_function("analytic_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ta40::ik_all(black_box(&poses[i]), None))
+        })
+    });
+    g.bench_function("analytic_all_solutions_sorted_by_seed", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ta40::ik_all(black_box(&poses[i]), Some(black_box(&near[i]))))
+        })
+    });
+    g.bench_function("rs_opw_kinematics_inverse", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(opw.inverse(black_box(&opw_poses[i])))
+        })
+    });
+    let opts = IkOptions::default();
+    g.bench_function("numerical_dls_warm_start", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(ik::solve::<Ta40>(
+                &IkTarget::Pose(*black_box(&poses[i])),
+                &opts,
+                Some(black_box(&near[i])),
+            ))
+        })
+    });
+    g.bench_function("numerical_dls_cold_start", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(ik::solve::<Ta40>(&IkTarget::Pose(*black_box(&poses[i])), &opts, None))
+        })
+    });
+
+    // Calibrated IK: errors of 1 mm / 1 mrad (fixed pattern), chain built once.
+    let mut eps = <<Ta40 as ErrorModel>::Errors as FixedVector>::zeros();
+    let mut r = Rng(7);
+    // Uniform in ±1.7 mm / ±1.7 mrad (σ ≈ 1 mm / 1 mrad).
+    for v in eps.iter_mut() {
+        *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
+    }
+    let cal = CalibratedIk::<Ta40>::new(&eps);
+    for (q, x) in qs.iter().zip(&poses) {
+        let s = cal.solve(x, Some(q)).expect("calibrated IK converges");
+        let e = Ta40::fk_with_errors(&s.q, &eps);
+        assert!((e.translation.vector - x.translation.vector).norm() < 1e-9);
+    }
+    g.bench_function("calibrated_ik", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(cal.solve(black_box(&poses[i]), Some(black_box(&qs[i]))))
+        })
+    });
+    g.bench_function("calibrated_ik_with_chain_setup", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(ik::calibrated_ik::<Ta40>(black_box(&poses[i]), black_box(&eps), Some(&qs[i])))
+        })
+    });
+    g.bench_function("first_order_command", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(ik::first_order_command::<Ta40>(black_box(&poses[i]), black_box(&eps), Some(&qs[i])))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_ik);
+criterion_main!(benches);
