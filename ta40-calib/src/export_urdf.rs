@@ -43,7 +43,7 @@
 //! let mut eps = [0.0; 42];
 //! eps[3] = 1e-3; // εs0: the base tilted by 1 mrad about y
 //! let urdf = calibrated_urdf::<Ta40>(&eps, "example")?;
-//! assert!(urdf.text.contains("calibrated by ta40"));
+//! assert!(urdf.text.contains("Calibrated by ta40"));
 //! assert_eq!(urdf.changed, ["joint_1"]);
 //! assert_eq!(urdf.added_tip, None);
 //! # Ok::<(), ta40_calib::Error>(())

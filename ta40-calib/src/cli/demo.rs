@@ -73,20 +73,28 @@ fn new_demo_dir() -> Result<PathBuf, CliError> {
     }
 }
 
-fn noise_text(n: &NoiseModel) -> String {
+fn noise_text(n: &NoiseModel, kind: ta40_model::Measurement) -> String {
+    let pose = kind == ta40_model::Measurement::Pose;
+    let o = |v: &f64| {
+        if pose {
+            format!(", orientation σ {:.1} µrad", v * 1e6)
+        } else {
+            String::new()
+        }
+    };
     match n {
         NoiseModel::None => "noiseless measurements".into(),
         NoiseModel::Gaussian {
             position,
             orientation,
         } => format!(
-            "Gaussian noise σ {:.1} µm / {:.1} µrad",
+            "Gaussian noise σ {:.1} µm{}",
             position * 1e6,
-            orientation * 1e6
+            o(orientation)
         ),
         NoiseModel::LaserTracker { orientation } => format!(
-            "laser-tracker noise (σ = MPE/2, MPE = 15 µm + 6 µm/m), orientation σ {:.1} µrad",
-            orientation * 1e6
+            "laser-tracker noise (σ = MPE/2, MPE = 15 µm + 6 µm/m){}",
+            o(orientation)
         ),
     }
 }
@@ -119,7 +127,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         "true errors σ {:.3} mm / {:.3} mrad, {}{}",
         config.true_errors.sigma_translation * 1e3,
         config.true_errors.sigma_rotation * 1e3,
-        noise_text(&config.noise),
+        noise_text(&config.noise, kind),
         if registered {
             ", unknown tracker frame (registered)"
         } else {
@@ -209,7 +217,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
                     config.seed,
                     config.true_errors.sigma_translation,
                     config.true_errors.sigma_rotation,
-                    noise_text(&config.noise)
+                    noise_text(&config.noise, kind)
                 ),
             ),
             (
