@@ -279,6 +279,11 @@ fn tracker_frame_data_is_registered() {
         ],
         cwd,
     );
+    // Without --register: calibrated all the same (E_0 absorbs the tracker transform), with a
+    // warning.
+    let (code, _, err) = run(&["calibrate", "--data", "t.csv", "--out", "raw"], cwd);
+    assert_eq!(code, 0);
+    assert!(err.contains("--register"), "{err}");
     let out = ok(
         &["calibrate", "--data", "t.csv", "--register", "--out", "cal"],
         cwd,

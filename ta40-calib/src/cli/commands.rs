@@ -17,6 +17,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use ta40_model::{DescriptionKind, ErrorModel, Measurement};
 
+/// A nominal-model RMS position error above this (m) suggests tracker-frame data.
+const SUSPECT_FRAME_RMS: f64 = 0.05;
+
 /// At most this many joint-limit warnings are printed per file.
 const MAX_WARNINGS: usize = 10;
 
@@ -291,6 +294,14 @@ pub(super) fn calibrate<R: ErrorModel>(
     let c = calibrate_with_progress(&data, holdout.as_ref(), &options, progress)?;
     create_out_dir(&a.out)?;
     print!("{}", c.summary_table());
+    let before = c.training.before.stats.position.rms;
+    if !a.register && before > SUSPECT_FRAME_RMS {
+        eprintln!(
+            "warning: the nominal model misses the data by {before:.3} m RMS: if it is in a \
+             tracker's frame, calibrate with --register (without it the base error E_0 holds \
+             the tracker transform, and the calibrated model is in the tracker's frame)"
+        );
+    }
     let mut facts = vec![("data".to_string(), a.data.display().to_string())];
     if let Some(h) = &a.holdout {
         facts.push(("held-out data".into(), h.display().to_string()));
