@@ -123,6 +123,8 @@ fn run(dir: &Path, target: &Path) -> String {
         .args(["run", "--quiet", "--offline"])
         .current_dir(dir)
         .env("CARGO_TARGET_DIR", target)
+        // No debug info: less work for the first run, which compiles the dependencies.
+        .env("CARGO_PROFILE_DEV_DEBUG", "false")
         .env_remove("CARGO_MANIFEST_DIR")
         .env_remove("RUSTFLAGS")
         .env_remove("CARGO_ENCODED_RUSTFLAGS")
