@@ -25,7 +25,7 @@ pub fn load(source: &Source, manifest_dir: &Path) -> Result<Loaded, DescError> {
     let text = std::fs::read_to_string(&abs_path).map_err(|e| {
         DescError::new(
             file,
-            format!("cannot read the description ({}): {e}", abs_path.display()),
+            format!("cannot read the description: {e} (the path is relative to the directory of the crate's Cargo.toml)"),
         )
     })?;
     load_text(source, &text, abs_path)

@@ -1,6 +1,6 @@
 //! Cross-crate tests of ta40: derived models for every description in `urdf/`, independent
 //! oracles, and helpers shared by the integration tests (`tests/`), the compile-fail suite
-//! (`ui/`) and the benchmarks (`benches/`).
+//! (`compile_fail/ui/`, run by the `ta40-compile-fail` crate) and the benchmarks (`benches/`).
 //!
 //! The models need `ta40-model` alone (`#[derive(ta40_model::Robot)]`), as a user crate that
 //! swaps the description would write them; see [`models`].

@@ -6,7 +6,7 @@
 //! are copied there first. The messages then name the files as the attributes write them, and
 //! the `.stderr` files hold no machine-specific path.
 //!
-//! Regenerate the `.stderr` files with `TRYBUILD=overwrite cargo test -p ta40-tests --test compile_fail`.
+//! Regenerate the `.stderr` files with `TRYBUILD=overwrite cargo test -p ta40-compile-fail`.
 
 use std::path::{Path, PathBuf};
 

@@ -1,0 +1,1 @@
+//! Compile-fail cases live in `ui/`; the runner is `tests/compile_fail.rs`.
