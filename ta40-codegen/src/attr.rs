@@ -8,7 +8,7 @@ pub struct RobotAttr {
     pub source: Source,
     /// `relative_to_base`: calibrate relative to the arm's own base (drop E_0; 6n errors).
     pub relative_to_base: bool,
-    /// The attribute's span, where errors about the description are reported.
+    /// The description path's span, where errors about the description are reported.
     pub span: proc_macro2::Span,
 }
 
@@ -90,7 +90,12 @@ pub fn parse_attr(input: &DeriveInput) -> syn::Result<RobotAttr> {
         Ok(())
     })?;
 
-    let span = attr.span();
+    // Description errors point at the path literal (on stable, a whole attribute's span is only
+    // its `#`).
+    let span = urdf
+        .as_ref()
+        .or(dh.as_ref())
+        .map_or_else(|| attr.span(), LitStr::span);
     let source = match (urdf, dh) {
         (Some(u), None) => Source::Urdf {
             path: u.value(),

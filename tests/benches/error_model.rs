@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use ta40_codegen::analysis;
 use ta40_model::nalgebra::SMatrix;
-use ta40_model::{ErrorModel, Robot, Ta40};
+use ta40_model::Ta40;
 use ta40_tests::sample;
 
 const N_Q: usize = 64;
@@ -69,14 +69,10 @@ fn bench(c: &mut Criterion) {
             });
         };
     }
-    case!("fk (generated)", |q| Ta40::fk(q));
-    case!("J_e (generated)", |q| Ta40::error_jacobian(q));
-    case!("G_e pose (generated)", |q| Ta40::independent_jacobian_pose(
-        q
-    ));
-    case!("G_e position (generated)", |q| {
-        Ta40::independent_jacobian_position(q)
-    });
+    case!("fk (generated)", Ta40::fk);
+    case!("J_e (generated)", Ta40::error_jacobian);
+    case!("G_e pose (generated)", Ta40::independent_jacobian_pose);
+    case!("G_e position (generated)", Ta40::independent_jacobian_position);
     case!("J_e at estimate (generated)", |q| Ta40::error_jacobian_at(
         q,
         &[1e-3; 42]
@@ -84,9 +80,8 @@ fn bench(c: &mut Criterion) {
     case!("J_e runtime analytic (DH table)", |q: &[f64; 6]| {
         analysis::error_jacobian(&model, q, None)
     });
-    case!("J_e finite differences", |q| fd_jacobian(q));
+    case!("J_e finite differences", fd_jacobian);
     grp.finish();
-    let _ = <Ta40 as Robot>::DOF;
 }
 
 criterion_group!(benches, bench);

@@ -267,7 +267,7 @@ impl Model for Ta40RelativeToBase {
 #[test]
 fn relative_to_base_drops_e0() {
     type R = Ta40RelativeToBase;
-    assert!(!R::BASE_ERRORS);
+    const { assert!(!R::BASE_ERRORS) };
     assert_eq!(R::N_ERRORS, 36);
     assert!(R::error_ids().iter().all(|id| id.frame >= 1));
     fk_with_errors_matches_oracle::<R>();

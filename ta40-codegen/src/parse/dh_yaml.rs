@@ -1,7 +1,7 @@
 //! DH YAML → [`DhModel`]. The schema is documented in `urdf/SCHEMA.md` and the README.
 
 use crate::dh::{DhJoint, DhModel, JointKind};
-use crate::error::{line_of, DescError};
+use crate::error::{line_of, yaml_name_line, DescError};
 use crate::parse::urdf::pose;
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -89,7 +89,9 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
     let mut names = BTreeSet::new();
     let mut joints = Vec::with_capacity(raw.joints.len());
     for (i, j) in raw.joints.iter().enumerate() {
-        let line = line_of(text, &format!("name: {}", j.name));
+        // A duplicate is reported where it is repeated, everything else at the joint's entry.
+        let nth = raw.joints[..i].iter().filter(|o| o.name == j.name).count();
+        let line = yaml_name_line(text, &j.name, nth);
         let bad = |msg: String| {
             DescError::new(file, format!("joint {} `{}`: {msg}", i + 1, j.name)).at_line(line)
         };

@@ -2,7 +2,7 @@
 
 use crate::chain::{Chain, ChainJoint};
 use crate::dh::JointKind;
-use crate::error::{line_of, DescError};
+use crate::error::{element_line, DescError};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -19,14 +19,18 @@ pub struct ChainSelection {
 pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain, DescError> {
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| DescError::new(file, format!("cannot parse the URDF: {e}")))?;
-    let err_at =
-        |needle: &str, msg: String| DescError::new(file, msg).at_line(line_of(text, needle));
+    // Errors about an element carry the line of its tag (the `nth` one with that name).
+    let err_at = |element: &str, name: &str, nth: usize, msg: String| {
+        DescError::new(file, msg).at_line(element_line(text, element, name, nth))
+    };
 
     let mut links = BTreeSet::new();
     for l in &robot.links {
         if !links.insert(l.name.as_str()) {
             return Err(err_at(
-                &format!("name=\"{}\"", l.name),
+                "link",
+                &l.name,
+                1,
                 format!("duplicate link name `{}`", l.name),
             ));
         }
@@ -35,21 +39,29 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     let mut parent_joint: BTreeMap<&str, usize> = BTreeMap::new();
     let mut children: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (k, j) in robot.joints.iter().enumerate() {
-        let at = format!("name=\"{}\"", j.name);
         if !joint_names.insert(j.name.as_str()) {
-            return Err(err_at(&at, format!("duplicate joint name `{}`", j.name)));
+            return Err(err_at(
+                "joint",
+                &j.name,
+                1,
+                format!("duplicate joint name `{}`", j.name),
+            ));
         }
         for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
             if !links.contains(l.as_str()) {
                 return Err(err_at(
-                    &at,
+                    "joint",
+                    &j.name,
+                    0,
                     format!("joint `{}`: {role} link `{l}` is not defined", j.name),
                 ));
             }
         }
         if parent_joint.insert(j.child.link.as_str(), k).is_some() {
             return Err(err_at(
-                &at,
+                "joint",
+                &j.name,
+                0,
                 format!(
                     "link `{}` is the child of more than one joint (not a tree)",
                     j.child.link
@@ -164,8 +176,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     )];
     for (pos, &k) in path.iter().enumerate() {
         let j = &robot.joints[k];
-        let at = format!("name=\"{}\"", j.name);
-        let bad = |msg: String| err_at(&at, format!("joint `{}`: {msg}", j.name));
+        let bad = |msg: String| err_at("joint", &j.name, 0, format!("joint `{}`: {msg}", j.name));
         let origin = pose(&j.origin.xyz.0, &j.origin.rpy.0).ok_or_else(|| {
             bad("<origin> has a non-finite value (NaN or inf) in xyz or rpy".into())
         })?;
