@@ -41,7 +41,10 @@ fn ta40_opw() -> OPWKinematics {
 fn to_opw(x: &Isometry3<f64>) -> Pose {
     let t = x.translation.vector;
     let q = x.rotation.quaternion();
-    Pose::from_parts(DVec3::new(t.x, t.y, t.z), DQuat::from_xyzw(q.i, q.j, q.k, q.w))
+    Pose::from_parts(
+        DVec3::new(t.x, t.y, t.z),
+        DQuat::from_xyzw(q.i, q.j, q.k, q.w),
+    )
 }
 
 struct Rng(u64);
@@ -81,7 +84,10 @@ fn check(qs: &[[f64; 6]], opw: &OPWKinematics) {
             assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
         }
         let other = opw.inverse(&to_opw(&x));
-        assert!(other.len() >= sols.len(), "rs-opw-kinematics returns all 8 unfiltered");
+        assert!(
+            other.len() >= sols.len(),
+            "rs-opw-kinematics returns all 8 unfiltered"
+        );
     }
 }
 
@@ -106,7 +112,10 @@ fn bench_ik(c: &mut Criterion) {
         let mut i = 0;
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(Ta40::ik_all(black_box(&poses[i]), Some(black_box(&near[i]))))
+            black_box(Ta40::ik_all(
+                black_box(&poses[i]),
+                Some(black_box(&near[i])),
+            ))
         })
     });
     g.bench_function("rs_opw_kinematics_inverse", |b| {
@@ -132,7 +141,11 @@ fn bench_ik(c: &mut Criterion) {
         let mut i = 0;
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(ik::solve::<Ta40>(&IkTarget::Pose(*black_box(&poses[i])), &opts, None))
+            black_box(ik::solve::<Ta40>(
+                &IkTarget::Pose(*black_box(&poses[i])),
+                &opts,
+                None,
+            ))
         })
     });
 
@@ -160,18 +173,108 @@ fn bench_ik(c: &mut Criterion) {
         let mut i = 0;
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(ik::calibrated_ik::<Ta40>(black_box(&poses[i]), black_box(&eps), Some(&qs[i])))
+            black_box(ik::calibrated_ik::<Ta40>(
+                black_box(&poses[i]),
+                black_box(&eps),
+                Some(&qs[i]),
+            ))
         })
     });
     g.bench_function("first_order_command", |b| {
         let mut i = 0;
         b.iter(|| {
             i = (i + 1) % N;
-            black_box(ik::first_order_command::<Ta40>(black_box(&poses[i]), black_box(&eps), Some(&qs[i])))
+            black_box(ik::first_order_command::<Ta40>(
+                black_box(&poses[i]),
+                black_box(&eps),
+                Some(&qs[i]),
+            ))
         })
     });
     g.finish();
 }
 
-criterion_group!(benches, bench_ik);
+/// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// Per-call *CPU* time: the least over 5 rounds of `reps / 5` calls. Unlike criterion's
+/// wall-clock figures it does not count time the thread waits while other processes use the
+/// cores (the development machine's 2 cores usually are shared); the minimum drops rounds
+/// slowed by cache or frequency effects of that sharing.
+fn cpu_per_call(reps: usize, mut f: impl FnMut(usize)) -> Option<f64> {
+    for i in 0..reps / 10 {
+        f(i);
+    }
+    let round = reps / 5;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = thread_cpu_ns()?;
+        for i in 0..round {
+            f(i);
+        }
+        best = best.min((thread_cpu_ns()? - t0) as f64 / round as f64);
+    }
+    Some(best)
+}
+
+/// Prints the CPU-time figures next to criterion's.
+fn cpu_time_report(_: &mut Criterion) {
+    let qs = qs();
+    let opw = ta40_opw();
+    let poses: Vec<Isometry3<f64>> = qs.iter().map(Ta40::fk).collect();
+    let opw_poses: Vec<Pose> = poses.iter().map(to_opw).collect();
+    let mut eps = <<Ta40 as ErrorModel>::Errors as FixedVector>::zeros();
+    let mut r = Rng(7);
+    for v in eps.iter_mut() {
+        *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
+    }
+    let cal = CalibratedIk::<Ta40>::new(&eps);
+    let reps = 200_000;
+    let rows: [(&str, Option<f64>); 4] = [
+        (
+            "analytic_all_solutions",
+            cpu_per_call(reps, |i| {
+                black_box(Ta40::ik_all(black_box(&poses[i % N]), None));
+            }),
+        ),
+        (
+            "rs_opw_kinematics_inverse",
+            cpu_per_call(reps, |i| {
+                black_box(opw.inverse(black_box(&opw_poses[i % N])));
+            }),
+        ),
+        (
+            "calibrated_ik",
+            cpu_per_call(reps / 4, |i| {
+                black_box(cal.solve(black_box(&poses[i % N]), Some(&qs[i % N])).ok());
+            }),
+        ),
+        (
+            "numerical_dls_warm_start",
+            cpu_per_call(reps / 4, |i| {
+                let seed = qs[i % N].map(|v| v + 0.05);
+                black_box(
+                    ik::solve::<Ta40>(
+                        &IkTarget::Pose(poses[i % N]),
+                        &IkOptions::default(),
+                        Some(&seed),
+                    )
+                    .ok(),
+                );
+            }),
+        ),
+    ];
+    println!("\nCPU time per call (thread CPU time, least of 5 rounds; independent of other load):");
+    for (name, t) in rows {
+        match t {
+            Some(ns) => println!("  ta40_ik/{name:<32} {:>8.3} µs", ns / 1e3),
+            None => println!("  ta40_ik/{name:<32} (no /proc/thread-self/schedstat)"),
+        }
+    }
+}
+
+criterion_group!(benches, bench_ik, cpu_time_report);
 criterion_main!(benches);

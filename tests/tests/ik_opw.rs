@@ -37,7 +37,10 @@ pub fn ta40_opw() -> OPWKinematics {
 fn to_opw(x: &Isometry3<f64>) -> Pose {
     let t = x.translation.vector;
     let q = x.rotation.quaternion();
-    Pose::from_parts(DVec3::new(t.x, t.y, t.z), DQuat::from_xyzw(q.i, q.j, q.k, q.w))
+    Pose::from_parts(
+        DVec3::new(t.x, t.y, t.z),
+        DQuat::from_xyzw(q.i, q.j, q.k, q.w),
+    )
 }
 
 fn from_opw(p: &Pose) -> Isometry3<f64> {
@@ -100,23 +103,33 @@ fn opw_and_generated_ik_agree() {
         let inside: Vec<[f64; 6]> = other
             .iter()
             .filter(|s| {
-                s.iter().zip(Ta40::joints()).all(|(v, j)| {
-                    ta40_model::ik::wrap_into_limits(j, *v, None).is_some()
-                })
+                s.iter()
+                    .zip(Ta40::joints())
+                    .all(|(v, j)| ta40_model::ik::wrap_into_limits(j, *v, None).is_some())
             })
             .copied()
             .collect();
         for s in &inside {
             let (p, r) = {
                 let f = Ta40::fk(s);
-                ((f.translation.vector - x.translation.vector).norm(), f.rotation.angle_to(&x.rotation))
+                (
+                    (f.translation.vector - x.translation.vector).norm(),
+                    f.rotation.angle_to(&x.rotation),
+                )
             };
             if p < 1e-9 && r < 1e-9 {
-                assert!(mine.iter().any(|m| same(m, s)), "OPW solution {s:?} missing from {:?}", mine.as_slice());
+                assert!(
+                    mine.iter().any(|m| same(m, s)),
+                    "OPW solution {s:?} missing from {:?}",
+                    mine.as_slice()
+                );
             }
         }
         for m in mine.iter() {
-            assert!(inside.iter().any(|s| same(m, s)), "our solution {m:?} not among OPW's {inside:?}");
+            assert!(
+                inside.iter().any(|s| same(m, s)),
+                "our solution {m:?} not among OPW's {inside:?}"
+            );
         }
         theirs += inside.len();
         ours += mine.len();

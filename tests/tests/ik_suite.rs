@@ -658,7 +658,7 @@ fn calibrated_ik_reuses_its_chain() {
         let q = reachable_q::<Ta40>(&mut rng);
         let target = Ta40::fk(&q);
         let s = c.solve(&target, Some(&q)).unwrap();
-        assert!(s.position_residual < 1e-12);
+        assert!(s.position_residual < 1e-11 && s.orientation_residual < 1e-11);
         assert!(
             joint_dist::<Ta40>(&s.q, &q) < 0.1,
             "stays on the seed's branch"

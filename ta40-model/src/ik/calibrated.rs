@@ -12,8 +12,13 @@
 //! With identified independent errors `ε*`, pass `R::expand_pose(&ε*)` (or
 //! `expand_position`): the expanded vector gives the same end-effector errors to first order.
 
+// Matrix code indexes rows and columns explicitly.
+#![allow(clippy::needless_range_loop)]
+
 use super::jacobian::{Jacobian, MAX_DOF};
-use super::numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
+use super::numerical::{
+    cholesky_solve, project, solve, solve_with, IkError, IkOptions, IkSolution, IkTarget,
+};
 use super::pieper::Rigid;
 use super::AnalyticIk;
 use crate::{error_transform, ErrorModel, FixedMatrix, JointKind};
@@ -49,6 +54,83 @@ fn to_isometry(t: &Rigid) -> Isometry3<f64> {
         Translation3::new(t.p[0], t.p[1], t.p[2]),
         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m)),
     )
+}
+
+/// `J x = e` for a 6×6 Jacobian by Gaussian elimination with partial pivoting; `None` when a
+/// pivot is below 1e-9 of the largest column entry (near-singular: use damped least squares).
+fn solve6(j: &Jacobian, e: &[f64; 6]) -> Option<[f64; 6]> {
+    // Row-major augmented matrix.
+    let mut a = [[0.0f64; 7]; 6];
+    let mut scale = 0.0f64;
+    for r in 0..6 {
+        for c in 0..6 {
+            a[r][c] = j.cols[c][r];
+            scale = scale.max(a[r][c].abs());
+        }
+        a[r][6] = e[r];
+    }
+    for c in 0..6 {
+        let mut p = c;
+        for r in c + 1..6 {
+            if a[r][c].abs() > a[p][c].abs() {
+                p = r;
+            }
+        }
+        if a[p][c].abs() <= 1e-9 * scale {
+            return None;
+        }
+        a.swap(c, p);
+        let inv = 1.0 / a[c][c];
+        for r in c + 1..6 {
+            let f = a[r][c] * inv;
+            if f != 0.0 {
+                for k in c..7 {
+                    a[r][k] -= f * a[c][k];
+                }
+            }
+        }
+    }
+    let mut x = [0.0; 6];
+    for r in (0..6).rev() {
+        let mut v = a[r][6];
+        for k in r + 1..6 {
+            v -= a[r][k] * x[k];
+        }
+        x[r] = v / a[r][r];
+    }
+    Some(x)
+}
+
+/// `[Δp; δφ]` from `actual` to `target` on rotation matrices: `δφ = log(R_t·R_aᵀ)`.
+#[inline]
+fn rigid_residual(t: &Rigid, a: &Rigid) -> [f64; 6] {
+    // E = R_t · R_aᵀ.
+    let mut e = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            e[i][j] = t.r[i][0] * a.r[j][0] + t.r[i][1] * a.r[j][1] + t.r[i][2] * a.r[j][2];
+        }
+    }
+    let v = [
+        0.5 * (e[2][1] - e[1][2]),
+        0.5 * (e[0][2] - e[2][0]),
+        0.5 * (e[1][0] - e[0][1]),
+    ];
+    let sn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let cs = 0.5 * (e[0][0] + e[1][1] + e[2][2] - 1.0);
+    let k = if sn < 1e-300 {
+        1.0
+    } else {
+        super::fastmath::atan2(sn, cs) / sn
+    };
+    [
+        t.p[0] - a.p[0],
+        t.p[1] - a.p[1],
+        t.p[2] - a.p[2],
+        k * v[0],
+        k * v[1],
+        k * v[2],
+    ]
 }
 
 impl<R: ErrorModel> CalibratedChain<R> {
@@ -101,10 +183,9 @@ impl<R: ErrorModel> CalibratedChain<R> {
         }
     }
 
-    /// `T · Rz(θ)` in place.
+    /// `T · Rz(θ)` in place, from cos θ and sin θ.
     #[inline(always)]
-    fn rot_z(t: &mut Rigid, theta: f64) {
-        let (s, c) = theta.sin_cos();
+    fn rot_z(t: &mut Rigid, (c, s): (f64, f64)) {
         for row in &mut t.r {
             let (x, y) = (row[0], row[1]);
             row[0] = c * x + s * y;
@@ -112,20 +193,43 @@ impl<R: ErrorModel> CalibratedChain<R> {
         }
     }
 
+    /// (cos, sin) of each joint's rotation about z: `q_i + θ⁰_i` (revolute) or `θ⁰_i`.
+    #[inline(always)]
+    fn angles(&self, q: &[f64]) -> [(f64, f64); MAX_DOF] {
+        let mut cs = [(1.0, 0.0); MAX_DOF];
+        for (i, l) in self.links[..self.n].iter().enumerate() {
+            let a = match l.kind {
+                JointKind::Revolute => q[i] + l.theta0,
+                JointKind::Prismatic => l.theta0,
+            };
+            let (s, c) = a.sin_cos();
+            cs[i] = (c, s);
+        }
+        cs
+    }
+
     /// Walks the chain; `f(i, frame before joint i's motion)` sees joint i's axis frame.
     #[inline(always)]
-    fn walk(&self, q: &[f64], mut f: impl FnMut(usize, &Rigid)) -> Rigid {
+    fn walk(&self, q: &[f64], f: impl FnMut(usize, &Rigid)) -> Rigid {
+        self.walk_cs(q, &self.angles(q), f)
+    }
+
+    /// [`Self::walk`] with the joints' (cos, sin) given.
+    #[inline(always)]
+    fn walk_cs(
+        &self,
+        q: &[f64],
+        cs: &[(f64, f64); MAX_DOF],
+        mut f: impl FnMut(usize, &Rigid),
+    ) -> Rigid {
         let mut t = self.start;
         for (i, l) in self.links[..self.n].iter().enumerate() {
             f(i, &t);
-            match l.kind {
-                JointKind::Revolute => Self::rot_z(&mut t, q[i] + l.theta0),
-                JointKind::Prismatic => {
-                    Self::rot_z(&mut t, l.theta0);
-                    let z = [t.r[0][2], t.r[1][2], t.r[2][2]];
-                    for (pk, zk) in t.p.iter_mut().zip(z) {
-                        *pk += q[i] * zk;
-                    }
+            Self::rot_z(&mut t, cs[i]);
+            if l.kind == JointKind::Prismatic {
+                let z = [t.r[0][2], t.r[1][2], t.r[2][2]];
+                for (pk, zk) in t.p.iter_mut().zip(z) {
+                    *pk += q[i] * zk;
                 }
             }
             t = t.then(&l.tail);
@@ -133,15 +237,14 @@ impl<R: ErrorModel> CalibratedChain<R> {
         t.then(&self.tool)
     }
 
-    /// Tool pose of the errored arm, equal to `R::fk_with_errors(q, eps)`.
-    pub fn fk(&self, q: &R::Joints) -> Isometry3<f64> {
-        to_isometry(&self.walk(q.as_ref(), |_, _| {}))
+    /// Tool frame and geometric Jacobian of the errored chain, as a [`Rigid`].
+    fn tool_and_jacobian(&self, q: &[f64]) -> (Rigid, Jacobian) {
+        self.tool_and_jacobian_cs(q, &self.angles(q))
     }
 
-    /// Tool pose and geometric Jacobian of the errored chain.
-    pub fn fk_and_jacobian(&self, q: &R::Joints) -> (Isometry3<f64>, Jacobian) {
+    fn tool_and_jacobian_cs(&self, q: &[f64], cs: &[(f64, f64); MAX_DOF]) -> (Rigid, Jacobian) {
         let mut axes = [([0.0; 3], [0.0; 3]); MAX_DOF];
-        let tool = self.walk(q.as_ref(), |i, t| {
+        let tool = self.walk_cs(q, cs, |i, t| {
             axes[i] = ([t.r[0][2], t.r[1][2], t.r[2][2]], t.p);
         });
         let p = Vector3::from(tool.p);
@@ -155,7 +258,107 @@ impl<R: ErrorModel> CalibratedChain<R> {
                 &p,
             );
         }
+        (tool, j)
+    }
+
+    /// Tool pose of the errored arm, equal to `R::fk_with_errors(q, eps)`.
+    pub fn fk(&self, q: &R::Joints) -> Isometry3<f64> {
+        to_isometry(&self.walk(q.as_ref(), |_, _| {}))
+    }
+
+    /// Tool pose and geometric Jacobian of the errored chain.
+    pub fn fk_and_jacobian(&self, q: &R::Joints) -> (Isometry3<f64>, Jacobian) {
+        let (tool, j) = self.tool_and_jacobian(q.as_ref());
         (to_isometry(&tool), j)
+    }
+
+    /// Newton on the errored chain from `q`: `J Δq = e` by damped least squares with a tiny
+    /// damping (1e-12 m²), steps limited to `opts.max_step`, joint limits projected. `None`
+    /// when `opts` tolerances are not met within `opts.max_iterations`.
+    pub fn newton(
+        &self,
+        joints: &[crate::JointSpec],
+        target: &Isometry3<f64>,
+        q: &R::Joints,
+        opts: &IkOptions,
+    ) -> Option<IkSolution<R::Joints>> {
+        let tgt = Rigid::from_isometry(target);
+        let mut q = *q;
+        let mut cs = self.angles(q.as_ref());
+        for it in 0..=opts.max_iterations {
+            let (tool, jac) = self.tool_and_jacobian_cs(q.as_ref(), &cs);
+            let e = rigid_residual(&tgt, &tool);
+            let pr = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+            let or = (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt();
+            if pr <= opts.position_tolerance && or <= opts.orientation_tolerance {
+                return Some(IkSolution {
+                    q,
+                    position_residual: pr,
+                    orientation_residual: or,
+                    iterations: it,
+                    start: 0,
+                });
+            }
+            if it == opts.max_iterations || !(pr.is_finite() && or.is_finite()) {
+                return None;
+            }
+            let mut dq = [0.0; MAX_DOF];
+            // Six joints and a well-conditioned J: solve J Δq = e directly; otherwise (or near a
+            // singularity) damped least squares Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e.
+            let square = if jac.n == 6 { solve6(&jac, &e) } else { None };
+            if let Some(x) = square {
+                dq[..6].copy_from_slice(&x);
+            } else {
+                let mut a = [[0.0f64; 6]; 6];
+                for col in &jac.cols[..jac.n] {
+                    for r in 0..6 {
+                        for c in 0..=r {
+                            a[r][c] += col[r] * col[c];
+                        }
+                    }
+                }
+                for r in 0..6 {
+                    a[r][r] += 1e-12;
+                    for c in 0..r {
+                        a[c][r] = a[r][c];
+                    }
+                }
+                let y = cholesky_solve(&mut a, &e, 6)?;
+                for (i, col) in jac.cols[..jac.n].iter().enumerate() {
+                    dq[i] = (0..6).map(|r| col[r] * y[r]).sum();
+                }
+            }
+            let big = dq[..jac.n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let scale = if big > opts.max_step {
+                opts.max_step / big
+            } else {
+                1.0
+            };
+            let before = q;
+            for (i, v) in q.as_mut().iter_mut().enumerate() {
+                *v += scale * dq[i];
+            }
+            q = project(joints, q);
+            // Joint (cos, sin) turned by the step: a short series for small steps (error
+            // below Δ⁶/720), sin_cos otherwise.
+            for (i, l) in self.links[..self.n].iter().enumerate() {
+                if l.kind != JointKind::Revolute {
+                    continue;
+                }
+                let d = q.as_ref()[i] - before.as_ref()[i];
+                if d.abs() < 1e-3 {
+                    let d2 = d * d;
+                    let cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+                    let sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+                    let (c, s) = cs[i];
+                    cs[i] = (c * cd - s * sd, s * cd + c * sd);
+                } else {
+                    let (s, c) = (q.as_ref()[i] + l.theta0).sin_cos();
+                    cs[i] = (c, s);
+                }
+            }
+        }
+        None
     }
 }
 
@@ -163,7 +366,8 @@ impl<R: ErrorModel> CalibratedChain<R> {
 #[derive(Debug, Clone, Copy)]
 pub struct CalibratedIk<R: ErrorModel + AnalyticIk> {
     pub chain: CalibratedChain<R>,
-    /// Newton settings on the errored chain (defaults: 1e-12 m / 1e-12 rad, 12 iterations).
+    /// Newton settings on the errored chain (1e-11 m / 1e-11 rad, 12 iterations; the damping
+    /// and restart fields are not used there).
     pub newton: IkOptions,
     /// Settings of the numerical fallback (no analytic start, or Newton did not converge).
     pub fallback: IkOptions,
@@ -174,6 +378,8 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
         CalibratedIk {
             chain: CalibratedChain::new(eps),
             newton: IkOptions {
+                position_tolerance: 1e-11,
+                orientation_tolerance: 1e-11,
                 max_iterations: 12,
                 restarts: 0,
                 initial_damping: 1e-12,
@@ -191,15 +397,15 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
         target: &Isometry3<f64>,
         seed: Option<&R::Joints>,
     ) -> Result<IkSolution<R::Joints>, IkError<R::Joints>> {
-        let t = IkTarget::Pose(*target);
-        let eval = |q: &R::Joints| self.chain.fk_and_jacobian(q);
         if let Some(starts) = R::ik_analytic(target, seed) {
             for s in starts.iter() {
-                if let Ok(sol) = solve_with(R::joints(), eval, &t, &self.newton, Some(s)) {
+                if let Some(sol) = self.chain.newton(R::joints(), target, s, &self.newton) {
                     return Ok(sol);
                 }
             }
         }
+        let t = IkTarget::Pose(*target);
+        let eval = |q: &R::Joints| self.chain.fk_and_jacobian(q);
         solve_with(R::joints(), eval, &t, &self.fallback, seed)
     }
 }

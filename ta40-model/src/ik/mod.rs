@@ -30,6 +30,7 @@
 //! ```
 
 mod calibrated;
+mod fastmath;
 mod jacobian;
 mod numerical;
 pub mod pieper;

@@ -274,7 +274,7 @@ fn lm<J: FixedVector>(
 }
 
 /// In-place Cholesky of the leading `m × m` block and solve; `None` when not positive definite.
-fn cholesky_solve(a: &mut [[f64; 6]; 6], b: &[f64; 6], m: usize) -> Option<[f64; 6]> {
+pub(super) fn cholesky_solve(a: &mut [[f64; 6]; 6], b: &[f64; 6], m: usize) -> Option<[f64; 6]> {
     for j in 0..m {
         let mut d = a[j][j];
         for k in 0..j {
@@ -312,7 +312,7 @@ fn cholesky_solve(a: &mut [[f64; 6]; 6], b: &[f64; 6], m: usize) -> Option<[f64;
 }
 
 /// Clamps every joint with limits into them.
-fn project<J: FixedVector>(joints: &[JointSpec], mut q: J) -> J {
+pub(super) fn project<J: FixedVector>(joints: &[JointSpec], mut q: J) -> J {
     for (v, j) in q.as_mut().iter_mut().zip(joints) {
         if let Some((lo, hi)) = j.limits {
             *v = v.clamp(lo, hi);

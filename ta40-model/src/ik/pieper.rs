@@ -190,7 +190,7 @@ fn g_coefficients(k: &PieperParams) -> ([Lin3; 3], Lin3) {
 /// One joint angle by atan2 from an (unnormalised) cosine/sine pair.
 #[inline(always)]
 fn angle(c: f64, s: f64) -> f64 {
-    s.atan2(c)
+    super::fastmath::atan2(s, c)
 }
 
 /// All solutions of the arm for `target` (world tool pose); see the module docs.
@@ -223,7 +223,7 @@ pub fn solve(
     let (g, f) = g_coefficients(k);
 
     // θ3 candidates.
-    let mut th3 = [0.0; super::poly::TRIG_ROOTS];
+    let mut th3 = [(0.0, 1.0, 0.0); super::poly::TRIG_ROOTS];
     let n3 = match k.case {
         PieperCase::General => {
             let l1 = [r2 - f[0], -f[1], -f[2]];
@@ -237,18 +237,24 @@ pub fn solve(
             for i in 0..6 {
                 p[i] = wa * s1[i] + wb * s2[i] - wc * (h[i] - g3s[i]);
             }
-            let (r, n) = super::poly::trig_roots(&p);
+            let (r, n) = super::poly::trig_roots_cs(&p);
             th3 = r;
             n
         }
         PieperCase::A1Zero => {
             let (r, n) = super::poly::trig_linear(f[1], f[2], r2 - f[0]);
-            th3[..2].copy_from_slice(&r);
+            for i in 0..n {
+                let (s, c) = r[i].sin_cos();
+                th3[i] = (r[i], c, s);
+            }
             n
         }
         PieperCase::SinAlpha1Zero => {
             let (r, n) = super::poly::trig_linear(g[2][1], g[2][2], z / ca1 - g[2][0]);
-            th3[..2].copy_from_slice(&r);
+            for i in 0..n {
+                let (s, c) = r[i].sin_cos();
+                th3[i] = (r[i], c, s);
+            }
             n
         }
     };
@@ -265,8 +271,7 @@ pub fn solve(
     }
     let seed_theta = |i: usize| seed.map_or(k.theta0[i], |s| s[i] + k.theta0[i]);
 
-    for &t3 in &th3[..n3] {
-        let (s3, c3) = t3.sin_cos();
+    for &(t3, c3, s3) in &th3[..n3] {
         let g1 = ev(&g[0], c3, s3);
         let g2 = ev(&g[1], c3, s3);
         let g3 = ev(&g[2], c3, s3);
@@ -363,7 +368,17 @@ pub fn solve(
                 if res.is_nan() || res > k.tolerance {
                     continue;
                 }
-                wrist(k, joints, seed, &rt, th, cs1, cs2v, cs3, &mut out);
+                // Joints 1–3 inside their limits before the wrist is solved.
+                let mut q123 = [0.0; 3];
+                let inside = (0..3).all(|i| {
+                    let prefer = seed.map(|s| s[i]);
+                    wrap_into_limits(&joints[i], th[i] - k.theta0[i], prefer)
+                        .map(|v| q123[i] = v)
+                        .is_some()
+                });
+                if inside {
+                    wrist(k, joints, seed, &rt, q123, cs1, cs2v, cs3, &mut out);
+                }
             }
         }
     }
@@ -403,7 +418,7 @@ fn wrist(
     joints: &[JointSpec],
     seed: Option<&[f64; 6]>,
     rt: &[[f64; 3]; 3],
-    th: [f64; 3],
+    q123: [f64; 3],
     (c1, s1): (f64, f64),
     (c2, s2): (f64, f64),
     (c3, s3): (f64, f64),
@@ -431,9 +446,9 @@ fn wrist(
     let s5abs = (rho2 - vy * vy).max(0.0).sqrt() / sa5.abs();
     let singular = rho2 < TINY2;
     let push = |th4: f64, th5: f64, th6: f64, out: &mut Solutions<[f64; 6]>| {
-        let th = [th[0], th[1], th[2], th4, th5, th6];
-        let mut q = [0.0; 6];
-        for i in 0..6 {
+        let th = [0.0, 0.0, 0.0, th4, th5, th6];
+        let mut q = [q123[0], q123[1], q123[2], 0.0, 0.0, 0.0];
+        for i in 3..6 {
             let prefer = seed.map(|s| s[i]);
             match wrap_into_limits(&joints[i], th[i] - k.theta0[i], prefer) {
                 Some(v) => q[i] = v,

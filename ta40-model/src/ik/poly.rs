@@ -78,13 +78,10 @@ pub fn cubic_largest(a: f64, b: f64, c: f64) -> f64 {
     let r = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
     let q3 = q * q * q;
     let mut x = if r * r < q3 {
-        // Three real roots; the largest is −2√Q cos((θ + 2π)/3) − a/3 … pick by evaluation.
+        // Three real roots −2√Q cos((θ + 2πk)/3) − a/3, θ ∈ [0, π]; the largest is k = 1
+        // (its angle is in [2π/3, π], the most negative cosine).
         let th = (r / q3.sqrt()).clamp(-1.0, 1.0).acos();
-        let sq = -2.0 * q.sqrt();
-        let r0 = sq * (th / 3.0).cos();
-        let r1 = sq * ((th + 2.0 * PI) / 3.0).cos();
-        let r2 = sq * ((th - 2.0 * PI) / 3.0).cos();
-        r0.max(r1).max(r2) - a / 3.0
+        -2.0 * q.sqrt() * ((th + 2.0 * PI) / 3.0).cos() - a / 3.0
     } else {
         let big = -r.signum_nonzero() * (r.abs() + (r * r - q3).sqrt()).cbrt();
         let small = if big != 0.0 { q / big } else { 0.0 };
@@ -290,6 +287,13 @@ fn trig_rotate(p: &Trig2, k: usize) -> Trig2 {
 /// coefficient is `P` at φ = π; the variable is first rotated by a multiple of π/2 so that this
 /// value is the largest of the four, keeping every root at moderate |u|.
 pub fn trig_roots(p: &Trig2) -> ([f64; TRIG_ROOTS], usize) {
+    let (r, n) = trig_roots_cs(p);
+    (r.map(|t| t.0), n)
+}
+
+/// [`trig_roots`] with each root's cosine and sine: `(θ, cos θ, sin θ)`, computed from
+/// `u = tan(φ/2)` without trigonometric calls on the common path.
+pub fn trig_roots_cs(p: &Trig2) -> ([(f64, f64, f64); TRIG_ROOTS], usize) {
     // P at θ = π, 3π/2, 0, π/2 is the u⁴ coefficient for rotations k = 0, 1, 2, 3.
     let at = [
         p[0] - p[1] + p[3],
@@ -312,63 +316,69 @@ pub fn trig_roots(p: &Trig2) -> ([f64; TRIG_ROOTS], usize) {
         r[0] + r[1] + r[3],
     ];
     let (u, n) = quartic(quart);
-    let mut out = [0.0; TRIG_ROOTS];
+    let mut out = [(0.0, 1.0, 0.0); TRIG_ROOTS];
     let mut m = 0;
     let pscale = p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let gamma = k as f64 * FRAC_PI_2;
-    for i in 0..n {
-        let mut th = 2.0 * u[i].atan() + gamma;
-        // Newton in θ on the unrotated polynomial.
-        for _ in 0..3 {
-            let (s, c) = th.sin_cos();
-            let (f, d) = trig_eval(p, c, s);
-            if d == 0.0 {
-                break;
-            }
+    for &ui in &u[..n] {
+        // cos φ, sin φ from u, then θ = φ + kπ/2 (exact permutation).
+        let w = 1.0 / (1.0 + ui * ui);
+        let (cp, sp) = ((1.0 - ui * ui) * w, 2.0 * ui * w);
+        let (mut c, mut s) = match k {
+            0 => (cp, sp),
+            1 => (-sp, cp),
+            2 => (-cp, -sp),
+            _ => (sp, -cp),
+        };
+        let mut th = 2.0 * super::fastmath::atan2(ui, 1.0) + gamma;
+        let (f, d) = trig_eval(p, c, s);
+        if d.abs() > NEAR_TANGENT * pscale {
+            // One Newton step in θ (the root is already polished in u); cos and sin follow
+            // to first order in the step (its square is below rounding).
             let step = f / d;
-            if step.abs() > 1e-4 {
-                break;
+            if step.abs() < 1e-6 {
+                th -= step;
+                (c, s) = (c + s * step, s - c * step);
             }
-            th -= step;
-            if step.abs() < 1e-15 {
-                break;
-            }
+            push_root(&mut out, &mut m, (th, c, s));
+            continue;
         }
         // A double root (tangency: elbow or shoulder singularity) that rounding split or made
         // complex: P alone locates it to √ε only. Find the extremum θ* (P′ = 0, to rounding);
-        // when P(θ*) is clearly across zero the two roots are θ* ± √(−2P/P″) (then polished),
-        // otherwise θ* is the double root.
-        let (s, c) = th.sin_cos();
-        if trig_eval(p, c, s).1.abs() <= NEAR_TANGENT * pscale {
-            let mut ts = th;
-            for _ in 0..4 {
-                let (s, c) = ts.sin_cos();
-                let d = trig_eval(p, c, s).1;
-                let dd = trig_second(p, c, s);
-                if dd == 0.0 || (d / dd).abs() > 1e-2 {
-                    break;
-                }
-                ts -= d / dd;
-            }
+        // when P(θ*) is across zero the two roots are θ* ± √(−2P/P″) (then polished),
+        // otherwise θ* is the double root. (At an exact tangency rounding may split it: two
+        // roots ~√ε apart, both valid.)
+        let th = polish(p, th);
+        let mut ts = th;
+        for _ in 0..4 {
             let (s, c) = ts.sin_cos();
-            let f = trig_eval(p, c, s).0;
+            let d = trig_eval(p, c, s).1;
             let dd = trig_second(p, c, s);
-            // (At an exact tangency rounding may split it: two roots ~√ε apart, both valid.)
-            let (cands, k) = if f * dd < 0.0 {
-                let delta = (-2.0 * f / dd).sqrt();
-                ([polish(p, ts - delta), polish(p, ts + delta)], 2)
-            } else {
-                ([ts, ts], 1)
-            };
-            // Only a refinement of this root (within 1e-5 rad) replaces it.
-            if cands[..k].iter().any(|r| angle_between(*r, th) <= 1e-5) {
-                for &r in &cands[..k] {
-                    push_root(&mut out, &mut m, r);
-                }
-                continue;
+            if dd == 0.0 || (d / dd).abs() > 1e-2 {
+                break;
             }
+            ts -= d / dd;
         }
-        push_root(&mut out, &mut m, th);
+        let (s, c) = ts.sin_cos();
+        let f = trig_eval(p, c, s).0;
+        let dd = trig_second(p, c, s);
+        let (cands, nc) = if f * dd < 0.0 {
+            let delta = (-2.0 * f / dd).sqrt();
+            ([polish(p, ts - delta), polish(p, ts + delta)], 2)
+        } else {
+            ([ts, ts], 1)
+        };
+        // Only a refinement of this root (within 1e-5 rad) replaces it.
+        let refined = cands[..nc].iter().any(|r| angle_between(*r, th) <= 1e-5);
+        let roots = if refined {
+            &cands[..nc]
+        } else {
+            core::slice::from_ref(&th)
+        };
+        for &r in roots {
+            let (s, c) = r.sin_cos();
+            push_root(&mut out, &mut m, (r, c, s));
+        }
     }
     (out, m)
 }
@@ -391,15 +401,16 @@ fn angle_between(a: f64, b: f64) -> f64 {
     e.min(2.0 * PI - e)
 }
 
-/// Appends θ wrapped into (−π, π] unless it coincides (1e-9 rad) with a root already there.
-fn push_root(out: &mut [f64; TRIG_ROOTS], m: &mut usize, th: f64) {
-    let mut th = th.rem_euclid(2.0 * PI);
+/// Appends `(θ, cos θ, sin θ)` with θ wrapped into (−π, π] unless θ coincides (1e-9 rad) with a
+/// root already there.
+fn push_root(out: &mut [(f64, f64, f64); TRIG_ROOTS], m: &mut usize, r: (f64, f64, f64)) {
+    let mut th = r.0.rem_euclid(2.0 * PI);
     if th > PI {
         th -= 2.0 * PI;
     }
-    let new = out[..*m].iter().all(|r| angle_between(*r, th) > 1e-9);
+    let new = out[..*m].iter().all(|o| angle_between(o.0, th) > 1e-9);
     if new && *m < TRIG_ROOTS {
-        out[*m] = th;
+        out[*m] = (th, r.1, r.2);
         *m += 1;
     }
 }

@@ -107,7 +107,7 @@ pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f6
     }
     // The representative nearest to the preferred value (or to 0).
     let p = prefer.unwrap_or(0.0);
-    let mut best = q + TAU * ((p - q) / TAU).round();
+    let mut best = nearest_turn(q, p);
     if prefer.is_none() && best <= -PI {
         best += TAU;
     }
@@ -135,6 +135,23 @@ pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f6
         };
     }
     Some(best.clamp(lo, hi))
+}
+
+/// `q + 2πk` nearest to `p` (a few conditional steps for the usual few turns: no libm call).
+#[inline]
+fn nearest_turn(q: f64, p: f64) -> f64 {
+    let d = p - q;
+    if d.abs() > 8.0 * PI || !d.is_finite() {
+        return q + TAU * (d / TAU).round();
+    }
+    let mut v = q;
+    while v - p > PI {
+        v -= TAU;
+    }
+    while v - p < -PI {
+        v += TAU;
+    }
+    v
 }
 
 #[cfg(test)]
