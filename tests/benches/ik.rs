@@ -47,19 +47,19 @@ fn to_opw(x: &Isometry3<f64>) -> Pose {
     )
 }
 
-struct Rng(u64);
+/// The seeded generator of the cross-crate tests (ChaCha8, `ta40_tests::sample::rng`).
+struct Rng(rand_chacha::ChaCha8Rng);
 impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng(ta40_tests::sample::rng(seed))
+    }
     fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        rand::RngExt::random_range(&mut self.0, 0.0..1.0)
     }
 }
 
 fn qs() -> Vec<[f64; 6]> {
-    let mut r = Rng(0x1c_5eed);
+    let mut r = Rng::new(0x1c_5eed);
     (0..N)
         .map(|_| {
             let mut q = [0.0; 6];
@@ -151,7 +151,7 @@ fn bench_ik(c: &mut Criterion) {
 
     // Calibrated IK: errors of 1 mm / 1 mrad (fixed pattern), chain built once.
     let mut eps = <<Ta40 as ErrorModel>::Errors as FixedVector>::zeros();
-    let mut r = Rng(7);
+    let mut r = Rng::new(7);
     // Uniform in ±1.7 mm / ±1.7 mrad (σ ≈ 1 mm / 1 mrad).
     for v in eps.iter_mut() {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
@@ -227,7 +227,7 @@ fn cpu_time_report(_: &mut Criterion) {
     let poses: Vec<Isometry3<f64>> = qs.iter().map(Ta40::fk).collect();
     let opw_poses: Vec<Pose> = poses.iter().map(to_opw).collect();
     let mut eps = <<Ta40 as ErrorModel>::Errors as FixedVector>::zeros();
-    let mut r = Rng(7);
+    let mut r = Rng::new(7);
     for v in eps.iter_mut() {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
@@ -267,7 +267,9 @@ fn cpu_time_report(_: &mut Criterion) {
             }),
         ),
     ];
-    println!("\nCPU time per call (thread CPU time, least of 5 rounds; independent of other load):");
+    println!(
+        "\nCPU time per call (thread CPU time, least of 5 rounds; independent of other load):"
+    );
     for (name, t) in rows {
         match t {
             Some(ns) => println!("  ta40_ik/{name:<32} {:>8.3} µs", ns / 1e3),

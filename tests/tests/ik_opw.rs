@@ -52,14 +52,8 @@ fn from_opw(p: &Pose) -> Isometry3<f64> {
 }
 
 fn qs(n: usize) -> Vec<[f64; 6]> {
-    let mut s = 0x0b5eu64;
-    let mut unit = || {
-        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = ta40_tests::sample::rng(0x0b5e);
+    let mut unit = || rand::RngExt::random_range(&mut rng, 0.0..1.0);
     (0..n)
         .map(|_| {
             let mut q = [0.0; 6];

@@ -47,15 +47,14 @@ use ta40_model::Ta40;
 // ---------------------------------------------------------------------------------------------
 // helpers
 
-/// SplitMix64.
-struct Rng(u64);
+/// The seeded generator of the cross-crate tests (ChaCha8, `ta40_tests::sample::rng`).
+struct Rng(rand_chacha::ChaCha8Rng);
 impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng(ta40_tests::sample::rng(seed))
+    }
     fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        rand::RngExt::random_range(&mut self.0, 0.0..1.0)
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
@@ -132,7 +131,7 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 // analytic IK
 
 fn round_trip<R: AnalyticIk>(count: usize, seed: u64) -> (usize, f64) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut total = 0;
     let mut worst = 0.0f64;
     for k in 0..count {
@@ -222,7 +221,7 @@ fn ta40_has_eight_solutions_away_from_the_limits() {
     // Without limits in the way (seeded mid-range, small angles) the TA-40 has 8 solutions for
     // a generic pose: 4 arm configurations × 2 wrist flips; check on the solver's raw count by
     // looking at a pose where all eight fit the limits.
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut max = 0;
     for _ in 0..2000 {
         let q = random_q::<SkewGeneral>(&mut rng);
@@ -237,7 +236,7 @@ fn ta40_has_eight_solutions_away_from_the_limits() {
 
 /// Distinct numerical solutions from many seeds all appear among the analytic ones.
 fn none_missed<R: AnalyticIk>(poses: usize, seeds: usize, seed: u64) -> (usize, usize) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let opts = IkOptions {
         restarts: 0,
         max_iterations: 60,
@@ -320,7 +319,7 @@ fn singular_case<R: AnalyticIk>(q: &R::Joints, what: &str, tol: f64) -> usize {
 
 #[test]
 fn wrist_singularity_gives_finite_valid_solutions() {
-    let mut rng = Rng(21);
+    let mut rng = Rng::new(21);
     for _ in 0..50 {
         for q5 in [0.0, 1e-14, 1e-10, 1e-7, 1e-4, -1e-9] {
             let mut q = random_q::<Ta40>(&mut rng);
@@ -343,7 +342,7 @@ fn stretched_q3<R: Robot>() -> f64 {
 
 #[test]
 fn elbow_singularity_gives_finite_valid_solutions() {
-    let mut rng = Rng(22);
+    let mut rng = Rng::new(22);
     for _ in 0..50 {
         for dq in [0.0, 1e-12, -1e-9, 1e-6, -1e-4] {
             let mut q = random_q::<Ta40>(&mut rng);
@@ -370,7 +369,7 @@ fn shoulder_singularity_gives_finite_valid_solutions() {
             .x
     };
     let (lo0, hi0) = Ta40::joints()[1].limits.unwrap();
-    let mut rng = Rng(23);
+    let mut rng = Rng::new(23);
     let mut cases = 0;
     for k in 0..40 {
         let q3 = -2.3 + 0.025 * k as f64;
@@ -423,7 +422,7 @@ fn unreachable_pose_gives_no_solution() {
 // numerical IK
 
 fn numerical_converges<R: Robot>(count: usize, seed: u64) -> (usize, usize) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let opts = IkOptions::default();
     let (mut iters, mut restarts) = (0, 0);
     for k in 0..count {
@@ -530,7 +529,7 @@ fn random_eps<R: ErrorModel>(rng: &mut Rng, sigma_m: f64, sigma_rad: f64) -> R::
 
 #[test]
 fn calibrated_chain_equals_fk_with_errors() {
-    let mut rng = Rng(41);
+    let mut rng = Rng::new(41);
     for _ in 0..200 {
         let eps = random_eps::<Ta40>(&mut rng, 1e-2, 1e-2);
         let chain = CalibratedChain::<Ta40>::new(&eps);
@@ -560,7 +559,7 @@ fn calibrated_chain_equals_fk_with_errors() {
             }
         }
     }
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for _ in 0..50 {
         let eps = random_eps::<Stanford>(&mut rng, 1e-2, 1e-2);
         let q = random_q::<Stanford>(&mut rng);
@@ -589,7 +588,7 @@ fn reachable_q<R: Robot>(rng: &mut Rng) -> R::Joints {
 }
 
 fn compensation<R: ErrorModel + AnalyticIk>(count: usize, seed: u64) -> [f64; 3] {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut worst = [0.0f64; 3];
     let mut sum = [0.0f64; 3];
     for k in 0..count {
@@ -651,7 +650,7 @@ fn compensated_commands_reach_the_target_on_the_real_arm() {
 
 #[test]
 fn calibrated_ik_reuses_its_chain() {
-    let mut rng = Rng(54);
+    let mut rng = Rng::new(54);
     let eps = random_eps::<Ta40>(&mut rng, 1e-3, 1e-3);
     let c = CalibratedIk::<Ta40>::new(&eps);
     for _ in 0..100 {

@@ -218,35 +218,59 @@ fn lm<J: FixedVector>(
         it += 1;
         // Weighted rows: orientation rows scaled by w.
         let row = |col: &[f64; 6], r: usize| if r >= 3 { w * col[r] } else { col[r] };
-        let mut a = [[0.0f64; 6]; 6];
-        for col in &jac.cols[..jac.n] {
-            for r in 0..m {
-                let jr = row(col, r);
-                for s in 0..=r {
-                    a[r][s] += jr * row(col, s);
-                }
-            }
-        }
-        for r in 0..m {
-            a[r][r] += lambda;
-            for s in 0..r {
-                a[s][r] = a[r][s];
-            }
-        }
         let mut b = [0.0; 6];
         for r in 0..m {
             b[r] = if r >= 3 { w * e[r] } else { e[r] };
         }
-        let Some(y) = cholesky_solve(&mut a, &b, m) else {
+        // Active set: a joint at a limit whose step points outwards is frozen and the step
+        // recomputed with the others (plain clamping would stall against the limit).
+        let mut free = [true; MAX_DOF];
+        let mut dq = [0.0; MAX_DOF];
+        let mut solved = false;
+        for _ in 0..=jac.n {
+            let mut a = [[0.0f64; 6]; 6];
+            for (col, _) in jac.cols[..jac.n].iter().zip(&free).filter(|(_, f)| **f) {
+                for r in 0..m {
+                    let jr = row(col, r);
+                    for s in 0..=r {
+                        a[r][s] += jr * row(col, s);
+                    }
+                }
+            }
+            for r in 0..m {
+                a[r][r] += lambda;
+                for s in 0..r {
+                    a[s][r] = a[r][s];
+                }
+            }
+            let Some(y) = cholesky_solve(&mut a, &b, m) else {
+                break;
+            };
+            solved = true;
+            let mut blocked = false;
+            for (i, col) in jac.cols[..jac.n].iter().enumerate() {
+                dq[i] = if free[i] {
+                    (0..m).map(|r| row(col, r) * y[r]).sum()
+                } else {
+                    0.0
+                };
+                if let (true, Some((lo, hi))) = (free[i], joints[i].limits) {
+                    let v = q.as_ref()[i];
+                    if (v >= hi && dq[i] > 0.0) || (v <= lo && dq[i] < 0.0) {
+                        free[i] = false;
+                        blocked = true;
+                    }
+                }
+            }
+            if !blocked {
+                break;
+            }
+        }
+        if !solved {
             lambda *= 10.0;
             continue;
-        };
-        let mut dq = [0.0; MAX_DOF];
-        let mut big = 0.0f64;
-        for (i, col) in jac.cols[..jac.n].iter().enumerate() {
-            dq[i] = (0..m).map(|r| row(col, r) * y[r]).sum();
-            big = big.max(dq[i].abs());
         }
+        let big = dq[..jac.n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let scale = if big > opts.max_step {
             opts.max_step / big
         } else {
