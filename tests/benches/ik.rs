@@ -58,19 +58,24 @@ impl Rng {
     }
 }
 
+/// 64 configurations 0.05 rad inside the limits and away from singularities (smallest singular
+/// value of the geometric Jacobian > 0.05): the calibrated arm, a few mm off, reaches their
+/// poses too (near the stretched elbow it may not).
 fn qs() -> Vec<[f64; 6]> {
     let mut r = Rng::new(0x1c_5eed);
-    (0..N)
-        .map(|_| {
-            let mut q = [0.0; 6];
-            for (v, j) in q.iter_mut().zip(Ta40::joints()) {
-                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
-                // 0.05 rad inside the limits: the calibrated arm reaches these poses too.
-                *v = lo + 0.05 + (hi - lo - 0.1) * r.unit();
-            }
-            q
-        })
-        .collect()
+    let mut out = Vec::with_capacity(N);
+    while out.len() < N {
+        let mut q = [0.0; 6];
+        for (v, j) in q.iter_mut().zip(Ta40::joints()) {
+            let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+            *v = lo + 0.05 + (hi - lo - 0.1) * r.unit();
+        }
+        let (_, jac) = ik::geometric_jacobian::<Ta40>(&q);
+        if jac.to_dmatrix().singular_values().min() > 0.05 {
+            out.push(q);
+        }
+    }
+    out
 }
 
 fn check(qs: &[[f64; 6]], opw: &OPWKinematics) {
