@@ -121,7 +121,7 @@ fn rigid_residual(t: &Rigid, a: &Rigid) -> [f64; 6] {
     let k = if sn < 1e-300 {
         1.0
     } else {
-        super::fastmath::atan2(sn, cs) / sn
+        libm::atan2(sn, cs) / sn
     };
     [
         t.p[0] - a.p[0],

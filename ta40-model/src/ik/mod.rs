@@ -30,7 +30,6 @@
 //! ```
 
 mod calibrated;
-mod fastmath;
 mod jacobian;
 mod numerical;
 pub mod pieper;

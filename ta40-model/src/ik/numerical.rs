@@ -297,42 +297,27 @@ fn lm<J: FixedVector>(
     (c, q, e, it)
 }
 
-/// In-place Cholesky of the leading `m × m` block and solve; `None` when not positive definite.
+/// Solves the damped normal equations held in the leading `m × m` block (`m` = 3 or 6, the
+/// block symmetric) with nalgebra's Cholesky; `None` when not positive definite.
 pub(super) fn cholesky_solve(a: &mut [[f64; 6]; 6], b: &[f64; 6], m: usize) -> Option<[f64; 6]> {
-    for j in 0..m {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= a[j][k] * a[j][k];
-        }
-        if d <= 0.0 || !d.is_finite() {
-            return None;
-        }
-        let d = d.sqrt();
-        a[j][j] = d;
-        for i in j + 1..m {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
-            }
-            a[i][j] = s / d;
-        }
-    }
     let mut y = [0.0; 6];
-    for i in 0..m {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i][k] * y[k];
+    match m {
+        3 => {
+            let mat = nalgebra::Matrix3::from_fn(|i, j| a[i][j]);
+            let x = mat
+                .cholesky()?
+                .solve(&nalgebra::Vector3::new(b[0], b[1], b[2]));
+            y[..3].copy_from_slice(x.as_slice());
         }
-        y[i] = s / a[i][i];
-    }
-    for i in (0..m).rev() {
-        let mut s = y[i];
-        for k in i + 1..m {
-            s -= a[k][i] * y[k];
+        _ => {
+            let mat = nalgebra::Matrix6::from_fn(|i, j| a[i][j]);
+            let x = mat
+                .cholesky()?
+                .solve(&nalgebra::Vector6::from_column_slice(b));
+            y.copy_from_slice(x.as_slice());
         }
-        y[i] = s / a[i][i];
     }
-    Some(y)
+    y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
 /// Clamps every joint with limits into them.

@@ -190,7 +190,7 @@ fn g_coefficients(k: &PieperParams) -> ([Lin3; 3], Lin3) {
 /// One joint angle by atan2 from an (unnormalised) cosine/sine pair.
 #[inline(always)]
 fn angle(c: f64, s: f64) -> f64 {
-    super::fastmath::atan2(s, c)
+    libm::atan2(s, c)
 }
 
 /// All solutions of the arm for `target` (world tool pose); see the module docs.
@@ -572,23 +572,11 @@ fn refine_arm(k: &PieperParams, pp: &[f64; 3], th: &mut [f64; 3]) -> f64 {
     res
 }
 
+/// `a·x = b` for a 3×3 system, by nalgebra's LU with partial pivoting.
 fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
-    let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    if det == 0.0 || !det.is_finite() {
-        return None;
-    }
-    let col = |j: usize| -> f64 {
-        let mut m = *a;
-        for i in 0..3 {
-            m[i][j] = b[i];
-        }
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    Some([col(0) / det, col(1) / det, col(2) / det])
+    let m = nalgebra::Matrix3::from_fn(|i, j| a[i][j]);
+    let x = m.lu().solve(&nalgebra::Vector3::new(b[0], b[1], b[2]))?;
+    x.iter().all(|v| v.is_finite()).then(|| [x[0], x[1], x[2]])
 }
 
 #[cfg(test)]

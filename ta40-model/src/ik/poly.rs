@@ -330,7 +330,7 @@ pub fn trig_roots_cs(p: &Trig2) -> ([(f64, f64, f64); TRIG_ROOTS], usize) {
             2 => (-cp, -sp),
             _ => (sp, -cp),
         };
-        let mut th = 2.0 * super::fastmath::atan2(ui, 1.0) + gamma;
+        let mut th = 2.0 * libm::atan2(ui, 1.0) + gamma;
         let (f, d) = trig_eval(p, c, s);
         if d.abs() > NEAR_TANGENT * pscale {
             // One Newton step in θ (the root is already polished in u); cos and sin follow
