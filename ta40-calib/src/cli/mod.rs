@@ -27,6 +27,7 @@
 //! `--quiet` or when it is not a terminal.
 
 mod commands;
+pub mod compensate;
 mod demo;
 mod progress;
 
@@ -38,6 +39,7 @@ use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use ta40_model::ik::AnalyticIk;
 use ta40_model::{ErrorModel, Measurement};
 
 /// The command line.
@@ -76,6 +78,9 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Write a calibrated model (YAML) as a URDF that reproduces the calibrated kinematics
     Export(ExportArgs),
+    /// Joint commands with which the calibrated arm reaches target poses (nominal analytic IK,
+    /// then Newton steps on the calibrated model)
+    Compensate(compensate::CompensateArgs),
 }
 
 /// How the simulated arm and its measurements are made.
@@ -307,14 +312,14 @@ pub fn command<R: ErrorModel>() -> clap::Command {
 }
 
 /// Parses the process's arguments and runs the command for robot `R`.
-pub fn run<R: ErrorModel>() -> ExitCode {
+pub fn run<R: ErrorModel + AnalyticIk>() -> ExitCode {
     run_from::<R, _, _>(std::env::args_os())
 }
 
 /// [`run`] with given arguments (the first is the program name).
 pub fn run_from<R, I, T>(args: I) -> ExitCode
 where
-    R: ErrorModel,
+    R: ErrorModel + AnalyticIk,
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
@@ -339,7 +344,7 @@ where
 }
 
 /// Runs a parsed command line for robot `R` (output on stdout, progress and warnings on stderr).
-pub fn execute<R: ErrorModel>(cli: &Cli) -> Result<(), CliError> {
+pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
     let progress = Progress::new(cli.quiet);
     match &cli.command {
         Command::Demo(a) => demo::demo::<R>(a, progress).map(|_| ()),
@@ -347,6 +352,7 @@ pub fn execute<R: ErrorModel>(cli: &Cli) -> Result<(), CliError> {
         Command::Calibrate(a) => commands::calibrate::<R>(a, progress),
         Command::Validate(a) => commands::validate::<R>(a),
         Command::Export(a) => commands::export::<R>(a),
+        Command::Compensate(a) => compensate::compensate::<R>(a),
     }
 }
 

@@ -1,0 +1,138 @@
+//! `compensate`: joint commands with which the calibrated arm reaches target poses (source
+//! Fig. 6). Nominal analytic IK gives the starts, Newton steps on the calibrated chain
+//! (`fk_with_errors`) finish them; each target seeds the next.
+
+use super::CliError;
+use crate::model_io::CalibratedModel;
+use crate::output::{self, Overwrite};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use ta40_model::ik::{AnalyticIk, CalibratedIk, IkError};
+use ta40_model::ErrorModel;
+
+/// Target poses file: a header `x,y,z,qw,qx,qy,qz` (any order), then one pose per line in the
+/// world frame (metres; unit quaternion).
+#[derive(Debug, Clone, clap::Args)]
+pub struct CompensateArgs {
+    /// Calibrated model YAML (written by calibrate or demo)
+    #[arg(long, value_name = "FILE")]
+    pub model: PathBuf,
+    /// Target poses CSV: header x,y,z,qw,qx,qy,qz
+    #[arg(long, value_name = "FILE")]
+    pub targets: PathBuf,
+    /// Joint commands CSV to write (a new file): target, q1..qn, residuals, status
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+const COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
+
+/// Reads the targets; errors name the line.
+pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
+    let bad = |line: u64, msg: String| CliError::Usage(format!("{}:{line}: {msg}", path.display()));
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
+    let header = r.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let mut index = [usize::MAX; 7];
+    for (i, h) in header.iter().enumerate() {
+        match COLUMNS.iter().position(|c| c.eq_ignore_ascii_case(h)) {
+            Some(k) if index[k] == usize::MAX => index[k] = i,
+            Some(_) => return Err(bad(1, format!("column `{h}` appears twice"))),
+            None => {
+                return Err(bad(
+                    1,
+                    format!("unknown column `{h}`; expected {}", COLUMNS.join(",")),
+                ))
+            }
+        }
+    }
+    if let Some(k) = index.iter().position(|&i| i == usize::MAX) {
+        return Err(bad(1, format!("missing column `{}`", COLUMNS[k])));
+    }
+    let mut out = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            bad(line, e.to_string())
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let mut v = [0.0; 7];
+        for (k, &i) in index.iter().enumerate() {
+            let cell = rec.get(i).unwrap_or("");
+            v[k] = cell
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    bad(
+                        line,
+                        format!("column `{}`: `{cell}` is not a finite number", COLUMNS[k]),
+                    )
+                })?;
+        }
+        let q: Quaternion<f64> = Quaternion::new(v[3], v[4], v[5], v[6]);
+        if (q.norm() - 1.0).abs() > 1e-6 {
+            return Err(bad(
+                line,
+                format!("the quaternion has norm {:.9}, expected 1", q.norm()),
+            ));
+        }
+        out.push(Isometry3::from_parts(
+            Translation3::new(v[0], v[1], v[2]),
+            UnitQuaternion::from_quaternion(q),
+        ));
+    }
+    Ok(out)
+}
+
+pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Result<(), CliError> {
+    let model = CalibratedModel::read_yaml::<R>(&a.model)?;
+    let eps = model.full_errors::<R>()?;
+    let targets = read_targets(&a.targets)?;
+    let ik = CalibratedIk::<R>::new(&eps);
+    let mut f = output::create(&a.out, Overwrite::Never)?;
+    let io = |e: std::io::Error| CliError::Usage(format!("{}: {e}", a.out.display()));
+    let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
+    writeln!(
+        f,
+        "target,{},position_residual,orientation_residual,status",
+        qs.join(",")
+    )
+    .map_err(io)?;
+    let (mut reached, mut seed): (usize, Option<R::Joints>) = (0, None);
+    for (k, t) in targets.iter().enumerate() {
+        let (q, p, o, status) = match ik.solve(t, seed.as_ref()) {
+            Ok(s) => {
+                reached += 1;
+                (s.q, s.position_residual, s.orientation_residual, "ok")
+            }
+            Err(IkError::Unreachable {
+                best,
+                position_residual,
+                orientation_residual,
+            }) => (best, position_residual, orientation_residual, "unreachable"),
+            Err(e) => return Err(CliError::Usage(format!("target {}: {e}", k + 1))),
+        };
+        let vals: Vec<String> = q.as_ref().iter().map(|v| format!("{v:?}")).collect();
+        writeln!(f, "{},{},{p:?},{o:?},{status}", k + 1, vals.join(",")).map_err(io)?;
+        if status == "ok" {
+            seed = Some(q);
+        }
+    }
+    f.flush().map_err(io)?;
+    println!(
+        "wrote {}: {reached} of {} targets reached by the calibrated arm",
+        a.out.display(),
+        targets.len()
+    );
+    if reached < targets.len() {
+        eprintln!(
+            "warning: {} targets are out of reach (status `unreachable`, best residuals given)",
+            targets.len() - reached
+        );
+    }
+    Ok(())
+}
