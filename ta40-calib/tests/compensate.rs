@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 use ta40_calib::CalibratedModel;
-use ta40_model::{Robot, Ta40};
+use ta40_model::Ta40;
 
 fn bin(args: &[&str], cwd: &Path) -> (bool, String, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))

@@ -72,7 +72,10 @@ fn bench(c: &mut Criterion) {
     case!("fk (generated)", Ta40::fk);
     case!("J_e (generated)", Ta40::error_jacobian);
     case!("G_e pose (generated)", Ta40::independent_jacobian_pose);
-    case!("G_e position (generated)", Ta40::independent_jacobian_position);
+    case!(
+        "G_e position (generated)",
+        Ta40::independent_jacobian_position
+    );
     case!("J_e at estimate (generated)", |q| Ta40::error_jacobian_at(
         q,
         &[1e-3; 42]
