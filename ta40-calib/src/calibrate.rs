@@ -15,7 +15,7 @@
 //! let c = calibrate(&train, Some(&test), &options, &mut |_| {})?;
 //! assert!(c.holdout.as_ref().unwrap().improvement() > 50.0);
 //! println!("{}", c.summary_table());
-//! let model = c.model(); // write with model.write_yaml(path, Overwrite::Never)
+//! let model = c.model()?; // write with model.write_yaml(path, Overwrite::Never)
 //! assert!(model.registration.is_some());
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
@@ -62,7 +62,7 @@ pub fn calibrate<R: ErrorModel>(
     };
     let train = world(data);
     let identification = identify_with_progress(&train, &options.identify, progress)?;
-    let eps = identification.errors();
+    let eps = identification.errors()?;
     let kind = options.identify.kind;
     let training = compare(&train, kind, &eps)?;
     let holdout = holdout
@@ -78,12 +78,12 @@ pub fn calibrate<R: ErrorModel>(
 
 impl<R: ErrorModel> Calibration<R> {
     /// The model record (with the registration, if any) for [`CalibratedModel::write_yaml`].
-    pub fn model(&self) -> CalibratedModel {
-        let m = CalibratedModel::from_identification(&self.identification);
-        match &self.registration {
+    pub fn model(&self) -> Result<CalibratedModel, crate::Error> {
+        let m = CalibratedModel::from_identification(&self.identification)?;
+        Ok(match &self.registration {
             Some(r) => m.with_registration(&r.tracker_from_world),
             None => m,
-        }
+        })
     }
 
     /// A plain-text table: RMS / mean / max of the position (µm) and orientation (µrad) errors

@@ -155,7 +155,7 @@ pub fn analyze<R: ErrorModel>(
     let a = assemble(
         set,
         // Orientation residuals are not needed: the rows of G do not depend on them.
-        kind,
+        &kind,
         &R::Errors::zeros(),
         &options.weights,
         RobustLoss::None,

@@ -26,7 +26,7 @@
 
 use crate::data::MeasurementSet;
 use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
-use crate::kind::kind_name;
+use crate::measure::{MeasurementKind, MAX_ROWS};
 use crate::robust::RobustLoss;
 use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
 use crate::Error;
@@ -260,8 +260,20 @@ impl<R: ErrorModel> Identification<R> {
 
     /// The full error vector `expand(ε̂*)`, to evaluate the calibrated arm with
     /// `fk_with_errors`.
-    pub fn errors(&self) -> R::Errors {
-        R::expand_dyn(self.kind, &self.estimate).expect("estimate has the kind's length")
+    ///
+    /// Errors when [`Self::estimate`] no longer has the kind's length (the fields are public).
+    pub fn errors(&self) -> Result<R::Errors, Error> {
+        R::expand_dyn(self.kind, &self.estimate).ok_or_else(|| {
+            Error::invalid(
+                "identification",
+                format!(
+                    "{} estimates for the {} {} parameters",
+                    self.estimate.len(),
+                    R::independent_count(self.kind),
+                    self.kind
+                ),
+            )
+        })
     }
 
     /// The last history entry: the fit at the estimate.
@@ -277,13 +289,7 @@ pub(crate) fn check_kind<R: ErrorModel>(
     set: &MeasurementSet<R>,
     kind: Measurement,
 ) -> Result<(), Error> {
-    if kind == Measurement::Pose && set.kind() == Measurement::Position {
-        return Err(Error::KindMismatch {
-            requested: kind_name(kind),
-            available: kind_name(set.kind()),
-        });
-    }
-    Ok(())
+    MeasurementKind::<R>::accepts(&kind, set)
 }
 
 /// RMS of position and orientation errors of an assembled set.
@@ -320,17 +326,59 @@ pub fn identify_with_progress<R: ErrorModel>(
     options: &IdentifyOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Identification<R>, Error> {
-    let kind = options.kind;
+    identify_kind_with_progress(set, &options.kind, options, progress)
+}
+
+/// [`identify`] with the rows of any [`MeasurementKind`] (`options.kind` is not used): the
+/// unknowns are the kept errors of the kind's observation.
+pub fn identify_kind<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    measurement: &dyn MeasurementKind<R>,
+    options: &IdentifyOptions,
+) -> Result<Identification<R>, Error> {
+    identify_kind_with_progress(set, measurement, options, &mut |_| {})
+}
+
+/// [`identify_kind`] with a progress hook (see [`identify_with_progress`]).
+pub fn identify_kind_with_progress<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    measurement: &dyn MeasurementKind<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
+    let kind = measurement.observation();
     let ids = R::kept(kind);
     let p = ids.len();
     options.check(p)?;
-    check_kind(set, kind)?;
-    let expand = |e: &[f64]| R::expand_dyn(kind, e).expect("estimate has the kind's length");
-    let eval = |est: &[f64], robust: RobustLoss| {
-        assemble(set, kind, &expand(est), &options.weights, robust, true)
+    if measurement.rows() > MAX_ROWS {
+        return Err(Error::invalid(
+            "measurement kind",
+            format!(
+                "`{}` gives {} rows per sample; at most {MAX_ROWS}",
+                measurement.name(),
+                measurement.rows()
+            ),
+        ));
+    }
+    measurement.accepts(set)?;
+    let expand = |e: &[f64]| -> Result<R::Errors, Error> {
+        R::expand_dyn(kind, e)
+            .ok_or_else(|| Error::Numerical(format!("{} values for {p} parameters", e.len())))
+    };
+    let eval = |est: &[f64], robust: RobustLoss| -> Result<Assembled, Error> {
+        Ok(assemble(
+            set,
+            measurement,
+            &expand(est)?,
+            &options.weights,
+            robust,
+            true,
+        ))
     };
     let factor = |a: &Assembled| -> Result<(Factor, Diagnostics), Error> {
-        let tri = a.tri.as_ref().expect("assembled with the Jacobian");
+        let tri = a.tri.as_ref().ok_or_else(|| {
+            Error::Numerical("the system was assembled without its Jacobian".into())
+        })?;
         let f = Factor::new(tri, options.scaling)?;
         let d = Diagnostics::from_factor(&f, kind, ids, set.len(), a.rows, options.rank_tolerance)?;
         Ok((f, d))
@@ -350,7 +398,7 @@ pub fn identify_with_progress<R: ErrorModel>(
 
     let mut est = options.initial.clone().unwrap_or_else(|| vec![0.0; p]);
     // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
-    let mut sys = eval(&est, RobustLoss::None);
+    let mut sys = eval(&est, RobustLoss::None)?;
     let (mut fac, mut diag) = factor(&sys)?;
     let mut history = vec![record(&sys, 0, 0.0, 0.0, false)];
     progress(&history[0]);
@@ -369,7 +417,7 @@ pub fn identify_with_progress<R: ErrorModel>(
         let robust = loss != RobustLoss::None;
         if phase > 0 {
             // Re-weight at the least-squares estimate.
-            sys = eval(&est, loss);
+            sys = eval(&est, loss)?;
             evaluations += 1;
             (fac, diag) = factor(&sys)?;
             at_est = None;
@@ -398,7 +446,14 @@ pub fn identify_with_progress<R: ErrorModel>(
             let small = size <= options.step_tolerance;
             if options.method == Method::Linear || small {
                 // Last step: the fit at the new estimate needs no new linearisation.
-                let a = assemble(set, kind, &expand(&trial), &options.weights, loss, false);
+                let a = assemble(
+                    set,
+                    measurement,
+                    &expand(&trial)?,
+                    &options.weights,
+                    loss,
+                    false,
+                );
                 evaluations += 1;
                 if options.method == Method::LevenbergMarquardt && a.cost > sys.cost {
                     termination = Termination::NoImprovement;
@@ -419,7 +474,7 @@ pub fn identify_with_progress<R: ErrorModel>(
                 }
                 break;
             }
-            let next = eval(&trial, loss);
+            let next = eval(&trial, loss)?;
             evaluations += 1;
             if !next.cost.is_finite() {
                 return Err(Error::Numerical(

@@ -5,22 +5,15 @@ use ta40_model::Measurement;
 
 /// The file name of a measurement kind: `"pose"` or `"position"`.
 pub fn kind_name(kind: Measurement) -> &'static str {
-    match kind {
-        Measurement::Pose => "pose",
-        Measurement::Position => "position",
-    }
+    kind.name()
 }
 
 /// Parses [`kind_name`]'s output (also accepts `position-only`).
 pub fn parse_kind(s: &str) -> Result<Measurement, Error> {
-    match s.trim() {
-        "pose" => Ok(Measurement::Pose),
-        "position" | "position-only" | "position_only" => Ok(Measurement::Position),
-        other => Err(Error::InvalidOption {
-            option: "measurement kind",
-            reason: format!("`{other}` is neither `pose` nor `position`"),
-        }),
-    }
+    Measurement::parse(s).ok_or_else(|| Error::InvalidOption {
+        option: "measurement kind",
+        reason: format!("`{}` is neither `pose` nor `position`", s.trim()),
+    })
 }
 
 /// `#[serde(with = "crate::kind::serde_kind")]` for a [`Measurement`] field.

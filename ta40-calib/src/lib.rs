@@ -8,6 +8,7 @@
 //! | measurements (CSV) | [`data`] | [`MeasurementSet`], [`data::Sample`], [`data::Loaded`] |
 //! | simulated campaigns | [`simulate`] | [`Simulator`], [`SimConfig`], [`simulate::GroundTruth`] |
 //! | tracker → world | [`register`] | [`register::register`], [`register::fit_rigid`] |
+//! | measurement kinds (the seam) | [`measure`] | [`measure::MeasurementKind`], [`measure::SampleRows`] |
 //! | identification | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
@@ -40,7 +41,7 @@
 //!
 //! let id = identify::identify(&train, &IdentifyOptions::pose())?;
 //! assert!(id.converged);
-//! let c = validate::compare(&test, Measurement::Pose, &id.errors())?;
+//! let c = validate::compare(&test, Measurement::Pose, &id.errors()?)?;
 //! assert!(c.after.stats.position.rms < 3e-5);
 //! assert!(c.before.stats.position.rms > 50.0 * c.after.stats.position.rms);
 //! # Ok::<(), ta40_calib::Error>(())
@@ -54,6 +55,7 @@ mod error;
 pub mod export_urdf;
 pub mod identify;
 pub mod kind;
+pub mod measure;
 pub mod model_io;
 pub mod named;
 pub mod output;
@@ -71,6 +73,7 @@ pub use data::MeasurementSet;
 pub use diagnostics::Diagnostics;
 pub use error::Error;
 pub use identify::{Identification, IdentifyOptions, Method};
+pub use measure::MeasurementKind;
 pub use model_io::CalibratedModel;
 pub use output::Overwrite;
 pub use simulate::{SimConfig, Simulator};

@@ -68,9 +68,10 @@ pub struct CalibratedModel {
 }
 
 impl CalibratedModel {
-    /// The record of an identification.
-    pub fn from_identification<R: ErrorModel>(id: &Identification<R>) -> Self {
-        CalibratedModel {
+    /// The record of an identification (an error when its public fields were made
+    /// inconsistent, see [`Identification::errors`]).
+    pub fn from_identification<R: ErrorModel>(id: &Identification<R>) -> Result<Self, Error> {
+        Ok(CalibratedModel {
             robot: R::NAME.into(),
             kind: id.kind,
             base_errors: R::BASE_ERRORS,
@@ -87,9 +88,9 @@ impl CalibratedModel {
                     sigma: p.sigma,
                 })
                 .collect(),
-            errors: named_values(R::error_ids(), id.errors().as_ref()),
+            errors: named_values(R::error_ids(), id.errors()?.as_ref()),
             registration: None,
-        }
+        })
     }
 
     /// Records the registration used.

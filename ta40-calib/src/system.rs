@@ -11,6 +11,7 @@
 //! inverse of the normal matrix.
 
 use crate::data::MeasurementSet;
+use crate::measure::{MeasurementKind, SampleRows, MAX_ROWS};
 use crate::qr::{IncrementalQr, Triangular};
 use crate::residual::Residual;
 use crate::robust::RobustLoss;
@@ -87,57 +88,52 @@ pub(crate) struct Assembled {
 }
 
 /// Evaluates `set` at the full error vector `eps`; with `jacobian`, also factors the system.
+/// The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]).
 pub(crate) fn assemble<R: ErrorModel>(
     set: &MeasurementSet<R>,
-    kind: Measurement,
+    kind: &dyn MeasurementKind<R>,
     eps: &R::Errors,
     weights: &Weights,
     robust: RobustLoss,
     jacobian: bool,
 ) -> Assembled {
-    let p = R::independent_count(kind);
-    let rows_per = kind.rows();
+    let obs = kind.observation();
+    let p = R::independent_count(obs);
+    let obs_rows = obs.rows();
     let mut qr = jacobian.then(|| IncrementalQr::new(p));
     let mut residuals = Vec::with_capacity(set.len());
     let mut pose_weights = Vec::with_capacity(set.len());
-    let (mut cost, mut weighted_ss) = (0.0, 0.0);
+    let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
     for s in set.iter() {
         let model = R::fk_with_errors(&s.q, eps);
-        let res = Residual::of(s, kind, &model);
-        let wp = 1.0 / s.sigma_position.unwrap_or(weights.position);
-        let wr = 1.0 / s.sigma_orientation.unwrap_or(weights.orientation);
-        let mut rhs = [0.0; 6];
-        for (r, v) in rhs.iter_mut().zip(&res.position) {
-            *r = v * wp;
+        let sr = kind.sample_rows(s, &model, weights);
+        let n = sr.rows.min(MAX_ROWS);
+        let mut rhs = [0.0; MAX_ROWS];
+        for ((r, v), w) in rhs.iter_mut().zip(&sr.residual).zip(&sr.weight).take(n) {
+            *r = v * w;
         }
-        if let Some(o) = &res.orientation {
-            for (r, v) in rhs[3..].iter_mut().zip(o) {
-                *r = v * wr;
-            }
-        }
-        let ss: f64 = rhs[..rows_per].iter().map(|v| v * v).sum();
-        let u = (ss / rows_per as f64).sqrt();
+        let ss: f64 = rhs[..n].iter().map(|v| v * v).sum();
+        let u = (ss / n.max(1) as f64).sqrt();
         let w = robust.weight(u);
-        cost += 2.0 * rows_per as f64 * robust.rho(u);
+        cost += 2.0 * n as f64 * robust.rho(u);
         weighted_ss += w * ss;
+        rows += n;
         if let Some(qr) = qr.as_mut() {
-            let sw = w.sqrt();
-            let mut push = |g: &[f64]| {
-                for (row, b) in rhs[..rows_per].iter().enumerate() {
-                    let rw = sw * if row < 3 { wp } else { wr };
-                    qr.push_row((0..p).map(|c| g[c * rows_per + row] * rw), b * sw);
-                }
+            let push = |qr: &mut IncrementalQr, g: &[f64]| {
+                push_rows(qr, g, obs_rows, p, &sr, &rhs[..n], w.sqrt())
             };
-            match kind {
+            // The generated G_e of the observation, specialised per kind (no allocation).
+            match obs {
                 Measurement::Pose => {
-                    push(R::independent_jacobian_pose_at(&s.q, eps).as_slice());
+                    push(qr, R::independent_jacobian_pose_at(&s.q, eps).as_slice())
                 }
-                Measurement::Position => {
-                    push(R::independent_jacobian_position_at(&s.q, eps).as_slice());
-                }
+                Measurement::Position => push(
+                    qr,
+                    R::independent_jacobian_position_at(&s.q, eps).as_slice(),
+                ),
             }
         }
-        residuals.push(res);
+        residuals.push(kind.residual(s, &model));
         pose_weights.push(w);
     }
     Assembled {
@@ -146,7 +142,38 @@ pub(crate) fn assemble<R: ErrorModel>(
         pose_weights,
         cost,
         weighted_ss,
-        rows: set.len() * rows_per,
+        rows,
+    }
+}
+
+/// Folds one sample's weighted rows into the factor: `g` is the observation's `G_e`
+/// (`obs_rows × p`, column-major), `rhs` the weighted residuals, `sw` the square root of the
+/// sample's robust weight.
+#[inline]
+fn push_rows(
+    qr: &mut IncrementalQr,
+    g: &[f64],
+    obs_rows: usize,
+    p: usize,
+    sr: &SampleRows,
+    rhs: &[f64],
+    sw: f64,
+) {
+    for (row, b) in rhs.iter().enumerate() {
+        let rw = sw * sr.weight[row];
+        match &sr.map {
+            None => qr.push_row((0..p).map(|c| g[c * obs_rows + row] * rw), b * sw),
+            Some(l) => {
+                let l = &l[row][..obs_rows];
+                qr.push_row(
+                    (0..p).map(|c| {
+                        let col = &g[c * obs_rows..(c + 1) * obs_rows];
+                        col.iter().zip(l).map(|(g, l)| g * l).sum::<f64>() * rw
+                    }),
+                    b * sw,
+                )
+            }
+        }
     }
 }
 

@@ -218,7 +218,7 @@ pub fn k_fold<R: ErrorModel>(
             .flat_map(|(_, p)| p.iter().copied())
             .collect();
         let id = identify(&set.subset(&train), options)?;
-        let c = compare(&set.subset(test), options.kind, &id.errors())?;
+        let c = compare(&set.subset(test), options.kind, &id.errors()?)?;
         all_b.extend(c.before.residuals.iter().copied());
         all_a.extend(c.after.residuals.iter().copied());
         out.push(Fold {

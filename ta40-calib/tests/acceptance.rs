@@ -81,7 +81,7 @@ fn recovers(kind: Measurement, seed: u64, count: usize) {
     assert!(max_abs_diff(&equivalent, &first_order) < 2e-5);
     assert!((0.7..1.3).contains(&id.sigma0), "σ̂ = {}", id.sigma0);
 
-    let c = compare(&holdout, kind, &id.errors()).unwrap();
+    let c = compare(&holdout, kind, &id.errors().unwrap()).unwrap();
     let (before, after) = (c.before.stats.position.rms, c.after.stats.position.rms);
     eprintln!(
         "{kind:?}: held-out RMS ‖Δp‖ {before:.3e} → {after:.3e} m ({:.2}× the noise floor), {} iterations",
@@ -146,8 +146,8 @@ fn large_errors_need_iterations_and_converge_to_the_noise_floor() {
         let lin_fit = lin.final_record().rms_position;
         // Iterative: at the noise floor on the identification set and on held-out poses.
         assert!(it_fit <= 1.5 * noise_level(), "{it_fit}");
-        let c_it = compare(&holdout, Measurement::Pose, &it.errors()).unwrap();
-        let c_lin = compare(&holdout, Measurement::Pose, &lin.errors()).unwrap();
+        let c_it = compare(&holdout, Measurement::Pose, &it.errors().unwrap()).unwrap();
+        let c_lin = compare(&holdout, Measurement::Pose, &lin.errors().unwrap()).unwrap();
         eprintln!(
             "10 mm / 10 mrad, {method:?}: {} iterations, fit {it_fit:.3e} m, held-out {:.3e} m; \
              one linear step: fit {lin_fit:.3e} m, held-out {:.3e} m",
@@ -208,7 +208,12 @@ fn registration_then_identification_in_a_tracker_frame() {
     let id = identify(&reg.to_world(&train), &options(Measurement::Pose)).unwrap();
     assert!(id.converged);
     // E_0 absorbs the registration's remainder: held-out data in the same tracker frame fits.
-    let c = compare(&reg.to_world(&holdout), Measurement::Pose, &id.errors()).unwrap();
+    let c = compare(
+        &reg.to_world(&holdout),
+        Measurement::Pose,
+        &id.errors().unwrap(),
+    )
+    .unwrap();
     assert!(c.after.stats.position.rms <= 1.5 * noise_level());
 }
 

@@ -29,7 +29,7 @@ fn calibrated(kind: Measurement) -> (CalibratedModel, ta40_calib::Identification
         ..IdentifyOptions::pose()
     };
     let id = identify(&data, &opts).unwrap();
-    (CalibratedModel::from_identification(&id), id)
+    (CalibratedModel::from_identification(&id).unwrap(), id)
 }
 
 #[test]
@@ -51,7 +51,7 @@ fn calibrated_model_round_trips_and_reproduces_the_fk() {
         assert_eq!(back.estimate(), id.estimate);
         let q = [0.1, 0.2, -0.3, 0.4, 0.5, 0.6];
         let a = back.fk::<Ta40>(&q).unwrap();
-        let b = Ta40::fk_with_errors(&q, &id.errors());
+        let b = Ta40::fk_with_errors(&q, &id.errors().unwrap());
         assert_eq!(a, b);
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(

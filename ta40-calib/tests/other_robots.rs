@@ -53,7 +53,7 @@ fn calibrates<R: ErrorModel>(seed: u64, kind: Measurement, count: usize) {
             p.sigma
         );
     }
-    let c = compare(&test, kind, &id.errors()).unwrap();
+    let c = compare(&test, kind, &id.errors().unwrap()).unwrap();
     assert!(
         c.after.stats.position.rms <= 1.5 * 3f64.sqrt() * NOISE,
         "{}: {:?}",

@@ -45,7 +45,7 @@ fn robust_losses_discount_outliers() {
     .data;
     let floor = 3f64.sqrt() * NOISE;
     let ls = identify(&train.data, &IdentifyOptions::pose()).unwrap();
-    let ls_rms = compare(&clean, Measurement::Pose, &ls.errors())
+    let ls_rms = compare(&clean, Measurement::Pose, &ls.errors().unwrap())
         .unwrap()
         .after
         .stats
@@ -59,7 +59,7 @@ fn robust_losses_discount_outliers() {
         };
         let id = identify(&train.data, &opts).unwrap();
         assert!(id.converged, "{robust:?}");
-        let rms = compare(&clean, Measurement::Pose, &id.errors())
+        let rms = compare(&clean, Measurement::Pose, &id.errors().unwrap())
             .unwrap()
             .after
             .stats
@@ -144,7 +144,7 @@ fn residual_table_csv() {
     let sim = Simulator::<Ta40>::new(gaussian(65)).unwrap();
     let data = sim.sample(40, 0).unwrap().data;
     let id = identify(&data, &IdentifyOptions::pose()).unwrap();
-    let c = compare(&data, Measurement::Pose, &id.errors()).unwrap();
+    let c = compare(&data, Measurement::Pose, &id.errors().unwrap()).unwrap();
     let mut out = Vec::new();
     c.write_to(&mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
@@ -237,7 +237,7 @@ fn calibrate_end_to_end_with_registration() {
     eprintln!("{table}");
     assert_eq!(table.lines().count(), 6);
     assert!(table.contains("held-out after"));
-    let model = c.model();
+    let model = c.model().unwrap();
     assert!(model.registration.is_some());
     model.check::<Ta40>().unwrap();
 }

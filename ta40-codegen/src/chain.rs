@@ -4,7 +4,7 @@
 //! neighbouring `origin`s and `tip`.
 
 use crate::dh::JointKind;
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Unit, Vector3};
 
 /// One moving joint of the chain.
 #[derive(Debug, Clone)]
@@ -40,16 +40,7 @@ pub struct AxisLine {
 impl ChainJoint {
     /// The joint's own motion at `q`: rotation about, or translation along, its axis.
     pub fn motion(&self, q: f64) -> Isometry3<f64> {
-        match self.kind {
-            JointKind::Revolute => Isometry3::from_parts(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&self.axis, q),
-            ),
-            JointKind::Prismatic => Isometry3::from_parts(
-                Translation3::from(self.axis.into_inner() * q),
-                UnitQuaternion::identity(),
-            ),
-        }
+        self.kind.motion(&self.axis, q)
     }
 }
 

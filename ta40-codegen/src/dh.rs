@@ -1,13 +1,8 @@
 //! The standard Denavit–Hartenberg model every description is compiled into (source §2.3).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-
-/// Whether a joint turns (θ varies) or slides (d varies).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum JointKind {
-    Revolute,
-    Prismatic,
-}
+pub use ta40_core::JointKind;
+use ta40_core::SplitMix64;
 
 /// One row of the standard DH table: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (Eq. 2.3.2),
 /// with `θ_i = q_i + theta` (revolute) or `d_i = q_i + d` (prismatic).
@@ -35,10 +30,7 @@ pub struct DhModel {
 impl DhJoint {
     /// θ_i and d_i at joint value `q` (Eq. 2.3.2 and 2.3.4).
     pub fn theta_d(&self, q: f64) -> (f64, f64) {
-        match self.kind {
-            JointKind::Revolute => (q + self.theta, self.d),
-            JointKind::Prismatic => (self.theta, q + self.d),
-        }
+        self.kind.split(self.theta, self.d, q)
     }
 
     /// The link transform `A_i(q)` (Eq. 2.3.3, corrected as in DESIGN.md §5).
@@ -81,45 +73,18 @@ impl DhModel {
     /// A point inside the limits for the deterministic sample `k` of a pseudo-random sequence:
     /// used by the compile-time checks (no RNG dependency in the macro).
     pub fn sample_q(&self, k: u64) -> Vec<f64> {
-        let mut s = Lcg::new(k.wrapping_mul(0x2545_f491_4f6c_dd1d) ^ 0x5851_f42d_4c95_7f2d);
+        let mut s = SplitMix64::new(k.wrapping_mul(0x2545_f491_4f6c_dd1d) ^ 0x5851_f42d_4c95_7f2d);
         self.joints
             .iter()
-            .map(|j| {
-                let (lo, hi) = j.sample_range();
-                lo + (hi - lo) * s.next_unit()
-            })
+            .map(|j| s.uniform(j.sample_range()))
             .collect()
     }
 }
 
 impl DhJoint {
-    /// Range used when sampling configurations: the limits, or a full turn / ±1 m without them.
+    /// Range used when sampling configurations: the limits, or the kind's default without them
+    /// ([`ta40_core::joint::CONTINUOUS_REVOLUTE_RANGE`]).
     pub fn sample_range(&self) -> (f64, f64) {
-        match (self.limits, self.kind) {
-            (Some(l), _) => l,
-            (None, JointKind::Revolute) => (-std::f64::consts::PI, std::f64::consts::PI),
-            (None, JointKind::Prismatic) => (-1.0, 1.0),
-        }
-    }
-}
-
-/// A tiny deterministic generator (SplitMix64): reproducible samples in the macro without an RNG crate.
-#[derive(Debug, Clone)]
-pub struct Lcg(u64);
-
-impl Lcg {
-    pub fn new(seed: u64) -> Self {
-        Lcg(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn next_unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.kind.sample_range(self.limits)
     }
 }

@@ -12,6 +12,7 @@ pub mod convert;
 pub mod dh;
 pub mod error;
 pub mod expand;
+pub mod fallback;
 pub mod ik;
 pub mod load;
 pub mod parse;
@@ -41,11 +42,29 @@ pub fn derive_robot(input: TokenStream) -> syn::Result<TokenStream> {
 
 fn derive_robot_inner(input: TokenStream) -> syn::Result<TokenStream> {
     let input: syn::DeriveInput = syn::parse2(input)?;
-    let attr = attr::parse_attr(&input)?;
+    let ident = &input.ident;
+    // From here on a failure is reported once, with placeholder items (see `fallback`).
+    let attr = match attr::parse_attr(&input) {
+        Ok(a) => a,
+        // Items for a generic struct would add their own errors: the message alone then.
+        Err(e) if !input.generics.params.is_empty() => return Err(e),
+        Err(e) => return Ok(fallback::with_fallback(ident, e, None, None, None)),
+    };
     let describe = |e: error::DescError| syn::Error::new(attr.span, e.to_string());
-    let dir = load::manifest_dir().map_err(describe)?;
-    let loaded = load::load(&attr.source, &dir).map_err(describe)?;
-    let proven = validate::validate(attr.source.path(), &loaded.model, attr.relative_to_base)
-        .map_err(describe)?;
-    Ok(expand::expand_robot(&input.ident, &attr, &loaded, &proven))
+    let fail = |e: error::DescError, dof: Option<usize>, file: Option<std::path::PathBuf>| {
+        fallback::with_fallback(ident, describe(e), Some(&attr), dof, file)
+    };
+    let dir = match load::manifest_dir() {
+        Ok(d) => d,
+        Err(e) => return Ok(fail(e, None, None)),
+    };
+    let file = Some(dir.join(attr.source.path())).filter(|p| p.is_file());
+    let loaded = match load::load(&attr.source, &dir) {
+        Ok(l) => l,
+        Err(e) => return Ok(fail(e, None, file)),
+    };
+    match validate::validate(attr.source.path(), &loaded.model, attr.relative_to_base) {
+        Ok(proven) => Ok(expand::expand_robot(ident, &attr, &loaded, &proven)),
+        Err(e) => Ok(fail(e, Some(loaded.model.dof()), file)),
+    }
 }

@@ -1,13 +1,6 @@
-//! Joint and DH-row types shared by the generated code and the runtime.
+//! Joint and DH-row types of the generated code (the joint kind itself is `ta40_core`'s).
 
-/// Whether a joint turns or slides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum JointKind {
-    /// θ varies: `θ_i = q_i + θ⁰_i`.
-    Revolute,
-    /// d varies: `d_i = q_i + d⁰_i`.
-    Prismatic,
-}
+use crate::JointKind;
 
 /// A joint as the description names it, with its limits (rad or m; `None` = continuous).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +14,12 @@ impl JointSpec {
     /// True when `q` is inside the limits (always for a continuous joint).
     pub fn within_limits(&self, q: f64) -> bool {
         self.limits.is_none_or(|(lo, hi)| q >= lo && q <= hi)
+    }
+
+    /// The range configurations are drawn from: the limits, or the kind's default
+    /// ([`crate::CONTINUOUS_REVOLUTE_RANGE`]) for a joint without them.
+    pub fn sample_range(&self) -> (f64, f64) {
+        self.kind.sample_range(self.limits)
     }
 }
 
@@ -38,10 +37,7 @@ pub struct DhRow {
 impl DhRow {
     /// `(θ_i, d_i)` at joint value `q`.
     pub fn theta_d(&self, q: f64) -> (f64, f64) {
-        match self.kind {
-            JointKind::Revolute => (q + self.theta, self.d),
-            JointKind::Prismatic => (self.theta, q + self.d),
-        }
+        self.kind.split(self.theta, self.d, q)
     }
 
     /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3, corrected rows of DESIGN.md §5).

@@ -17,9 +17,7 @@ extern crate self as ta40_model;
 pub use nalgebra;
 pub use ta40_macros::Robot;
 
-mod error_id;
 mod error_model;
-mod error_transform;
 mod fixed;
 pub mod ik;
 mod joint;
@@ -27,13 +25,24 @@ mod pose;
 mod robot;
 pub mod spatial;
 
-pub use error_id::{ErrorComponent, ErrorId, Measurement};
 pub use error_model::ErrorModel;
-pub use error_transform::{error_transform, exp_and_left_jacobian};
 pub use fixed::{FixedMatrix, FixedVector};
-pub use joint::{DescriptionKind, DhRow, JointKind, JointSpec, UrdfFrame};
-pub use pose::{pose_from_columns, sin_cos};
+pub use joint::{DescriptionKind, DhRow, JointSpec, UrdfFrame};
 pub use robot::Robot;
+/// The vocabulary shared with the model compiler (defined once, in `ta40-core`).
+pub use ta40_core::{
+    error_transform, joint::CONTINUOUS_REVOLUTE_RANGE, joint::UNLIMITED_PRISMATIC_RANGE,
+    left_jacobian, ErrorComponent, ErrorId, JointKind, Measurement, SplitMix64,
+};
+
+/// What only the generated code uses: not part of the public API (no stability promise).
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::ik::pieper::solve as pieper_solve;
+    pub use crate::pose::{pose_from_columns, sin_cos};
+    pub use ta40_core::exp_and_left_jacobian;
+    pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
+}
 
 /// The TA-40 with the **assumed** nominal geometry of DESIGN.md §6 (the manufacturer's table is
 /// not available), generated from `urdf/ta40.urdf`.

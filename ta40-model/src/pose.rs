@@ -13,12 +13,21 @@ pub fn pose_from_columns(x: [f64; 3], y: [f64; 3], z: [f64; 3], p: [f64; 3]) -> 
 /// `(sin x, cos x)` with one shared argument reduction (musl's `sincos` via `libm`): the
 /// generated FK calls it once per revolute joint. `f64::sin_cos` makes two separate libm calls;
 /// this is about 1.7× faster and equally accurate (< 1 ulp).
-///
-/// ```
-/// let (s, c) = ta40_model::sin_cos(0.5);
-/// assert!((s - 0.5f64.sin()).abs() < 1e-16 && (c - 0.5f64.cos()).abs() < 1e-16);
-/// ```
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn sin_cos_agrees_with_std() {
+        for x in [0.0, 0.5, -2.0, 3.0, 1e-9, 100.0] {
+            let (s, c) = super::sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() <= 2e-16 && (c - x.cos()).abs() <= 2e-16,
+                "{x}"
+            );
+        }
+    }
 }

@@ -161,7 +161,7 @@ fn bench_ik(c: &mut Criterion) {
     for v in eps.iter_mut() {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
-    let cal = CalibratedIk::<Ta40>::new(&eps);
+    let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
     for (q, x) in qs.iter().zip(&poses) {
         let s = cal.solve(x, Some(q)).expect("calibrated IK converges");
         let e = Ta40::fk_with_errors(&s.q, &eps);
@@ -236,7 +236,7 @@ fn cpu_time_report(_: &mut Criterion) {
     for v in eps.iter_mut() {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
-    let cal = CalibratedIk::<Ta40>::new(&eps);
+    let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
     let reps = 200_000;
     let rows: [(&str, Option<f64>); 4] = [
         (

@@ -179,7 +179,7 @@ fn pieper_arms_have_analytic_ik_and_others_say_why_not() {
         None
     )
     .is_none());
-    use ta40_model::ik::pieper::PieperCase;
+    use ta40_model::ik::PieperCase;
     assert_eq!(Ta40::IK_PARAMS.case, PieperCase::General);
     assert_eq!(Puma::IK_PARAMS.case, PieperCase::A1Zero);
     assert_eq!(ParallelShoulder::IK_PARAMS.case, PieperCase::SinAlpha1Zero);
@@ -532,7 +532,7 @@ fn calibrated_chain_equals_fk_with_errors() {
     let mut rng = Rng::new(41);
     for _ in 0..200 {
         let eps = random_eps::<Ta40>(&mut rng, 1e-2, 1e-2);
-        let chain = CalibratedChain::<Ta40>::new(&eps);
+        let chain = CalibratedChain::<Ta40>::new(&eps).expect("6 joints");
         let q = random_q::<Ta40>(&mut rng);
         let (p, o) = pose_err(&chain.fk(&q), &Ta40::fk_with_errors(&q, &eps));
         assert!(p < 1e-12 && o < 1e-12, "{p:e} {o:e}");
@@ -564,7 +564,9 @@ fn calibrated_chain_equals_fk_with_errors() {
         let eps = random_eps::<Stanford>(&mut rng, 1e-2, 1e-2);
         let q = random_q::<Stanford>(&mut rng);
         let (p, o) = pose_err(
-            &CalibratedChain::<Stanford>::new(&eps).fk(&q),
+            &CalibratedChain::<Stanford>::new(&eps)
+                .expect("6 joints")
+                .fk(&q),
             &Stanford::fk_with_errors(&q, &eps),
         );
         assert!(p < 1e-12 && o < 1e-12, "Stanford {p:e} {o:e}");
@@ -652,7 +654,7 @@ fn compensated_commands_reach_the_target_on_the_real_arm() {
 fn calibrated_ik_reuses_its_chain() {
     let mut rng = Rng::new(54);
     let eps = random_eps::<Ta40>(&mut rng, 1e-3, 1e-3);
-    let c = CalibratedIk::<Ta40>::new(&eps);
+    let c = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
     for _ in 0..100 {
         let q = reachable_q::<Ta40>(&mut rng);
         let target = Ta40::fk(&q);

@@ -146,7 +146,7 @@ pub(super) fn write_outputs<R: ErrorModel>(
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     let never = Overwrite::Never;
-    let model = c.model();
+    let model = c.model()?;
     let p = dir.join("calibrated.yaml");
     model.write_yaml(&p, never)?;
     files.push(p);

@@ -92,7 +92,8 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     let model = CalibratedModel::read_yaml::<R>(&a.model)?;
     let eps = model.full_errors::<R>()?;
     let targets = read_targets(&a.targets)?;
-    let ik = CalibratedIk::<R>::new(&eps);
+    let ik = CalibratedIk::<R>::new(&eps)
+        .map_err(|e: IkError<R::Joints>| CliError::Usage(format!("compensate: {e}")))?;
     let mut f = output::create(&a.out, Overwrite::Never)?;
     let io = |e: std::io::Error| CliError::Usage(format!("{}: {e}", a.out.display()));
     let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();

@@ -17,7 +17,7 @@
 //! * while joint i is revolute and `P` — constant in frame i — is on joint i's axis, `P = h·z_{i−1}`
 //!   from `o_{i−1}` and `J_s,(i−1) = h·J_x,(i−1)`, `J_p,(i−1) = −h·J_y,(i−1)` (Eq. 2.6.2–2.6.3).
 
-use super::{Component, ErrorSpace, Measurement, Reduction};
+use super::{ErrorComponent, ErrorSpace, Measurement, Reduction};
 use crate::dh::{DhModel, JointKind};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
@@ -102,33 +102,37 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
     let space = ErrorSpace::of(model, relative_to_base);
     let n = model.dof();
     let mut rows = Rows::new(&space);
-    use Component::{P, R, S, X, Y, Z};
+    use ErrorComponent::{P, R, S, X, Y, Z};
 
     // Full-pose sweep, base to tip: fold frame i−1 into frame i.
     for (idx, joint) in model.joints.iter().enumerate() {
         let (prev, cur) = (idx, idx + 1);
         let (s, c) = sin_cos(joint.alpha);
         let a = joint.a;
-        let at = |comp: Component| comp.at(cur);
+        let at = |comp: ErrorComponent| comp.at(cur);
         rows.fold(Z.at(prev), &[(at(Y), s), (at(Z), c)]);
         rows.fold(
             R.at(prev),
             &[(at(Y), a * c), (at(Z), -a * s), (at(S), s), (at(R), c)],
         );
-        if joint.kind == JointKind::Prismatic {
-            let (st, ct) = sin_cos(joint.theta);
-            rows.fold(
-                X.at(prev),
-                &[(at(X), ct), (at(Y), -st * c), (at(Z), st * s)],
-            );
-            rows.fold(
-                Y.at(prev),
-                &[(at(X), st), (at(Y), ct * c), (at(Z), -ct * s)],
-            );
+        match joint.kind {
+            JointKind::Revolute => {}
+            // A slide also absorbs frame i−1's translations across its axis (DESIGN §4).
+            JointKind::Prismatic => {
+                let (st, ct) = sin_cos(joint.theta);
+                rows.fold(
+                    X.at(prev),
+                    &[(at(X), ct), (at(Y), -st * c), (at(Z), st * s)],
+                );
+                rows.fold(
+                    Y.at(prev),
+                    &[(at(X), st), (at(Y), ct * c), (at(Z), -ct * s)],
+                );
+            }
         }
     }
 
-    if kind == Measurement::Position {
+    if !kind.has_orientation() {
         // Frame n's rotations act on the point only through ω_n × p_tool.
         let p = model.tool.translation.vector;
         rows.fold(S.at(n), &[(X.at(n), p.z), (Z.at(n), -p.x)]);
@@ -155,8 +159,10 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
 /// For a revolute joint i and a point `p` fixed in frame i: if the point lies on joint i's axis
 /// (z_{i−1} through o_{i−1}) within [`ON_AXIS_TOL`], its coordinate h along that axis from o_{i−1}.
 fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>) -> Option<f64> {
-    if joint.kind != JointKind::Revolute {
-        return None;
+    match joint.kind {
+        JointKind::Revolute => {}
+        // A slide moves the point along its axis: the walk stops.
+        JointKind::Prismatic => return None,
     }
     // Frame i−1 coordinates at θ = 0: Tz(d)·Tx(a)·Rx(α)·p; the axis test does not depend on θ.
     let (s, c) = sin_cos(joint.alpha);

@@ -12,25 +12,20 @@
 //! rotation column `[u × (p_t − (o_k + R_k t_k)); u]` with `u = R_k·J_l(ω_k)·e_j`, where `J_l` is the
 //! left Jacobian of SO(3) (`exp(ω + δ) = exp([J_l(ω) δ]×)·exp(ω) + O(δ²)`).
 
-use super::Component;
+use super::ErrorComponent;
 use crate::dh::DhModel;
-use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, Isometry3, Matrix3, Vector3};
+pub use ta40_core::error_transform::rotation_vector;
 
-/// The exact error transform of one frame from its six entries `(x, y, z, s, r, p)`:
-/// `Trans(x, y, z) · Rot(exp([ω]×))` with `ω = (p, s, r)`.
+/// The exact error transform of one frame (shared with the runtime: [`ta40_core::error_transform`]).
+/// `e` holds the frame's six entries `(x, y, z, s, r, p)`.
 pub fn error_transform(e: &[f64]) -> Isometry3<f64> {
-    let t = Vector3::new(e[0], e[1], e[2]);
-    let w = rotation_vector(e);
-    Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_scaled_axis(w))
+    ta40_core::error_transform(six(e))
 }
 
-/// `ω = (p, s, r)` of one frame's six entries.
-fn rotation_vector(e: &[f64]) -> Vector3<f64> {
-    Vector3::new(
-        e[Component::P.index()],
-        e[Component::S.index()],
-        e[Component::R.index()],
-    )
+/// One frame's six entries as an array (the callers slice `6k..6k + 6`).
+fn six(e: &[f64]) -> &[f64; 6] {
+    e.try_into().expect("a frame has six errors")
 }
 
 /// `T(q, ε) = B·E_0·A_1·E_1⋯A_n·E_n·T_tool` — the runtime reference for the generated code.
@@ -55,21 +50,9 @@ pub fn fk_with_errors(model: &DhModel, q: &[f64], eps: &[f64]) -> Isometry3<f64>
     t * model.tool
 }
 
-/// Left Jacobian of SO(3): `J_l(ω) = I + (1 − cos θ)/θ²·[ω]× + (θ − sin θ)/θ³·[ω]×²`, θ = |ω|
-/// (series below θ = 1e-3, exact to rounding there).
+/// Left Jacobian of SO(3) (shared with the runtime: [`ta40_core::left_jacobian`]).
 pub fn left_jacobian_so3(w: &Vector3<f64>) -> Matrix3<f64> {
-    let th2 = w.norm_squared();
-    let th = th2.sqrt();
-    let (a, b) = if th < 1e-3 {
-        (
-            0.5 - th2 / 24.0 + th2 * th2 / 720.0,
-            1.0 / 6.0 - th2 / 120.0 + th2 * th2 / 5040.0,
-        )
-    } else {
-        ((1.0 - th.cos()) / th2, (th - th.sin()) / (th2 * th))
-    };
-    let k = w.cross_matrix();
-    Matrix3::identity() + k * a + k * k * b
+    ta40_core::left_jacobian(w)
 }
 
 /// Analytic `J_e` (6 × 6(n+1), DESIGN §3 columns, rows `[Δp; δφ]` in the world frame), evaluated on
@@ -115,12 +98,12 @@ pub fn error_jacobian(model: &DhModel, q: &[f64], eps: Option<&[f64]>) -> DMatri
         let (centre, jl) = match frame_eps(k) {
             Some(e) => (
                 f.translation.vector + r * Vector3::new(e[0], e[1], e[2]),
-                r * left_jacobian_so3(&rotation_vector(e)),
+                r * left_jacobian_so3(&rotation_vector(six(e))),
             ),
             None => (f.translation.vector, *r),
         };
         let lever = p_t - centre;
-        for c in Component::ALL {
+        for c in ErrorComponent::ALL {
             let col = 6 * k + c.index();
             if c.is_rotation() {
                 let u = jl.column(c.axis()).into_owned();

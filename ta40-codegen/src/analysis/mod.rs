@@ -26,91 +26,7 @@ pub use rank::{characteristic_length, check_identifiability, RankCheck, RANK_RTO
 
 use crate::dh::DhModel;
 
-/// What the calibration measures at the end effector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Measurement {
-    /// Position and orientation: all 6 rows of `J_e`.
-    Pose,
-    /// Position of the tool point only: the top 3 rows of `J_e`.
-    Position,
-}
-
-impl Measurement {
-    /// Rows of `J_e` this measurement uses.
-    pub fn rows(self) -> usize {
-        match self {
-            Measurement::Pose => 6,
-            Measurement::Position => 3,
-        }
-    }
-
-    /// `"pose"` / `"position"`, for messages.
-    pub fn label(self) -> &'static str {
-        match self {
-            Measurement::Pose => "pose",
-            Measurement::Position => "position",
-        }
-    }
-}
-
-/// Error component in the source's order (x, y, z, s, r, p): translations x,y,z; p = rotation about
-/// x, s = about y, r = about z (DESIGN §3). Index k = 0..6.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Component {
-    X,
-    Y,
-    Z,
-    S,
-    R,
-    P,
-}
-
-impl Component {
-    /// All six, in index order.
-    pub const ALL: [Component; 6] = [
-        Component::X,
-        Component::Y,
-        Component::Z,
-        Component::S,
-        Component::R,
-        Component::P,
-    ];
-
-    /// k = 0..6 in `(x, y, z, s, r, p)` order.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// Inverse of [`Component::index`]; `k` must be < 6.
-    pub fn from_index(k: usize) -> Component {
-        Component::ALL[k]
-    }
-
-    /// `'x'`, `'y'`, `'z'`, `'s'`, `'r'`, `'p'`.
-    pub fn letter(self) -> char {
-        ['x', 'y', 'z', 's', 'r', 'p'][self.index()]
-    }
-
-    /// True for s, r, p.
-    pub fn is_rotation(self) -> bool {
-        self.index() >= 3
-    }
-
-    /// The frame axis (0 = x, 1 = y, 2 = z) along which this error translates or about which it
-    /// rotates: x→x, y→y, z→z, p→x, s→y, r→z.
-    pub fn axis(self) -> usize {
-        match self {
-            Component::X | Component::P => 0,
-            Component::Y | Component::S => 1,
-            Component::Z | Component::R => 2,
-        }
-    }
-
-    /// Full-vector index of this component of `frame`: `6·frame + k`.
-    pub fn at(self, frame: usize) -> usize {
-        6 * frame + self.index()
-    }
-}
+pub use ta40_core::{ErrorComponent, ErrorId, Measurement};
 
 /// Which errors exist: the full vector has 6(n+1) entries frame-major (index 6·i + k, i = 0..=n);
 /// with `relative_to_base` frame 0 has no errors (E_0 dropped): those 6 indices are simply not
@@ -198,11 +114,7 @@ impl Reduction {
     }
 }
 
-/// `"εx0"`, `"εs3"`, …: index = 6·frame + k.
+/// `"εx0"`, `"εs3"`, …: index = 6·frame + k of the full vector (every frame 0…n).
 pub fn error_name(index: usize) -> String {
-    format!(
-        "ε{}{}",
-        Component::from_index(index % 6).letter(),
-        index / 6
-    )
+    ErrorId::from_index(index, true).to_string()
 }

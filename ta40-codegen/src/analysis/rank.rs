@@ -71,7 +71,7 @@ impl RankCheck {
             "{description}: {} measurement: the redundancy elimination keeps {} independent errors \
              but the stacked identification Jacobian over {} configurations has numerical rank {} \
              (rank of G_e {}, smallest singular value {:.3e})",
-            self.kind.label(),
+            self.kind.name(),
             self.analytic,
             self.configs,
             self.numerical_rank,
@@ -125,7 +125,7 @@ fn stacked(model: &DhModel, kind: Measurement, configs: usize, len: f64) -> DMat
     for k in 0..configs {
         let q = model.sample_q(k as u64);
         let mut j = error_jacobian(model, &q, None);
-        if kind == Measurement::Pose {
+        if kind.has_orientation() {
             j.rows_mut(3, 3).scale_mut(len);
         }
         s.view_mut((r * k, 0), (r, cols)).copy_from(&j.rows(0, r));

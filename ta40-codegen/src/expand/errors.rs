@@ -63,7 +63,7 @@ fn error_locals(e: &mut Emitter, lay: &ErrorLayout, k: usize) -> (SymFrame, [[Li
         .collect();
     e.push(quote! {
         let ([#(#er_ids),*], [#(#jl_ids),*]) =
-            ::ta40_model::exp_and_left_jacobian([eps[#ip], eps[#is], eps[#ir]]);
+            ::ta40_model::__private::exp_and_left_jacobian([eps[#ip], eps[#is], eps[#ir]]);
     });
     let ef = SymFrame {
         cols: [0, 1, 2].map(|j| [0, 1, 2].map(|i| Lin::var(&er(i, j)))),
@@ -318,6 +318,7 @@ pub fn error_items(
     };
     let trait_impl = quote! {
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[automatically_derived]
         impl ::ta40_model::ErrorModel for #ident_ty {
             const BASE_ERRORS: bool = #base_errors;
             const N_ERRORS: usize = #ne;
@@ -375,7 +376,7 @@ pub fn error_items(
 }
 
 fn id_tokens(full: usize) -> TokenStream {
-    let frame = (full / 6) as u8;
+    let frame = (full / 6) as u16;
     let c = match full % 6 {
         0 => quote!(X),
         1 => quote!(Y),

@@ -99,7 +99,7 @@ impl SymFrame {
                     let t = lit(j.theta);
                     quote!((#qi + #t))
                 };
-                e.push(quote!(let (#si, #ci) = ::ta40_model::sin_cos(#arg);));
+                e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
                 (Lin::var(&cn), Lin::var(&sn))
             }
             JointKind::Prismatic => {
@@ -137,7 +137,7 @@ impl SymFrame {
         SymFrame { cols, p: f.p }
     }
 
-    /// `::ta40_model::pose_from_columns(x, y, z, p)`.
+    /// `::ta40_model::__private::pose_from_columns(x, y, z, p)`.
     pub fn to_isometry(&self) -> TokenStream {
         let col = |c: &[Lin; 3]| {
             let v = c.iter().map(Lin::to_tokens);
@@ -145,7 +145,7 @@ impl SymFrame {
         };
         let [x, y, z] = &self.cols;
         let (x, y, z, p) = (col(x), col(y), col(z), col(&self.p));
-        quote!(::ta40_model::pose_from_columns(#x, #y, #z, #p))
+        quote!(::ta40_model::__private::pose_from_columns(#x, #y, #z, #p))
     }
 }
 

@@ -32,7 +32,14 @@ pub fn expand_robot(
     let (err_inherent, err_impl) = (errs.inherent, errs.trait_impl);
     let ik = crate::ik::ik_items(ident, m);
     let name = &m.name;
-    let path = loaded.abs_path.to_string_lossy().into_owned();
+    // Embedding the file makes cargo rebuild when it changes; a failed derive's placeholder
+    // (crate::fallback) may have no file to embed.
+    let description = if loaded.abs_path.is_file() {
+        let path = loaded.abs_path.to_string_lossy().into_owned();
+        quote!(include_str!(#path))
+    } else {
+        quote!("")
+    };
     let joints = m.joints.iter().map(|j| {
         let jn = &j.name;
         let kind = kind_tokens(j.kind);
@@ -74,6 +81,7 @@ pub fn expand_robot(
 
         #[doc = #table_doc]
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[automatically_derived]
         impl #ident {
             /// The robot's name from its description.
             pub const NAME: &'static str = #name;
@@ -82,7 +90,7 @@ pub fn expand_robot(
             /// The description file as the attribute names it.
             pub const DESCRIPTION_FILE: &'static str = #file;
             /// The description's text (embedded, so cargo rebuilds when the file changes).
-            pub const DESCRIPTION: &'static str = include_str!(#path);
+            pub const DESCRIPTION: &'static str = #description;
             /// Where each DH frame sits in the source URDF (empty for a DH table).
             pub const URDF_FRAMES: [::ta40_model::UrdfFrame; #n_urdf] = [#(#urdf_frames),*];
             /// Joint names, kinds and limits, base to tip.
@@ -118,6 +126,7 @@ pub fn expand_robot(
         #ik
 
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[automatically_derived]
         impl ::ta40_model::Robot for #ident {
             const NAME: &'static str = #name;
             const DOF: usize = #n;
@@ -176,6 +185,7 @@ fn urdf_frames_tokens(loaded: &Loaded) -> Vec<TokenStream> {
         .collect()
 }
 
+/// The joint kind as a path into the runtime.
 fn kind_tokens(k: JointKind) -> TokenStream {
     match k {
         JointKind::Revolute => quote!(::ta40_model::JointKind::Revolute),

@@ -5,42 +5,22 @@
 //! [`LENGTH_TOL`]) with `sin α4`, `sin α5` away from 0 (consecutive wrist axes not parallel).
 //! The emitted `const IK_PARAMS` holds the DH constants (exact 0/±1 for multiples of 90°),
 //! `B⁻¹`, `T_tool⁻¹`, the wrist centre in frame 6 and Pieper's case, decided here; the generated
-//! `ik_all` passes it to the inlined runtime solver `ta40_model::ik::pieper::solve`, so every
+//! `ik_all` passes it to the inlined runtime solver (`ta40_model`'s Pieper solver), so every
 //! constant folds at compile time. Other descriptions get `HAS_ANALYTIC_IK = false` and docs
 //! that say why.
 
 use crate::dh::{DhModel, JointKind};
 use crate::expand::frames::exact_cos_sin;
 use crate::expand::symbolic::lit;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Isometry3;
 use proc_macro2::TokenStream;
 use quote::quote;
+use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 
 /// Lengths below this (m) count as zero in Pieper's test.
 pub const LENGTH_TOL: f64 = 1e-9;
 /// `|sin α|` below this counts as zero (parallel consecutive axes).
 pub const SIN_TOL: f64 = 1e-9;
-
-/// Pieper's case for the first two axes (mirrors `ta40_model::ik::pieper::PieperCase`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Case {
-    General,
-    A1Zero,
-    SinAlpha1Zero,
-}
-
-/// The constants of a Pieper arm, snapped.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Pieper {
-    pub case: Case,
-    pub theta0: [f64; 6],
-    pub d: [f64; 6],
-    pub a: [f64; 6],
-    pub ca: [f64; 6],
-    pub sa: [f64; 6],
-    pub orthogonal_wrist: bool,
-    pub wrist_in_6: [f64; 3],
-}
 
 fn snap(v: f64) -> f64 {
     if v.abs() <= LENGTH_TOL * 1e-3 {
@@ -50,15 +30,19 @@ fn snap(v: f64) -> f64 {
     }
 }
 
-/// Pieper's test; `Err` says in words why there is no analytic solver.
-pub fn pieper(m: &DhModel) -> Result<Pieper, String> {
+/// Pieper's test and the solver's constants; `Err` says in words why there is no analytic solver.
+pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
     if m.dof() != 6 {
         return Err(format!(
             "{} joints (the analytic solver is for six)",
             m.dof()
         ));
     }
-    if let Some(j) = m.joints.iter().find(|j| j.kind == JointKind::Prismatic) {
+    let prismatic = m.joints.iter().find(|j| match j.kind {
+        JointKind::Revolute => false,
+        JointKind::Prismatic => true,
+    });
+    if let Some(j) = prismatic {
         return Err(format!(
             "joint `{}` is prismatic (the analytic solver is for six revolute joints)",
             j.name
@@ -98,11 +82,16 @@ pub fn pieper(m: &DhModel) -> Result<Pieper, String> {
         (true, true) => {
             return Err("axes 1 and 2 coincide (a1 = 0 and sin α1 = 0)".to_string());
         }
-        (true, false) => Case::A1Zero,
-        (false, true) => Case::SinAlpha1Zero,
-        (false, false) => Case::General,
+        (true, false) => PieperCase::A1Zero,
+        (false, true) => PieperCase::SinAlpha1Zero,
+        (false, false) => PieperCase::General,
     };
-    let mut p = Pieper {
+    let scale_sum = j
+        .iter()
+        .map(|j| j.a.abs() + j.d.abs())
+        .sum::<f64>()
+        .max(1.0);
+    let mut p = PieperParams {
         case,
         theta0: [0.0; 6],
         d: [0.0; 6],
@@ -110,7 +99,12 @@ pub fn pieper(m: &DhModel) -> Result<Pieper, String> {
         ca: [0.0; 6],
         sa: [0.0; 6],
         orthogonal_wrist: cs[3].0 == 0.0 && cs[4].0 == 0.0,
+        base_inv: snapped_rigid(&m.base.inverse()),
+        base_identity: is_identity(&m.base),
+        tool_inv: snapped_rigid(&m.tool.inverse()),
+        tool_identity: is_identity(&m.tool),
         wrist_in_6: [0.0; 3],
+        tolerance: 1e-10 * scale_sum,
     };
     for i in 0..6 {
         p.theta0[i] = j[i].theta;
@@ -140,10 +134,10 @@ pub fn pieper(m: &DhModel) -> Result<Pieper, String> {
     let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
     let (fc, fs) = (2.0 * dot(g0, gc), 2.0 * dot(g0, gs));
     match case {
-        Case::A1Zero if fc.hypot(fs) <= tol * tol => {
+        PieperCase::A1Zero if fc.hypot(fs) <= tol * tol => {
             return Err("θ3 does not change the wrist centre's distance from the shoulder".into())
         }
-        Case::SinAlpha1Zero if gc[2].hypot(gs[2]) <= tol => {
+        PieperCase::SinAlpha1Zero if gc[2].hypot(gs[2]) <= tol => {
             return Err("θ3 does not change the wrist centre's height along axis 1".into())
         }
         _ => {}
@@ -151,16 +145,19 @@ pub fn pieper(m: &DhModel) -> Result<Pieper, String> {
     Ok(p)
 }
 
-fn rigid_tokens(t: &Isometry3<f64>) -> TokenStream {
-    let m = t.rotation.to_rotation_matrix();
-    let m = m.matrix();
-    let rows = (0..3).map(|i| {
-        let r = (0..3).map(|j| lit(snap_unit(m[(i, j)])));
-        quote!([#(#r),*])
-    });
-    let v: Vector3<f64> = t.translation.vector;
-    let p = (0..3).map(|i| lit(v[i]));
-    quote!(::ta40_model::ik::pieper::Rigid { r: [#(#rows),*], p: [#(#p),*] })
+/// The rigid transform with rotation entries within rounding of 0 and ±1 made exact.
+fn snapped_rigid(t: &Isometry3<f64>) -> Rigid {
+    let mut r = Rigid::from_isometry(t);
+    for v in r.r.iter_mut().flatten() {
+        *v = snap_unit(*v);
+    }
+    r
+}
+
+fn rigid_tokens(t: &Rigid) -> TokenStream {
+    let rows = t.r.iter().map(|row| arr(row));
+    let p = arr(&t.p);
+    quote!(::ta40_model::__private::Rigid { r: [#(#rows),*], p: #p })
 }
 
 fn snap_unit(v: f64) -> f64 {
@@ -190,44 +187,32 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
     match pieper(m) {
         Ok(p) => {
             let case = match p.case {
-                Case::General => quote!(General),
-                Case::A1Zero => quote!(A1Zero),
-                Case::SinAlpha1Zero => quote!(SinAlpha1Zero),
+                PieperCase::General => quote!(General),
+                PieperCase::A1Zero => quote!(A1Zero),
+                PieperCase::SinAlpha1Zero => quote!(SinAlpha1Zero),
             };
-            let how = match p.case {
-                Case::General => "a1 ≠ 0 and sin α1 ≠ 0: θ3 from Pieper's quartic in tan(θ3/2)",
-                Case::A1Zero => "a1 = 0: θ3 from the wrist centre's distance (a quadratic)",
-                Case::SinAlpha1Zero => {
-                    "sin α1 = 0: θ3 from the wrist centre's height (a quadratic)"
-                }
-            };
+            let how = p.case.explanation();
             let doc = format!(
                 "Analytic IK is generated: the axes of joints 4, 5, 6 meet in one point (spherical wrist, \
                  Pieper's condition); {how}; up to 8 solutions from [`Self::ik_all`]."
             );
             let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
             let ow = p.orthogonal_wrist;
-            let bi = rigid_tokens(&m.base.inverse());
-            let ti = rigid_tokens(&m.tool.inverse());
-            let (bid, tid) = (is_identity(&m.base), is_identity(&m.tool));
+            let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
+            let (bid, tid) = (p.base_identity, p.tool_identity);
             let w6 = arr(&p.wrist_in_6);
-            let scale = m
-                .joints
-                .iter()
-                .map(|j| j.a.abs() + j.d.abs())
-                .sum::<f64>()
-                .max(1.0);
-            let tol = lit(1e-10 * scale);
+            let tol = lit(p.tolerance);
             quote! {
                 #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+                #[automatically_derived]
                 impl #ident {
                     #[doc = #doc]
                     pub const HAS_ANALYTIC_IK: bool = true;
                     /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`,
                     /// the wrist centre in DH frame 6, Pieper's case).
-                    pub const IK_PARAMS: ::ta40_model::ik::pieper::PieperParams =
-                        ::ta40_model::ik::pieper::PieperParams {
-                            case: ::ta40_model::ik::pieper::PieperCase::#case,
+                    pub const IK_PARAMS: ::ta40_model::__private::PieperParams =
+                        ::ta40_model::__private::PieperParams {
+                            case: ::ta40_model::__private::PieperCase::#case,
                             theta0: #t0,
                             d: #d,
                             a: #a,
@@ -252,9 +237,11 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
                         target: &::ta40_model::nalgebra::Isometry3<f64>,
                         seed: ::core::option::Option<&[f64; 6]>,
                     ) -> ::ta40_model::ik::Solutions<[f64; 6]> {
-                        ::ta40_model::ik::pieper::solve(&Self::IK_PARAMS, &Self::JOINTS, target, seed)
+                        ::ta40_model::__private::pieper_solve(&Self::IK_PARAMS, &Self::JOINTS, target, seed)
                     }
                 }
+
+                #[automatically_derived]
 
                 impl ::ta40_model::ik::AnalyticIk for #ident {
                     const HAS_ANALYTIC_IK: bool = true;
@@ -274,10 +261,13 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
                  `ta40_model::ik::solve` (damped least squares)."
             );
             quote! {
+                #[automatically_derived]
                 impl #ident {
                     #[doc = #doc]
                     pub const HAS_ANALYTIC_IK: bool = false;
                 }
+
+                #[automatically_derived]
 
                 impl ::ta40_model::ik::AnalyticIk for #ident {
                     const HAS_ANALYTIC_IK: bool = false;
@@ -312,11 +302,11 @@ mod tests {
     #[test]
     fn spherical_wrists_are_detected() {
         let p = pieper(&dh("ta40.dh.yaml")).expect("TA-40 is a Pieper arm");
-        assert_eq!(p.case, Case::General);
+        assert_eq!(p.case, PieperCase::General);
         assert!(p.orthogonal_wrist);
         assert_eq!(p.wrist_in_6, [0.0, 0.0, -0.2]);
         let p = pieper(&dh("puma560.dh.yaml")).expect("PUMA 560");
-        assert_eq!(p.case, Case::A1Zero);
+        assert_eq!(p.case, PieperCase::A1Zero);
         let urdf = model(Source::Urdf {
             path: "ta40.urdf".into(),
             base: Some("base_link".into()),

@@ -115,10 +115,10 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
             KindYaml::Revolute => JointKind::Revolute,
             KindYaml::Prismatic => JointKind::Prismatic,
         };
-        let lim_scale = if kind == JointKind::Revolute {
-            scale
-        } else {
-            1.0
+        // The angle unit applies to revolute limits; prismatic limits are metres.
+        let lim_scale = match kind {
+            JointKind::Revolute => scale,
+            JointKind::Prismatic => 1.0,
         };
         let limits = match j.limits {
             None => None,
@@ -131,7 +131,7 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
                 )))
             }
         };
-        if kind == JointKind::Prismatic && limits.is_none() {
+        if kind.requires_limits() && limits.is_none() {
             return Err(bad("a prismatic joint needs `limits` (metres)".into()));
         }
         joints.push(DhJoint {

@@ -214,7 +214,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             if lo.is_nan() || hi.is_nan() {
                 return Err(bad("<limit> lower/upper is NaN".into()));
             }
-            if lo.is_infinite() && hi.is_infinite() && kind == JointKind::Revolute {
+            if lo.is_infinite() && hi.is_infinite() && !kind.requires_limits() {
                 None
             } else if !(lo.is_finite() && hi.is_finite()) || lo >= hi {
                 return Err(bad(format!(

@@ -21,7 +21,7 @@ use super::numerical::{
 };
 use super::pieper::Rigid;
 use super::AnalyticIk;
-use crate::{error_transform, ErrorModel, FixedMatrix, JointKind};
+use crate::{error_transform, ErrorComponent, ErrorId, ErrorModel, FixedMatrix, JointKind};
 use core::marker::PhantomData;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
@@ -135,20 +135,18 @@ fn rigid_residual(t: &Rigid, a: &Rigid) -> [f64; 6] {
 
 impl<R: ErrorModel> CalibratedChain<R> {
     /// The chain with the full error vector `eps` (layout of `R::error_ids()`).
-    pub fn new(eps: &R::Errors) -> Self {
+    ///
+    /// Errors with [`IkError::TooManyJoints`] for an arm with more than [`MAX_DOF`] joints.
+    pub fn new(eps: &R::Errors) -> Result<Self, IkError<R::Joints>> {
         let e = eps.as_ref();
         let n = R::DOF;
-        assert!(n <= MAX_DOF, "at most {MAX_DOF} joints");
+        if n > MAX_DOF {
+            return Err(IkError::TooManyJoints(n));
+        }
         let frame_err = |k: usize| -> Option<Rigid> {
-            let off = if R::BASE_ERRORS {
-                6 * k
-            } else if k == 0 {
-                return None;
-            } else {
-                6 * (k - 1)
-            };
-            let v: [f64; 6] = e[off..off + 6].try_into().expect("6 errors per frame");
-            Some(rigid(&error_transform(&v)))
+            let first = ErrorId::new(k as u16, ErrorComponent::X).index(R::BASE_ERRORS)?;
+            let v: &[f64; 6] = e.get(first..first + 6)?.try_into().ok()?;
+            Some(rigid(&error_transform(v)))
         };
         let mut start = rigid(&R::base());
         if let Some(e0) = frame_err(0) {
@@ -174,13 +172,13 @@ impl<R: ErrorModel> CalibratedChain<R> {
                 tail,
             };
         }
-        CalibratedChain {
+        Ok(CalibratedChain {
             start,
             links,
             n,
             tool: rigid(&R::tool()),
             _r: PhantomData,
-        }
+        })
     }
 
     /// `T · Rz(θ)` in place, from cos θ and sin θ.
@@ -226,10 +224,14 @@ impl<R: ErrorModel> CalibratedChain<R> {
         for (i, l) in self.links[..self.n].iter().enumerate() {
             f(i, &t);
             Self::rot_z(&mut t, cs[i]);
-            if l.kind == JointKind::Prismatic {
-                let z = [t.r[0][2], t.r[1][2], t.r[2][2]];
-                for (pk, zk) in t.p.iter_mut().zip(z) {
-                    *pk += q[i] * zk;
+            match l.kind {
+                // θ was applied by rot_z (from `cs`).
+                JointKind::Revolute => {}
+                JointKind::Prismatic => {
+                    let z = [t.r[0][2], t.r[1][2], t.r[2][2]];
+                    for (pk, zk) in t.p.iter_mut().zip(z) {
+                        *pk += q[i] * zk;
+                    }
                 }
             }
             t = t.then(&l.tail);
@@ -342,8 +344,10 @@ impl<R: ErrorModel> CalibratedChain<R> {
             // Joint (cos, sin) turned by the step: a short series for small steps (error
             // below Δ⁶/720), sin_cos otherwise.
             for (i, l) in self.links[..self.n].iter().enumerate() {
-                if l.kind != JointKind::Revolute {
-                    continue;
+                match l.kind {
+                    JointKind::Revolute => {}
+                    // θ is constant: its (cos, sin) never changes.
+                    JointKind::Prismatic => continue,
                 }
                 let d = q.as_ref()[i] - before.as_ref()[i];
                 if d.abs() < 1e-3 {
@@ -374,9 +378,10 @@ pub struct CalibratedIk<R: ErrorModel + AnalyticIk> {
 }
 
 impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
-    pub fn new(eps: &R::Errors) -> Self {
-        CalibratedIk {
-            chain: CalibratedChain::new(eps),
+    /// Errors with [`IkError::TooManyJoints`] for an arm with more than [`MAX_DOF`] joints.
+    pub fn new(eps: &R::Errors) -> Result<Self, IkError<R::Joints>> {
+        Ok(CalibratedIk {
+            chain: CalibratedChain::new(eps)?,
             newton: IkOptions {
                 position_tolerance: 1e-11,
                 orientation_tolerance: 1e-11,
@@ -386,7 +391,7 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                 ..IkOptions::default()
             },
             fallback: IkOptions::default(),
-        }
+        })
     }
 
     /// Joint values with which the errored arm reaches `target`: Newton on the errored chain from
@@ -416,7 +421,7 @@ pub fn calibrated_ik<R: ErrorModel + AnalyticIk>(
     eps: &R::Errors,
     seed: Option<&R::Joints>,
 ) -> Result<IkSolution<R::Joints>, IkError<R::Joints>> {
-    CalibratedIk::<R>::new(eps).solve(target, seed)
+    CalibratedIk::<R>::new(eps)?.solve(target, seed)
 }
 
 /// Nominal IK: the analytic solution nearest to `seed`, else numerical.

@@ -34,13 +34,7 @@ impl Jacobian {
         o: &Vector3<f64>,
         p: &Vector3<f64>,
     ) {
-        self.cols[i] = match kind {
-            JointKind::Revolute => {
-                let v = z.cross(&(p - o));
-                [v.x, v.y, v.z, z.x, z.y, z.z]
-            }
-            JointKind::Prismatic => [z.x, z.y, z.z, 0.0, 0.0, 0.0],
-        };
+        self.cols[i] = kind.jacobian_column(z, o, p);
     }
 
     /// Fills all columns from the world frames 0…n−1 (frame i−1 carries joint i's axis).

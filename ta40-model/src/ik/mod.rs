@@ -6,7 +6,7 @@
 //! |---|---|
 //! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
-//! | analytic, generated for Pieper arms | [`AnalyticIk`], [`Solutions`], [`pieper`] |
+//! | analytic, generated for Pieper arms | [`AnalyticIk`], [`Solutions`], [`PieperParams`] |
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
 //!
@@ -32,7 +32,7 @@
 mod calibrated;
 mod jacobian;
 mod numerical;
-pub mod pieper;
+pub(crate) mod pieper;
 pub mod poly;
 mod solutions;
 
@@ -40,6 +40,7 @@ pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, Calibr
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
 pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
+pub use ta40_core::pieper::{PieperCase, PieperParams};
 
 use crate::Robot;
 use nalgebra::Isometry3;

@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
-use crate::{FixedVector, JointKind, JointSpec, Robot};
+use crate::{FixedVector, JointSpec, Robot, SplitMix64};
 use core::fmt;
 use nalgebra::{Isometry3, Vector3};
 
@@ -146,7 +146,7 @@ pub fn solve_with<J: FixedVector>(
     if n > MAX_DOF {
         return Err(IkError::TooManyJoints(n));
     }
-    let mut rng = SplitMix(opts.rng_seed);
+    let mut rng = SplitMix64::new(opts.rng_seed);
     let mut best: Option<(f64, J, [f64; 6])> = None;
     for start in 0..=opts.restarts {
         let q0 = match (start, seed) {
@@ -338,28 +338,10 @@ fn middle<J: FixedVector>(joints: &[JointSpec]) -> J {
     q
 }
 
-fn random_q<J: FixedVector>(joints: &[JointSpec], rng: &mut SplitMix) -> J {
+fn random_q<J: FixedVector>(joints: &[JointSpec], rng: &mut SplitMix64) -> J {
     let mut q = J::zeros();
     for (v, j) in q.as_mut().iter_mut().zip(joints) {
-        let (lo, hi) = match (j.limits, j.kind) {
-            (Some(l), _) => l,
-            (None, JointKind::Revolute) => (-core::f64::consts::PI, core::f64::consts::PI),
-            (None, JointKind::Prismatic) => (-1.0, 1.0),
-        };
-        *v = lo + (hi - lo) * rng.unit();
+        *v = rng.uniform(j.sample_range());
     }
     q
-}
-
-/// SplitMix64: the deterministic restart sequence.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }

@@ -1,6 +1,6 @@
 //! Analytic IK of a 6R arm with a spherical wrist (Pieper's method), for the solver the macro
-//! generates: the generated code passes a `const` [`PieperParams`] built from its DH table, so the
-//! constants fold into the inlined [`solve`].
+//! generates: the generated code passes a `const` [`PieperParams`] (decided by the model compiler
+//! from its DH table, `ta40_core::pieper`), so the constants fold into the inlined [`solve`].
 //!
 //! Standard DH (DESIGN.md §3). With `a4 = a5 = 0` and `d5 = 0` the axes of joints 4, 5, 6 meet at
 //! the origin of DH frame 4 (= frame 5), the wrist centre `w`, which is constant in frame 6
@@ -29,80 +29,7 @@
 use super::solutions::{wrap_into_limits, Solutions};
 use crate::JointSpec;
 use nalgebra::Isometry3;
-
-/// Which of Pieper's cases the first two axes put the arm in (decided at compile time).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PieperCase {
-    /// `a1 ≠ 0` and `sin α1 ≠ 0`: the quartic.
-    General,
-    /// `a1 = 0`: θ3 from `‖p′‖²` (PUMA 560, Stanford-like shoulders).
-    A1Zero,
-    /// `sin α1 = 0`: θ3 from the height of the wrist centre.
-    SinAlpha1Zero,
-}
-
-/// A rigid transform as a row-major rotation and a translation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rigid {
-    pub r: [[f64; 3]; 3],
-    pub p: [f64; 3],
-}
-
-impl Rigid {
-    pub const IDENTITY: Rigid = Rigid {
-        r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        p: [0.0; 3],
-    };
-
-    pub fn from_isometry(t: &Isometry3<f64>) -> Rigid {
-        let m = t.rotation.to_rotation_matrix();
-        let m = m.matrix();
-        Rigid {
-            r: [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)])),
-            p: [0, 1, 2].map(|i| t.translation.vector[i]),
-        }
-    }
-
-    /// `self · o`.
-    #[inline(always)]
-    pub fn then(&self, o: &Rigid) -> Rigid {
-        let mut r = [[0.0; 3]; 3];
-        let mut p = self.p;
-        for i in 0..3 {
-            for j in 0..3 {
-                r[i][j] =
-                    self.r[i][0] * o.r[0][j] + self.r[i][1] * o.r[1][j] + self.r[i][2] * o.r[2][j];
-            }
-            p[i] += self.r[i][0] * o.p[0] + self.r[i][1] * o.p[1] + self.r[i][2] * o.p[2];
-        }
-        Rigid { r, p }
-    }
-}
-
-/// The constants of one arm's analytic IK, emitted by `#[derive(Robot)]` (DH joints 1…6).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PieperParams {
-    pub case: PieperCase,
-    /// θ⁰_i: `q_i = θ_i − θ⁰_i`.
-    pub theta0: [f64; 6],
-    pub d: [f64; 6],
-    pub a: [f64; 6],
-    /// cos α_i and sin α_i, exact 0 and ±1 at multiples of 90°.
-    pub ca: [f64; 6],
-    pub sa: [f64; 6],
-    /// `cos α4 = cos α5 = 0`: the two wrist solutions differ by (π, −θ5, π).
-    pub orthogonal_wrist: bool,
-    /// `B⁻¹` and whether B is the identity.
-    pub base_inv: Rigid,
-    pub base_identity: bool,
-    /// `T_tool⁻¹` and whether T_tool is the identity.
-    pub tool_inv: Rigid,
-    pub tool_identity: bool,
-    /// The wrist centre in DH frame 6, `Rx(−α6)·(−a6, 0, −d6)`.
-    pub wrist_in_6: [f64; 3],
-    /// Largest accepted wrist-centre residual of an arm solution (m).
-    pub tolerance: f64,
-}
+pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 
 /// Residual (m) above which an arm solution gets Newton refinement.
 const REFINE_ABOVE: f64 = 1e-13;

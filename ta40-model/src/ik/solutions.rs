@@ -1,6 +1,6 @@
 //! A fixed-capacity list of IK solutions and the joint-limit wrapping they go through.
 
-use crate::{FixedVector, JointKind, JointSpec};
+use crate::{FixedVector, JointSpec};
 use core::f64::consts::{PI, TAU};
 
 /// Most solutions an analytic solver returns (a 6R arm with a spherical wrist has ≤ 8).
@@ -98,7 +98,7 @@ pub const LIMIT_SLACK: f64 = 1e-10;
 /// is only checked.
 #[inline]
 pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {
-    if j.kind == JointKind::Prismatic {
+    if !j.kind.is_periodic() {
         return match j.limits {
             Some((lo, hi)) if q < lo - LIMIT_SLACK || q > hi + LIMIT_SLACK => None,
             Some((lo, hi)) => Some(q.clamp(lo, hi)),
@@ -157,6 +157,7 @@ fn nearest_turn(q: f64, p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::JointKind;
 
     fn rev(limits: Option<(f64, f64)>) -> JointSpec {
         JointSpec {

@@ -11,8 +11,8 @@ use crate::dh::DhModel;
 use nalgebra::{DMatrix, DVector};
 
 /// A small deterministic generator for test vectors.
-pub(super) fn rng(seed: u64) -> crate::dh::Lcg {
-    crate::dh::Lcg::new(seed ^ 0x7a40_7a40_7a40_7a40)
+pub(super) fn rng(seed: u64) -> ta40_core::SplitMix64 {
+    ta40_core::SplitMix64::new(seed ^ 0x7a40_7a40_7a40_7a40)
 }
 
 /// A random full error vector with entries in ±`scale` (frame 0 zero with `relative_to_base`).

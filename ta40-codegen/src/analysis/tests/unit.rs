@@ -156,11 +156,11 @@ fn kept_names_and_rows_of_the_ta40() {
     let x5 = red
         .kept
         .iter()
-        .position(|&i| i == Component::X.at(5))
+        .position(|&i| i == ErrorComponent::X.at(5))
         .unwrap();
     assert!(red.rows[x5]
         .iter()
-        .any(|&(i, c)| i == Component::S.at(5) && (c - 0.2).abs() < 1e-15));
+        .any(|&(i, c)| i == ErrorComponent::S.at(5) && (c - 0.2).abs() < 1e-15));
     assert_eq!(error_name(0), "εx0");
     assert_eq!(error_name(6 * 3 + 3), "εs3");
     assert_eq!(error_name(6 * 6 + 5), "εp6");
@@ -199,7 +199,7 @@ fn wrong_reduction_is_caught_with_suspects() {
     let at = red
         .kept
         .iter()
-        .position(|&i| i == Component::X.at(6))
+        .position(|&i| i == ErrorComponent::X.at(6))
         .unwrap();
     red.kept.remove(at);
     red.rows.remove(at);
@@ -207,7 +207,7 @@ fn wrong_reduction_is_caught_with_suspects() {
     assert!(!chk.is_ok());
     assert_eq!((chk.analytic, chk.numerical_rank, chk.g_rank), (29, 30, 29));
     assert!(
-        chk.suspects.contains(&Component::X.at(6)),
+        chk.suspects.contains(&ErrorComponent::X.at(6)),
         "{:?}",
         chk.suspects
     );
@@ -266,7 +266,7 @@ fn print_counts() {
                     let chk = check_identifiability(&model, &red, rel, 30);
                     format!(
                         "{}: {} (rank {}, G rank {}, σmin {:.2e})",
-                        k.label(),
+                        k.name(),
                         chk.analytic,
                         chk.numerical_rank,
                         chk.g_rank,

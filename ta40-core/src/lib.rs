@@ -1,0 +1,37 @@
+//! The vocabulary and maths shared by the ta40 model compiler (`ta40-codegen`, run inside the
+//! proc-macro) and the runtime (`ta40-model`, `ta40-calib`) — the pattern of `sqlx-core` under
+//! `sqlx-macros-core` and `sqlx`: the macro runs at compile time the same code the runtime uses,
+//! and nothing here is defined twice.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`joint`] | [`JointKind`] with its behaviour (θ/d split, motion, units, sampling range) |
+//! | [`measurement`] | [`Measurement`]: what the generated error model observes (pose or point) |
+//! | [`error_id`] | [`ErrorComponent`] and [`ErrorId`]: the names of the generalized errors |
+//! | [`error_transform`] | the exact error transform `E_i` and its derivative (SO(3) left Jacobian) |
+//! | [`rng`] | [`SplitMix64`]: the deterministic generator of the compile-time proof and the IK restarts |
+//! | [`pieper`] | [`PieperParams`]: the constants of the generated spherical-wrist IK |
+//!
+//! ```
+//! use ta40_core::{ErrorComponent, ErrorId, JointKind, Measurement};
+//! let id = ErrorId::new(3, ErrorComponent::S);
+//! assert_eq!(id.to_string(), "εs3");
+//! assert_eq!(ErrorId::parse("ey0"), Some(ErrorId::new(0, ErrorComponent::Y)));
+//! assert_eq!(JointKind::Prismatic.split(0.2, 0.25, 0.5), (0.2, 0.75)); // (θ, d) = (θ⁰, q + d⁰)
+//! assert_eq!(Measurement::Position.rows(), 3);
+//! ```
+#![warn(missing_docs)]
+
+pub mod error_id;
+pub mod error_transform;
+pub mod joint;
+pub mod measurement;
+pub mod pieper;
+pub mod rng;
+
+pub use error_id::{ErrorComponent, ErrorId};
+pub use error_transform::{error_transform, exp_and_left_jacobian, left_jacobian};
+pub use joint::JointKind;
+pub use measurement::Measurement;
+pub use pieper::{PieperCase, PieperParams, Rigid};
+pub use rng::SplitMix64;
