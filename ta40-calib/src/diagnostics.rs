@@ -19,11 +19,12 @@
 //! ```
 
 use crate::data::MeasurementSet;
+use crate::param::{Geometric, Parametrisation};
 use crate::robust::RobustLoss;
 use crate::system::{assemble, ColumnScaling, Factor, Weights};
 use crate::{kind::kind_name, Error};
 use std::fmt;
-use ta40_model::{ErrorId, ErrorModel, FixedVector, Measurement};
+use ta40_model::{ErrorModel, Measurement};
 
 /// Singular values below this fraction of the largest count as zero (rank deficiency).
 pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-8;
@@ -66,8 +67,8 @@ pub fn observability(singular_values: &[f64], poses: usize) -> Observability {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostics {
     pub kind: Measurement,
-    /// The parameters, in column order.
-    pub ids: &'static [ErrorId],
+    /// The unknowns' names, in column order.
+    pub names: Vec<String>,
     pub poses: usize,
     pub rows: usize,
     /// Singular values of the weighted, scaled stacked G, descending.
@@ -86,26 +87,29 @@ impl Diagnostics {
     pub(crate) fn from_factor(
         f: &Factor,
         kind: Measurement,
-        ids: &'static [ErrorId],
+        names: Vec<String>,
         poses: usize,
         rows: usize,
         rank_tolerance: f64,
     ) -> Result<Self, RankDeficiency> {
         let rank = f.rank(rank_tolerance);
-        if rank < ids.len() {
+        if rank < names.len() {
             let w = f.null_weights(rank);
-            let mut unidentifiable: Vec<Unidentifiable> = ids
+            let mut unidentifiable: Vec<Unidentifiable> = names
                 .iter()
                 .zip(&w)
                 .filter(|(_, &w)| w > NULL_SPACE_THRESHOLD)
-                .map(|(&id, &weight)| Unidentifiable { id, weight })
+                .map(|(name, &weight)| Unidentifiable {
+                    name: name.clone(),
+                    weight,
+                })
                 .collect();
             unidentifiable.sort_by(|a, b| b.weight.total_cmp(&a.weight));
             return Err(RankDeficiency {
                 kind: kind_name(kind),
                 poses,
                 rows,
-                parameters: ids.len(),
+                parameters: names.len(),
                 rank,
                 singular_values: f.s.clone(),
                 unidentifiable,
@@ -114,7 +118,7 @@ impl Diagnostics {
         let observability = observability(&f.s, poses);
         Ok(Diagnostics {
             kind,
-            ids,
+            names,
             poses,
             rows,
             singular_values: f.s.clone(),
@@ -152,21 +156,29 @@ pub fn analyze<R: ErrorModel>(
     options: &AnalyzeOptions,
 ) -> Result<Diagnostics, Error> {
     options.weights.check()?;
+    let params = Geometric { observation: kind };
+    let theta = vec![0.0; R::independent_count(kind)];
+    // Orientation residuals are not needed: the rows of G do not depend on them.
     let a = assemble(
         set,
-        // Orientation residuals are not needed: the rows of G do not depend on them.
         &kind,
-        &R::Errors::zeros(),
+        &params,
+        &theta,
         &options.weights,
         RobustLoss::None,
         true,
-    );
-    let tri = a.tri.as_ref().expect("assembled with the Jacobian");
+    )?;
+    let tri = a
+        .tri
+        .as_ref()
+        .ok_or_else(|| Error::Numerical("the system was assembled without its Jacobian".into()))?;
     let f = Factor::new(tri, options.scaling)?;
     Ok(Diagnostics::from_factor(
         &f,
         kind,
-        R::kept(kind),
+        (0..R::independent_count(kind))
+            .map(|j| Parametrisation::<R>::name(&params, j))
+            .collect(),
         set.len(),
         a.rows,
         options.rank_tolerance,
@@ -174,9 +186,11 @@ pub fn analyze<R: ErrorModel>(
 }
 
 /// A parameter the data cannot determine, with its weight in the null space (0…1).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Unidentifiable {
-    pub id: ErrorId,
+    /// The unknown's name (`εx0`, `δq2`, …).
+    pub name: String,
+    /// Its weight in the null space (0…1).
     pub weight: f64,
 }
 
@@ -198,7 +212,7 @@ pub struct RankDeficiency {
 impl RankDeficiency {
     /// Names of the parameters that cannot be identified.
     pub fn names(&self) -> Vec<String> {
-        self.unidentifiable.iter().map(|u| u.id.name()).collect()
+        self.unidentifiable.iter().map(|u| u.name.clone()).collect()
     }
 }
 
@@ -216,7 +230,7 @@ impl fmt::Display for RankDeficiency {
         write!(f, "; cannot identify")?;
         for (i, u) in self.unidentifiable.iter().enumerate() {
             let sep = if i == 0 { " " } else { ", " };
-            write!(f, "{sep}{} ({:.2})", u.id, u.weight)?;
+            write!(f, "{sep}{} ({:.2})", u.name, u.weight)?;
         }
         write!(
             f,

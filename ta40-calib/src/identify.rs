@@ -27,6 +27,7 @@
 use crate::data::MeasurementSet;
 use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
 use crate::measure::{MeasurementKind, MAX_ROWS};
+use crate::param::{Geometric, Parametrisation};
 use crate::robust::RobustLoss;
 use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
 use crate::Error;
@@ -150,6 +151,17 @@ pub struct Parameter {
     pub sigma: f64,
 }
 
+/// One identified unknown of a parametrisation, by name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    /// The parametrisation's name of it (`εy3`, `δq2`, …).
+    pub name: String,
+    /// Estimate (m or rad).
+    pub value: f64,
+    /// Standard deviation.
+    pub sigma: f64,
+}
+
 /// The state after one step (entry 0: the starting estimate).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct IterationRecord {
@@ -190,6 +202,9 @@ pub struct Identification<R: ErrorModel> {
     pub estimate: Vec<f64>,
     /// Standard deviation of each estimate.
     pub sigma: Vec<f64>,
+    /// The unknowns actually identified ([`crate::param`]): `ε*` itself for the geometric
+    /// parametrisation, else e.g. joint offsets or the free subset.
+    pub unknowns: Vec<Unknown>,
     /// A-posteriori standard deviation of unit weight `σ̂ = sqrt(cost/(rows − parameters))`:
     /// ≈ 1 when the declared σ's are right.
     pub sigma0: f64,
@@ -215,6 +230,7 @@ impl<R: ErrorModel> Clone for Identification<R> {
             method: self.method,
             estimate: self.estimate.clone(),
             sigma: self.sigma.clone(),
+            unknowns: self.unknowns.clone(),
             sigma0: self.sigma0,
             iterations: self.iterations,
             evaluations: self.evaluations,
@@ -346,9 +362,27 @@ pub fn identify_kind_with_progress<R: ErrorModel>(
     options: &IdentifyOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Identification<R>, Error> {
+    let params = Geometric {
+        observation: measurement.observation(),
+    };
+    identify_with(set, measurement, &params, options, progress)
+}
+
+/// The general identification: the rows of `measurement`, the unknowns of `params`
+/// ([`crate::param`]); `options.kind` is not used, `options.initial` (if given) is the unknowns'
+/// start. The result's [`Identification::estimate`] is the observation's `ε*` (with its
+/// covariance propagated from the unknowns'), [`Identification::unknowns`] the unknowns.
+pub fn identify_with<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    measurement: &dyn MeasurementKind<R>,
+    params: &dyn Parametrisation<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
     let kind = measurement.observation();
-    let ids = R::kept(kind);
-    let p = ids.len();
+    params.check(kind)?;
+    let p = params.len();
+    let names: Vec<String> = (0..p).map(|j| params.name(j)).collect();
     options.check(p)?;
     if measurement.rows() > MAX_ROWS {
         return Err(Error::invalid(
@@ -361,26 +395,30 @@ pub fn identify_kind_with_progress<R: ErrorModel>(
         ));
     }
     measurement.accepts(set)?;
-    let expand = |e: &[f64]| -> Result<R::Errors, Error> {
-        R::expand_dyn(kind, e)
-            .ok_or_else(|| Error::Numerical(format!("{} values for {p} parameters", e.len())))
-    };
     let eval = |est: &[f64], robust: RobustLoss| -> Result<Assembled, Error> {
-        Ok(assemble(
+        assemble(
             set,
             measurement,
-            &expand(est)?,
+            params,
+            est,
             &options.weights,
             robust,
             true,
-        ))
+        )
     };
     let factor = |a: &Assembled| -> Result<(Factor, Diagnostics), Error> {
         let tri = a.tri.as_ref().ok_or_else(|| {
             Error::Numerical("the system was assembled without its Jacobian".into())
         })?;
         let f = Factor::new(tri, options.scaling)?;
-        let d = Diagnostics::from_factor(&f, kind, ids, set.len(), a.rows, options.rank_tolerance)?;
+        let d = Diagnostics::from_factor(
+            &f,
+            kind,
+            names.clone(),
+            set.len(),
+            a.rows,
+            options.rank_tolerance,
+        )?;
         Ok((f, d))
     };
     let record = |a: &Assembled, iteration: usize, step: f64, damping: f64, robust: bool| {
@@ -396,7 +434,7 @@ pub fn identify_kind_with_progress<R: ErrorModel>(
         }
     };
 
-    let mut est = options.initial.clone().unwrap_or_else(|| vec![0.0; p]);
+    let mut est = options.initial.clone().unwrap_or_else(|| params.initial());
     // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
     let mut sys = eval(&est, RobustLoss::None)?;
     let (mut fac, mut diag) = factor(&sys)?;
@@ -449,11 +487,12 @@ pub fn identify_kind_with_progress<R: ErrorModel>(
                 let a = assemble(
                     set,
                     measurement,
-                    &expand(&trial)?,
+                    params,
+                    &trial,
                     &options.weights,
                     loss,
                     false,
-                );
+                )?;
                 evaluations += 1;
                 if options.method == Method::LevenbergMarquardt && a.cost > sys.cost {
                     termination = Termination::NoImprovement;
@@ -508,12 +547,35 @@ pub fn identify_kind_with_progress<R: ErrorModel>(
     } else {
         f64::NAN
     };
-    let sigma = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
+    let theta_sigma: Vec<f64> = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
+    let unknowns = names
+        .into_iter()
+        .zip(&est)
+        .zip(&theta_sigma)
+        .map(|((name, &value), &sigma)| Unknown { name, value, sigma })
+        .collect();
+    // ε* = T·θ + c with Cov(ε*) = T·Cov(θ)·Tᵀ (the identity for the geometric unknowns).
+    let (estimate, sigma) = if params.is_identity() {
+        (est, theta_sigma)
+    } else {
+        let pk = R::independent_count(kind);
+        let mut red = vec![0.0; pk];
+        let mut t = vec![0.0; pk * p];
+        params.reduced(&est, None, &mut red);
+        params.derivative(&est, None, &mut t);
+        let t = nalgebra::DMatrix::from_column_slice(pk, p, &t);
+        let cov = &t * fac.covariance() * t.transpose();
+        let sigma = (0..pk)
+            .map(|k| cov[(k, k)].max(0.0).sqrt() * sigma0)
+            .collect();
+        (red, sigma)
+    };
     Ok(Identification {
         kind,
         method: options.method,
-        estimate: est,
+        estimate,
         sigma,
+        unknowns,
         sigma0,
         iterations,
         evaluations,

@@ -9,6 +9,7 @@
 //! | simulated campaigns | [`simulate`] | [`Simulator`], [`SimConfig`], [`simulate::GroundTruth`] |
 //! | tracker → world | [`register`] | [`register::register`], [`register::fit_rigid`] |
 //! | measurement kinds (the seam) | [`measure`] | [`measure::MeasurementKind`], [`measure::SampleRows`] |
+//! | unknowns and how they enter ε* (the seam) | [`param`] | [`param::Parametrisation`], [`param::Geometric`], [`param::Linear`] |
 //! | identification | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
@@ -59,6 +60,7 @@ pub mod measure;
 pub mod model_io;
 pub mod named;
 pub mod output;
+pub mod param;
 mod qr;
 pub mod register;
 pub mod report;

@@ -10,8 +10,9 @@
 //! the singular values for the diagnostics and `(GᵀG)⁻¹ = D⁻¹·V·S⁻²·Vᵀ·D⁻¹` — never an explicit
 //! inverse of the normal matrix.
 
-use crate::data::MeasurementSet;
+use crate::data::{MeasurementSet, Sample};
 use crate::measure::{MeasurementKind, SampleRows, MAX_ROWS};
+use crate::param::Parametrisation;
 use crate::qr::{IncrementalQr, Triangular};
 use crate::residual::Residual;
 use crate::robust::RobustLoss;
@@ -87,25 +88,69 @@ pub(crate) struct Assembled {
     pub rows: usize,
 }
 
-/// Evaluates `set` at the full error vector `eps`; with `jacobian`, also factors the system.
-/// The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]).
+/// Evaluates `set` at the unknowns `theta` of `params`; with `jacobian`, also factors the
+/// system. The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]), the columns
+/// the unknowns' (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`]); the
+/// priors of `params` follow as one weighted row each.
 pub(crate) fn assemble<R: ErrorModel>(
     set: &MeasurementSet<R>,
     kind: &dyn MeasurementKind<R>,
-    eps: &R::Errors,
+    params: &dyn Parametrisation<R>,
+    theta: &[f64],
     weights: &Weights,
     robust: RobustLoss,
     jacobian: bool,
-) -> Assembled {
+) -> Result<Assembled, Error> {
     let obs = kind.observation();
-    let p = R::independent_count(obs);
+    let pk = R::independent_count(obs);
+    let m = params.len();
     let obs_rows = obs.rows();
-    let mut qr = jacobian.then(|| IncrementalQr::new(p));
+    let identity = params.is_identity();
+    let per_sample = params.depends_on_sample();
+    let mut red = vec![0.0; pk];
+    let mut deriv = if identity {
+        Vec::new()
+    } else {
+        vec![0.0; pk * m]
+    };
+    let mut g_theta = if identity {
+        Vec::new()
+    } else {
+        vec![0.0; obs_rows * m]
+    };
+    let expand = |red: &[f64]| -> Result<R::Errors, Error> {
+        R::expand_dyn(obs, red).ok_or_else(|| {
+            Error::invalid(
+                "parametrisation",
+                format!("gave {} independent errors where {obs} has {pk}", red.len()),
+            )
+        })
+    };
+    let evaluate_map = |sample: Option<&Sample<R>>, red: &mut [f64], deriv: &mut [f64]| {
+        params.reduced(theta, sample, red);
+        if !identity && jacobian {
+            params.derivative(theta, sample, deriv);
+        }
+    };
+    let fixed_eps = if per_sample {
+        None
+    } else {
+        evaluate_map(None, &mut red, &mut deriv);
+        Some(expand(&red)?)
+    };
+    let mut qr = jacobian.then(|| IncrementalQr::new(m));
     let mut residuals = Vec::with_capacity(set.len());
     let mut pose_weights = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
     for s in set.iter() {
-        let model = R::fk_with_errors(&s.q, eps);
+        let eps = match &fixed_eps {
+            Some(e) => *e,
+            None => {
+                evaluate_map(Some(s), &mut red, &mut deriv);
+                expand(&red)?
+            }
+        };
+        let model = R::fk_with_errors(&s.q, &eps);
         let sr = kind.sample_rows(s, &model, weights);
         let n = sr.rows.min(MAX_ROWS);
         let mut rhs = [0.0; MAX_ROWS];
@@ -119,47 +164,82 @@ pub(crate) fn assemble<R: ErrorModel>(
         weighted_ss += w * ss;
         rows += n;
         if let Some(qr) = qr.as_mut() {
-            let push = |qr: &mut IncrementalQr, g: &[f64]| {
-                push_rows(qr, g, obs_rows, p, &sr, &rhs[..n], w.sqrt())
+            let mut push = |qr: &mut IncrementalQr, g: &[f64]| {
+                let rows = Rows {
+                    sample: &sr,
+                    rhs: &rhs[..n],
+                    sw: w.sqrt(),
+                };
+                if identity {
+                    push_rows(qr, g, obs_rows, m, &rows)
+                } else {
+                    chain_rule(g, &deriv, obs_rows, pk, &mut g_theta);
+                    push_rows(qr, &g_theta, obs_rows, m, &rows)
+                }
             };
             // The generated G_e of the observation, specialised per kind (no allocation).
             match obs {
                 Measurement::Pose => {
-                    push(qr, R::independent_jacobian_pose_at(&s.q, eps).as_slice())
+                    push(qr, R::independent_jacobian_pose_at(&s.q, &eps).as_slice())
                 }
                 Measurement::Position => push(
                     qr,
-                    R::independent_jacobian_position_at(&s.q, eps).as_slice(),
+                    R::independent_jacobian_position_at(&s.q, &eps).as_slice(),
                 ),
             }
         }
         residuals.push(kind.residual(s, &model));
         pose_weights.push(w);
     }
-    Assembled {
+    for prior in params.priors() {
+        let r = (prior.value - theta[prior.index]) / prior.sigma;
+        cost += r * r;
+        weighted_ss += r * r;
+        rows += 1;
+        if let Some(qr) = qr.as_mut() {
+            let w = 1.0 / prior.sigma;
+            qr.push_row((0..m).map(|c| if c == prior.index { w } else { 0.0 }), r);
+        }
+    }
+    Ok(Assembled {
         tri: qr.map(IncrementalQr::finish),
         residuals,
         pose_weights,
         cost,
         weighted_ss,
         rows,
+    })
+}
+
+/// `G_θ = G_e·∂ε*/∂θ`: `g` is `obs_rows × pk`, `deriv` `pk × m`, `out` `obs_rows × m`, all
+/// column-major.
+fn chain_rule(g: &[f64], deriv: &[f64], obs_rows: usize, pk: usize, out: &mut [f64]) {
+    for (c, col) in out.chunks_exact_mut(obs_rows).enumerate() {
+        let d = &deriv[c * pk..(c + 1) * pk];
+        for (r, v) in col.iter_mut().enumerate() {
+            *v = d
+                .iter()
+                .enumerate()
+                .map(|(k, dk)| g[k * obs_rows + r] * dk)
+                .sum();
+        }
     }
 }
 
-/// Folds one sample's weighted rows into the factor: `g` is the observation's `G_e`
-/// (`obs_rows × p`, column-major), `rhs` the weighted residuals, `sw` the square root of the
-/// sample's robust weight.
-#[inline]
-fn push_rows(
-    qr: &mut IncrementalQr,
-    g: &[f64],
-    obs_rows: usize,
-    p: usize,
-    sr: &SampleRows,
-    rhs: &[f64],
+/// One sample's weighted rows: its [`SampleRows`], the weighted residuals and the square root of
+/// its robust weight.
+struct Rows<'a> {
+    sample: &'a SampleRows,
+    rhs: &'a [f64],
     sw: f64,
-) {
-    for (row, b) in rhs.iter().enumerate() {
+}
+
+/// Folds one sample's weighted rows into the factor: `g` is the `obs_rows × p` Jacobian of the
+/// observation (column-major) for the unknowns.
+#[inline]
+fn push_rows(qr: &mut IncrementalQr, g: &[f64], obs_rows: usize, p: usize, rows: &Rows<'_>) {
+    let (sr, sw) = (rows.sample, rows.sw);
+    for (row, b) in rows.rhs.iter().enumerate() {
         let rw = sw * sr.weight[row];
         match &sr.map {
             None => qr.push_row((0..p).map(|c| g[c * obs_rows + row] * rw), b * sw),
@@ -272,6 +352,17 @@ impl Factor {
                 var.sqrt() / self.scale[j]
             })
             .collect()
+    }
+
+    /// `(GᵀG)⁻¹ = D⁻¹·V·S⁻²·Vᵀ·D⁻¹` in the parameters' units (unit-variance whitened residuals).
+    pub fn covariance(&self) -> DMatrix<f64> {
+        let n = self.scale.len();
+        DMatrix::from_fn(n, n, |i, j| {
+            let v: f64 = (0..self.s.len())
+                .map(|k| self.v[(i, k)] * self.v[(j, k)] / (self.s[k] * self.s[k]))
+                .sum();
+            v / (self.scale[i] * self.scale[j])
+        })
     }
 
     /// For each parameter, the length of its projection onto the null space spanned by the right

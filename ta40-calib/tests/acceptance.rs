@@ -234,7 +234,7 @@ fn too_few_poses_is_an_error_naming_parameters() {
     assert!(!r.unidentifiable.is_empty());
     let msg = Error::RankDeficient(r.clone()).to_string();
     assert!(msg.contains("fewer rows than parameters"), "{msg}");
-    assert!(msg.contains(&r.unidentifiable[0].id.to_string()), "{msg}");
+    assert!(msg.contains(&r.unidentifiable[0].name), "{msg}");
 }
 
 #[test]

@@ -117,7 +117,7 @@ fn one_beam_cannot_see_the_base_along_the_others() {
     };
     match identify_kind(&data, &beams, &options()) {
         Err(Error::RankDeficient(d)) => {
-            let names: Vec<String> = d.unidentifiable.iter().map(|u| u.id.name()).collect();
+            let names: Vec<String> = d.unidentifiable.iter().map(|u| u.name.clone()).collect();
             // A vertical beam never sees the base moving horizontally.
             assert!(names.contains(&"εx0".to_string()), "{names:?}");
             assert!(names.contains(&"εy0".to_string()), "{names:?}");

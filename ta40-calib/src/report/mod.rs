@@ -325,7 +325,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         &[
             vec![
                 "poses / rows / parameters".into(),
-                format!("{} / {} / {}", d.poses, d.rows, d.ids.len()),
+                format!("{} / {} / {}", d.poses, d.rows, d.names.len()),
                 "measured configurations, equations, unknowns".into(),
             ],
             vec![
