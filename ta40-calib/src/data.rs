@@ -43,6 +43,7 @@
 //! assert_eq!(err.to_string(), "line 2: column `y`: `zero` is not a number");
 //! ```
 
+use crate::message::{echo, echo_bytes};
 use crate::output::{self, Overwrite};
 use crate::Error;
 use nalgebra::{Isometry3, Quaternion, UnitQuaternion, Vector3};
@@ -174,6 +175,14 @@ pub enum DataErrorKind {
     NotUnitQuaternion { norm: f64 },
     #[error("{column} = {value} must be positive")]
     NonPositiveSigma { column: &'static str, value: f64 },
+    #[error("column `{column}`: {value:e} is outside ±{limit:e} (m or rad): not a measurement of an arm, and its square would overflow")]
+    OutOfRange {
+        column: String,
+        value: f64,
+        limit: f64,
+    },
+    #[error("{column} = {value:e} is below the smallest accepted σ 1e-12 (its weight 1/σ would overflow)")]
+    SigmaTooSmall { column: &'static str, value: f64 },
     #[error("{what} is not finite")]
     NonFiniteValue { what: &'static str },
     #[error("the sample {has} an orientation, but the set is a {kind} set")]
@@ -309,6 +318,44 @@ fn check_sample<R: Robot>(kind: Measurement, s: &Sample<R>) -> Result<(), DataEr
             if !(v.is_finite() && v > 0.0) {
                 return Err(DataErrorKind::NonPositiveSigma { column, value: v });
             }
+        }
+    }
+    check_ranges(s)
+}
+
+/// Largest magnitude of a joint value or position coordinate (m or rad) accepted: far beyond
+/// any arm, and small enough that squared residuals summed over millions of rows stay finite.
+pub const MAX_ABS_VALUE: f64 = 1e9;
+
+/// Smallest σ accepted (m or rad): the rows are weighted by 1/σ, which must not overflow.
+pub const MIN_SIGMA: f64 = 1e-12;
+
+/// Magnitudes the identification can square and weight without overflow, naming the column.
+fn check_ranges<R: Robot>(s: &Sample<R>) -> Result<(), DataErrorKind> {
+    const XYZ: [&str; 3] = ["x", "y", "z"];
+    let too_large = |column: String, value: f64| {
+        Err(DataErrorKind::OutOfRange {
+            column,
+            value,
+            limit: MAX_ABS_VALUE,
+        })
+    };
+    for (k, &v) in s.q.as_ref().iter().enumerate() {
+        if v.abs() > MAX_ABS_VALUE {
+            return too_large(format!("q{}", k + 1), v);
+        }
+    }
+    for (k, &v) in s.position.iter().enumerate() {
+        if v.abs() > MAX_ABS_VALUE {
+            return too_large(XYZ[k].into(), v);
+        }
+    }
+    for (column, v) in [
+        ("sigma_p", s.sigma_position),
+        ("sigma_r", s.sigma_orientation),
+    ] {
+        if let Some(v) = v.filter(|&v| v < MIN_SIGMA) {
+            return Err(DataErrorKind::SigmaTooSmall { column, value: v });
         }
     }
     Ok(())
@@ -594,11 +641,13 @@ impl Header {
         let mut columns = Vec::with_capacity(rec.len());
         let mut names = Vec::with_capacity(rec.len());
         for field in rec {
+            let col = std::str::from_utf8(field)
+                .ok()
+                .and_then(|n| Column::parse(&n.to_lowercase()))
+                .ok_or_else(|| DataErrorKind::UnknownColumn(echo_bytes(field)))?;
             let name = String::from_utf8_lossy(field).to_lowercase();
-            let col =
-                Column::parse(&name).ok_or_else(|| DataErrorKind::UnknownColumn(name.clone()))?;
             if columns.contains(&col) {
-                return Err(DataErrorKind::DuplicateColumn(name));
+                return Err(DataErrorKind::DuplicateColumn(echo(&name)));
             }
             columns.push(col);
             names.push(name);
@@ -715,12 +764,7 @@ fn csv_lines(bytes: &[u8]) -> impl Iterator<Item = (u64, Vec<&[u8]>)> {
 }
 
 fn parse_number(field: &[u8], column: &str) -> Result<f64, DataErrorKind> {
-    let text = || {
-        String::from_utf8_lossy(field)
-            .chars()
-            .take(64)
-            .collect::<String>()
-    };
+    let text = || echo_bytes(field);
     let v: f64 = std::str::from_utf8(field)
         .ok()
         .and_then(|s| s.parse().ok())

@@ -26,6 +26,19 @@ pub enum Error {
     /// An output path that already exists (outputs never replace files unless asked).
     #[error("{}: already exists; refusing to overwrite it (choose a new path)", .0.display())]
     OutputExists(PathBuf),
+    /// An output folder that already has something in it.
+    #[error("{}: the output folder exists and is not empty; choose a new one (nothing is overwritten)", .0.display())]
+    OutputDirNotEmpty(PathBuf),
+    /// Too few measurement rows to identify the parameters with any redundancy.
+    #[error("{0}")]
+    TooFewRows(#[from] crate::redundancy::TooFewRows),
+    /// A problem with the content of a model or ground-truth file, with the line when known.
+    #[error("{}: {}{source}", path.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+    InFile {
+        path: PathBuf,
+        line: Option<u64>,
+        source: Box<Error>,
+    },
     /// The data cannot determine every parameter.
     #[error(transparent)]
     RankDeficient(#[from] RankDeficiency),
@@ -61,6 +74,14 @@ pub enum Error {
 }
 
 impl Error {
+    /// The error itself, without the [`Error::InFile`] wrappers that say where it is.
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::InFile { source, .. } => source.root(),
+            e => e,
+        }
+    }
+
     pub(crate) fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
             path: path.to_path_buf(),

@@ -351,6 +351,7 @@ pub fn identify_with_progress<R: ErrorModel>(
     let mut est = options.initial.clone().unwrap_or_else(|| vec![0.0; p]);
     // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
     let mut sys = eval(&est, RobustLoss::None);
+    crate::redundancy::check(kind, set.len(), sys.rows, p)?;
     let (mut fac, mut diag) = factor(&sys)?;
     let mut history = vec![record(&sys, 0, 0.0, 0.0, false)];
     progress(&history[0]);

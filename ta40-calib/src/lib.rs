@@ -46,6 +46,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+pub mod atomic;
 pub mod calibrate;
 pub mod cli;
 pub mod data;
@@ -54,10 +55,12 @@ mod error;
 pub mod export_urdf;
 pub mod identify;
 pub mod kind;
+pub mod message;
 pub mod model_io;
 pub mod named;
 pub mod output;
 mod qr;
+pub mod redundancy;
 pub mod register;
 pub mod report;
 pub mod residual;

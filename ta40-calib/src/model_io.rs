@@ -2,10 +2,18 @@
 //! values and σ, and the full expanded `ε` that `fk_with_errors` takes.
 //!
 //! Reading checks the file against the robot type: unknown fields are rejected, and the robot
-//! name, the base-error option and every parameter name must match `R`.
+//! name, the base-error option and every parameter name must match `R`; every number must be
+//! finite (σ ≥ 0) and the registration's quaternion a unit one. The file records the SHA-256 of
+//! the description text the model was compiled from and the version of ta40-calib that wrote
+//! it: a model of another description (or one without the fingerprint) is refused by
+//! [`CalibratedModel::read_yaml`] and only warned about by [`CalibratedModel::read_yaml_with`]
+//! with `force`. A model with a non-finite value is never written.
 //!
 //! ```yaml
 //! robot: TA-40
+//! description: ta40.urdf
+//! description_sha256: 3f1c…
+//! written_by: ta40-calib 0.1.0
 //! kind: pose
 //! base_errors: true
 //! method: levenberg-marquardt
@@ -26,7 +34,9 @@
 
 use crate::identify::{Identification, Method};
 use crate::kind::serde_kind;
-use crate::named::{check_robot, named_values, values_for, NamedValue};
+use crate::named::{
+    check_robot, finite, finite_non_negative, named_values, values_for, NamedValue,
+};
 use crate::output::{self, Overwrite};
 use crate::transform::RigidTransform;
 use crate::Error;
@@ -40,15 +50,43 @@ use ta40_model::{ErrorModel, FixedVector, Measurement};
 #[serde(deny_unknown_fields)]
 pub struct ParameterRecord {
     pub name: String,
+    #[serde(deserialize_with = "finite")]
     pub value: f64,
+    #[serde(deserialize_with = "finite_non_negative")]
     pub sigma: f64,
 }
+
+/// Hex SHA-256 of a description text.
+pub fn sha256_hex(text: &str) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The fingerprint of `R`'s description ([`ta40_model::Robot::DESCRIPTION`]).
+pub fn description_sha256<R: ErrorModel>() -> String {
+    sha256_hex(R::DESCRIPTION)
+}
+
+/// `ta40-calib <version>`: what wrote a model file.
+pub const WRITTEN_BY: &str = concat!("ta40-calib ", env!("CARGO_PKG_VERSION"));
 
 /// A calibration result as stored.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CalibratedModel {
     pub robot: String,
+    /// The description file's name (information only).
+    #[serde(default)]
+    pub description: Option<String>,
+    /// SHA-256 of the description text the model was compiled from.
+    #[serde(default)]
+    pub description_sha256: Option<String>,
+    /// Program and version that wrote the file (information only).
+    #[serde(default)]
+    pub written_by: Option<String>,
     #[serde(with = "serde_kind")]
     pub kind: Measurement,
     pub base_errors: bool,
@@ -56,6 +94,7 @@ pub struct CalibratedModel {
     /// Poses the identification used.
     pub poses: usize,
     /// A-posteriori σ of unit weight.
+    #[serde(deserialize_with = "finite_non_negative")]
     pub sigma0: f64,
     pub converged: bool,
     /// `ε*` in the order of [`ErrorModel::kept`].
@@ -70,8 +109,14 @@ pub struct CalibratedModel {
 impl CalibratedModel {
     /// The record of an identification.
     pub fn from_identification<R: ErrorModel>(id: &Identification<R>) -> Self {
+        let file = std::path::Path::new(R::DESCRIPTION_FILE)
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned());
         CalibratedModel {
             robot: R::NAME.into(),
+            description: file,
+            description_sha256: Some(description_sha256::<R>()),
+            written_by: Some(WRITTEN_BY.into()),
             kind: id.kind,
             base_errors: R::BASE_ERRORS,
             method: id.method,
@@ -102,23 +147,123 @@ impl CalibratedModel {
         output::to_yaml(self)
     }
 
-    /// Writes the YAML to a new file (see [`Overwrite`]).
+    /// Writes the YAML to a new file (see [`Overwrite`]). A model with a non-finite value
+    /// (σ̂ of a fit without redundancy, a diverged estimate) is an error and is not written.
     pub fn write_yaml(&self, path: impl AsRef<Path>, overwrite: Overwrite) -> Result<(), Error> {
+        self.check_values()?;
         output::write_yaml(path.as_ref(), self, overwrite)
     }
 
-    /// Parses and checks a model for robot `R` (`path` only names the source in errors).
+    /// Parses and checks a model for robot `R` (`path` only names the source in errors),
+    /// refusing a model of another description.
     pub fn from_yaml<R: ErrorModel>(text: &str, path: &Path) -> Result<Self, Error> {
-        let m: CalibratedModel = output::parse_yaml(text, path)?;
-        m.check::<R>()?;
+        let (m, _) = Self::from_yaml_with::<R>(text, path, false)?;
         Ok(m)
     }
 
-    /// Reads and checks a model file for robot `R`.
+    /// [`Self::from_yaml`]; with `force`, a model of another description is accepted and the
+    /// mismatch returned as a warning.
+    pub fn from_yaml_with<R: ErrorModel>(
+        text: &str,
+        path: &Path,
+        force: bool,
+    ) -> Result<(Self, Option<Error>), Error> {
+        let m: CalibratedModel = output::parse_yaml(text, path)?;
+        let in_file = |e: Error| {
+            let key = match e.root() {
+                Error::ModelMismatch { what, .. } => Some(match *what {
+                    "description" => "description_sha256",
+                    w => w,
+                }),
+                _ => None,
+            };
+            Error::InFile {
+                path: path.to_path_buf(),
+                line: key.and_then(|k| output::line_of_key(text, k)),
+                source: Box::new(e),
+            }
+        };
+        m.check::<R>().map_err(in_file)?;
+        match m.check_description::<R>() {
+            Ok(()) => Ok((m, None)),
+            Err(e) if force => Ok((m, Some(in_file(e)))),
+            Err(e) => Err(in_file(e)),
+        }
+    }
+
+    /// Reads and checks a model file for robot `R`, refusing a model of another description.
     pub fn read_yaml<R: ErrorModel>(path: impl AsRef<Path>) -> Result<Self, Error> {
-        let m: CalibratedModel = output::read_yaml(path.as_ref())?;
-        m.check::<R>()?;
+        let (m, _) = Self::read_yaml_with::<R>(path, false)?;
         Ok(m)
+    }
+
+    /// [`Self::read_yaml`]; with `force`, a description mismatch is returned as a warning.
+    pub fn read_yaml_with<R: ErrorModel>(
+        path: impl AsRef<Path>,
+        force: bool,
+    ) -> Result<(Self, Option<Error>), Error> {
+        let path = path.as_ref();
+        let text = output::read_yaml_text(path)?;
+        Self::from_yaml_with::<R>(&text, path, force)
+    }
+
+    /// The model was made from `R`'s description: its recorded SHA-256 is `R`'s.
+    pub fn check_description<R: ErrorModel>(&self) -> Result<(), Error> {
+        let expected = description_sha256::<R>();
+        let short = |s: &str| crate::message::capped(s, 12);
+        match &self.description_sha256 {
+            Some(h) if *h == expected => Ok(()),
+            found => Err(Error::ModelMismatch {
+                robot: R::NAME,
+                what: "description",
+                expected: format!(
+                    "{} (sha256 {}…)",
+                    std::path::Path::new(R::DESCRIPTION_FILE)
+                        .file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                    short(&expected)
+                ),
+                found: match found {
+                    Some(h) => format!(
+                        "another description (sha256 {}): calibrated for a different version of the arm's description",
+                        short(h)
+                    ),
+                    None => "no description fingerprint (written by an older ta40-calib)".into(),
+                },
+            }),
+        }
+    }
+
+    /// Every number finite (σ ≥ 0), the registration a finite rigid transform.
+    pub fn check_values(&self) -> Result<(), Error> {
+        let bad = |what: String| {
+            Err(Error::Numerical(format!(
+                "the calibrated model has {what}: it is not used or written"
+            )))
+        };
+        if !(self.sigma0.is_finite() && self.sigma0 >= 0.0) {
+            return bad(format!("sigma0 = {}", self.sigma0));
+        }
+        for p in &self.parameters {
+            if !(p.value.is_finite() && p.sigma.is_finite() && p.sigma >= 0.0) {
+                return bad(format!(
+                    "{} = {} ± {}",
+                    crate::message::echo(&p.name),
+                    p.value,
+                    p.sigma
+                ));
+            }
+        }
+        if let Some(e) = self.errors.iter().find(|e| !e.value.is_finite()) {
+            return bad(format!("{} = {}", crate::message::echo(&e.name), e.value));
+        }
+        if let Some(r) = &self.registration {
+            if let Err(e) = r.check() {
+                return bad(format!("an invalid registration ({e})"));
+            }
+        }
+        Ok(())
     }
 
     /// Robot name, base-error option and parameter names against `R`; finite values.
@@ -142,7 +287,7 @@ impl CalibratedModel {
             .collect();
         values_for::<R>("parameters", R::kept(self.kind), &named)?;
         values_for::<R>("errors", R::error_ids(), &self.errors)?;
-        Ok(())
+        self.check_values()
     }
 
     /// The identified `ε*` values.

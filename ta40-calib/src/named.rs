@@ -9,7 +9,48 @@ use ta40_model::{ErrorId, Robot};
 #[serde(deny_unknown_fields)]
 pub struct NamedValue {
     pub name: String,
+    #[serde(deserialize_with = "finite")]
     pub value: f64,
+}
+
+/// Deserializes a finite `f64` (`.nan`, `.inf` are errors, with the file's line).
+pub(crate) fn finite<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "{v} is not a finite number"
+        )))
+    }
+}
+
+/// Deserializes a finite `f64` that is not negative (a standard deviation).
+pub(crate) fn finite_non_negative<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = finite(d)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "{v} is negative (a standard deviation)"
+        )))
+    }
+}
+
+/// Deserializes an array of finite `f64`.
+pub(crate) fn finite_array<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> Result<[f64; N], D::Error>
+where
+    [f64; N]: Deserialize<'de>,
+{
+    let v = <[f64; N]>::deserialize(d)?;
+    match v.iter().find(|x| !x.is_finite()) {
+        None => Ok(v),
+        Some(x) => Err(serde::de::Error::custom(format!(
+            "{x} is not a finite number"
+        ))),
+    }
 }
 
 /// Pairs ids with values.

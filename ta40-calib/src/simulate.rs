@@ -492,6 +492,7 @@ pub struct GroundTruth {
     /// `p_tracker = T·p_world` when the data is in a tracker frame.
     pub tracker_from_world: Option<RigidTransform>,
     /// The tracker's position in the world (m).
+    #[serde(deserialize_with = "crate::named::finite_array")]
     pub tracker_origin: [f64; 3],
 }
 

@@ -329,10 +329,13 @@ fn user_errors_are_messages_not_panics() {
         err.contains("bad.csv: line 3: column `y`: `zero` is not a number"),
         "{err}"
     );
-    // Too few poses: the rank-deficiency message names parameters.
+    // Too few poses: rows and parameters counted, the poses needed named.
     ok(&["simulate", "--poses", "3", "--out", "few.csv"], cwd);
     let err = fails(&["calibrate", "--data", "few.csv", "--out", "o2"], cwd, 1);
-    assert!(err.contains("rank-deficient"), "{err}");
+    assert!(
+        err.contains("18 rows for 30 parameters") && err.contains("at least 6 poses (3 more)"),
+        "{err}"
+    );
     assert!(
         !cwd.join("o2").exists(),
         "no output folder for a failed calibration"

@@ -181,7 +181,16 @@ fn tempdir() -> std::path::PathBuf {
 }
 
 fn sample_strategy() -> impl Strategy<Value = Sample<Ta40>> {
-    let f = any::<f64>().prop_filter("finite", |v| v.is_finite());
+    // Any finite bit pattern within the accepted magnitude (larger ones folded into it).
+    let f = any::<f64>()
+        .prop_filter("finite", |v| v.is_finite())
+        .prop_map(|v| {
+            if v.abs() > ta40_calib::data::MAX_ABS_VALUE {
+                v % ta40_calib::data::MAX_ABS_VALUE
+            } else {
+                v
+            }
+        });
     (
         proptest::array::uniform6(f.clone()),
         proptest::array::uniform3(f),

@@ -77,9 +77,11 @@ fn model_files_are_checked_against_the_robot() {
     assert_ne!(other, text);
     let e = CalibratedModel::from_yaml::<Ta40>(&other, p).unwrap_err();
     assert!(
-        matches!(e, Error::ModelMismatch { what: "robot", .. }),
+        matches!(e.root(), Error::ModelMismatch { what: "robot", .. }),
         "{e}"
     );
+    // The file and the line of the field.
+    assert!(e.to_string().starts_with("m.yaml: line 1: robot:"), "{e}");
 
     let mut renamed = model.clone();
     renamed.parameters[3].name = "εz1".into();

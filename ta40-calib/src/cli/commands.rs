@@ -1,7 +1,9 @@
 //! `simulate`, `calibrate`, `validate`, `export`, and the output helpers `demo` shares.
 
+use super::console::{say, tell};
 use super::progress::{show_iteration, Progress};
 use super::{CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, ValidateArgs};
+use crate::atomic::StagingDir;
 use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
 use crate::data::{LimitWarning, MeasurementSet};
 use crate::export_urdf::write_urdf;
@@ -24,41 +26,18 @@ const SUSPECT_FRAME_RMS: f64 = 0.05;
 const MAX_WARNINGS: usize = 10;
 
 /// Refuses an output folder that is a file or already has something in it (a missing folder is
-/// fine: [`create_out_dir`] makes it once there is something to write).
+/// fine: [`StagingDir`] makes it once everything is written).
 pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(CliError::Usage(format!(
-                "{}: exists and is not a folder",
-                dir.display()
-            )));
-        }
-        let mut entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-        if entries.next().is_some() {
-            return Err(CliError::Usage(format!(
-                "{}: the output folder exists and is not empty; choose a new one (nothing is \
-                 overwritten)",
-                dir.display()
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// Checks `dir` again and creates it (with its parents) when missing.
-pub(super) fn create_out_dir(dir: &Path) -> Result<(), CliError> {
-    check_out_dir(dir)?;
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    Ok(())
+    Ok(crate::atomic::check_out_dir(dir)?)
 }
 
 /// Prints joint-limit warnings of a loaded file on stderr.
 fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
     for w in warnings.iter().take(MAX_WARNINGS) {
-        eprintln!("warning: {}: {w}", path.display());
+        tell!("warning: {}: {w}", path.display());
     }
     if warnings.len() > MAX_WARNINGS {
-        eprintln!(
+        tell!(
             "warning: {}: {} more joint values outside their limits",
             path.display(),
             warnings.len() - MAX_WARNINGS
@@ -66,11 +45,65 @@ fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
     }
 }
 
-/// Reads a measurement CSV (warnings on stderr).
+/// Reads a measurement CSV (warnings on stderr); a file without data rows is an error.
 pub(super) fn read_set<R: ErrorModel>(path: &Path) -> Result<MeasurementSet<R>, CliError> {
     let loaded = MeasurementSet::<R>::read_csv(path)?;
+    if loaded.set.is_empty() {
+        return Err(CliError::Usage(format!(
+            "{}: no measurements: the file has no data rows after its header",
+            path.display()
+        )));
+    }
     warn_limits(path, &loaded.warnings);
     Ok(loaded.set)
+}
+
+/// Reads a calibrated model; `force` turns a description mismatch into a warning.
+pub(super) fn read_model<R: ErrorModel>(
+    path: &Path,
+    force: bool,
+) -> Result<CalibratedModel, CliError> {
+    match CalibratedModel::read_yaml_with::<R>(path, force) {
+        Ok((m, warning)) => {
+            if let Some(w) = warning {
+                tell!("warning: {w} (used anyway: --force)");
+            }
+            Ok(m)
+        }
+        Err(e)
+            if matches!(
+                e.root(),
+                Error::ModelMismatch {
+                    what: "description",
+                    ..
+                }
+            ) =>
+        {
+            Err(CliError::Usage(format!(
+                "{e}; --force uses the model anyway"
+            )))
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// A write error inside a staging folder, named by the final path.
+pub(super) fn relabel(staging: &StagingDir, e: CliError) -> CliError {
+    match e {
+        CliError::Calib(e) => CliError::Calib(staging.relabel(e)),
+        e => e,
+    }
+}
+
+/// `before/after` as `12.3×`, also when `after` is zero.
+pub(super) fn ratio(before: f64, after: f64) -> String {
+    if after > 0.0 {
+        format!("{:.1}×", before / after)
+    } else if before > 0.0 {
+        "∞×".into()
+    } else {
+        "1.0×".into()
+    }
 }
 
 /// A before/after table in the layout of [`Calibration::summary_table`].
@@ -137,8 +170,8 @@ pub(super) fn truth_for<R: ErrorModel>(
     Ok(values_for::<R>("ground truth", R::kept(kind), named)?)
 }
 
-/// Writes the outputs of a calibration into `dir` (which [`create_out_dir`] made) and returns
-/// the paths written.
+/// Writes the outputs of a calibration into `dir` (a staging folder) and returns the names
+/// written, in order.
 pub(super) fn write_outputs<R: ErrorModel>(
     dir: &Path,
     c: &Calibration<R>,
@@ -147,27 +180,28 @@ pub(super) fn write_outputs<R: ErrorModel>(
     let mut files = Vec::new();
     let never = Overwrite::Never;
     let model = c.model();
-    let p = dir.join("calibrated.yaml");
-    model.write_yaml(&p, never)?;
+    let name = PathBuf::from;
+    let p = name("calibrated.yaml");
+    model.write_yaml(dir.join(&p), never)?;
     files.push(p);
-    let p = dir.join("calibrated.urdf");
-    write_urdf::<R>(&model, &p, never)?;
+    let p = name("calibrated.urdf");
+    write_urdf::<R>(&model, dir.join(&p), never)?;
     files.push(p);
-    let p = dir.join("residuals_identification.csv");
-    c.training.write_csv(&p, never)?;
+    let p = name("residuals_identification.csv");
+    c.training.write_csv(dir.join(&p), never)?;
     files.push(p);
     if let Some(h) = &c.holdout {
-        let p = dir.join("residuals_holdout.csv");
-        h.write_csv(&p, never)?;
+        let p = name("residuals_holdout.csv");
+        h.write_csv(dir.join(&p), never)?;
         files.push(p);
     }
-    let p = dir.join("summary.txt");
-    crate::output::write_with(&p, never, |w| {
+    let p = name("summary.txt");
+    crate::output::write_with(&dir.join(&p), never, |w| {
         std::io::Write::write_all(w, c.summary_table().as_bytes())
     })?;
     files.push(p);
-    let p = dir.join("report.html");
-    write_html(&p, c, ctx, never)?;
+    let p = name("report.html");
+    write_html(dir.join(&p), c, ctx, never)?;
     files.push(p);
     Ok(files)
 }
@@ -190,13 +224,13 @@ fn describe(path: &Path) -> &'static str {
 
 /// Prints the list of written files.
 pub(super) fn print_files(dir: &Path, files: &[PathBuf]) {
-    println!("wrote {}/", dir.display());
+    say!("wrote {}/", dir.display());
     for f in files {
         let name = f
             .file_name()
             .map(|n| n.to_string_lossy())
             .unwrap_or_default();
-        println!("  {name:<30} {}", describe(f));
+        say!("  {name:<30} {}", describe(f));
     }
 }
 
@@ -230,6 +264,9 @@ pub(super) fn simulate<R: ErrorModel>(
     a: &SimulateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
+    if a.poses == 0 {
+        return Err(CliError::Usage("--poses must be at least 1".into()));
+    }
     let truth_path = a.truth.clone().unwrap_or_else(|| {
         let stem = a
             .out
@@ -252,9 +289,14 @@ pub(super) fn simulate<R: ErrorModel>(
     let sim = Simulator::<R>::new(a.sim.config())?;
     let s = simulate_set(&sim, a.poses, a.stream, "", progress)?;
     let truth = ground_truth(&sim, &s, progress)?;
+    // Both or neither: each file is written atomically, and the CSV is removed again when the
+    // ground truth cannot be written.
     s.data.write_csv(&a.out, Overwrite::Never)?;
-    truth.write_yaml(&truth_path, Overwrite::Never)?;
-    println!(
+    if let Err(e) = truth.write_yaml(&truth_path, Overwrite::Never) {
+        let _ = std::fs::remove_file(&a.out);
+        return Err(e.into());
+    }
+    say!(
         "wrote {} ({} poses of {}, {} data, seed {}, stream {}) and {} (ground truth)",
         a.out.display(),
         s.data.len(),
@@ -292,16 +334,6 @@ pub(super) fn calibrate<R: ErrorModel>(
         register: a.register,
     };
     let c = calibrate_with_progress(&data, holdout.as_ref(), &options, progress)?;
-    create_out_dir(&a.out)?;
-    print!("{}", c.summary_table());
-    let before = c.training.before.stats.position.rms;
-    if !a.register && before > SUSPECT_FRAME_RMS {
-        eprintln!(
-            "warning: the nominal model misses the data by {before:.3} m RMS: if it is in a \
-             tracker's frame, calibrate with --register (without it the base error E_0 holds \
-             the tracker transform, and the calibrated model is in the tracker's frame)"
-        );
-    }
     let mut facts = vec![("data".to_string(), a.data.display().to_string())];
     if let Some(h) = &a.holdout {
         facts.push(("held-out data".into(), h.display().to_string()));
@@ -311,16 +343,30 @@ pub(super) fn calibrate<R: ErrorModel>(
         facts,
         truth,
     };
-    let files = write_outputs(&a.out, &c, &ctx)?;
-    if R::DESCRIPTION_KIND == DescriptionKind::DhYaml {
-        println!("(the description is a DH table: calibrated.urdf is a URDF of the DH chain)");
+    // Everything into a staging folder beside --out, renamed to --out when complete.
+    let staging = StagingDir::new(&a.out)?;
+    let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
+    let dir = staging.commit()?;
+
+    // The files are safe: now the summary.
+    super::console::out(format_args!("{}", c.summary_table()));
+    let before = c.training.before.stats.position.rms;
+    if !a.register && before > SUSPECT_FRAME_RMS {
+        tell!(
+            "warning: the nominal model misses the data by {before:.3} m RMS: if it is in a \
+             tracker's frame, calibrate with --register (without it the base error E_0 holds \
+             the tracker transform, and the calibrated model is in the tracker's frame)"
+        );
     }
-    print_files(&a.out, &files);
+    if R::DESCRIPTION_KIND == DescriptionKind::DhYaml {
+        say!("(the description is a DH table: calibrated.urdf is a URDF of the DH chain)");
+    }
+    print_files(&dir, &files);
     Ok(())
 }
 
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
-    let model = CalibratedModel::read_yaml::<R>(&a.model)?;
+    let model = read_model::<R>(&a.model, a.force)?;
     let mut set = read_set::<R>(&a.data)?;
     if let (Some(reg), false) = (&model.registration, a.world_frame) {
         // The model was identified from tracker data registered with this transform.
@@ -331,7 +377,10 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         _ => Measurement::Position,
     };
     let c = compare(&set, kind, &model.full_errors::<R>()?)?;
-    println!(
+    if let Some(p) = &a.residuals {
+        c.write_csv(p, Overwrite::Never)?;
+    }
+    say!(
         "{}: {} model ({} parameters) on {} ({} poses, {})",
         R::NAME,
         crate::kind::kind_name(model.kind),
@@ -340,22 +389,24 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         set.len(),
         crate::kind::kind_name(kind)
     );
-    print!(
+    super::console::out(format_args!(
         "{}",
         stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
+    ));
+    say!(
+        "RMS position error {} smaller",
+        ratio(c.before.stats.position.rms, c.after.stats.position.rms)
     );
-    println!("RMS position error {:.1}× smaller", c.improvement());
     if let Some(p) = &a.residuals {
-        c.write_csv(p, Overwrite::Never)?;
-        println!("wrote {} (per-pose residuals)", p.display());
+        say!("wrote {} (per-pose residuals)", p.display());
     }
     Ok(())
 }
 
 pub(super) fn export<R: ErrorModel>(a: &ExportArgs) -> Result<(), CliError> {
-    let model = CalibratedModel::read_yaml::<R>(&a.model)?;
+    let model = read_model::<R>(&a.model, a.force)?;
     let u = write_urdf::<R>(&model, &a.urdf_out, Overwrite::Never)?;
-    println!(
+    say!(
         "wrote {} (corrected: {})",
         a.urdf_out.display(),
         if u.changed.is_empty() {
@@ -365,7 +416,7 @@ pub(super) fn export<R: ErrorModel>(a: &ExportArgs) -> Result<(), CliError> {
         }
     );
     if let Some(t) = &u.added_tip {
-        println!("the calibrated tool frame is the added link {t}");
+        say!("the calibrated tool frame is the added link {t}");
     }
     Ok(())
 }

@@ -1,15 +1,16 @@
 //! `demo`: simulate → calibrate → validate → write everything, in a new folder.
 
 use super::commands::{
-    calibrate_with_progress, check_out_dir, create_out_dir, ground_truth, identify_options,
-    print_files, simulate_set, truth_for, write_outputs,
+    calibrate_with_progress, check_out_dir, ground_truth, identify_options, print_files,
+    simulate_set, truth_for, write_outputs,
 };
 use super::{CliError, DemoArgs, Progress};
+use crate::atomic::StagingDir;
 use crate::calibrate::CalibrationOptions;
 use crate::output::Overwrite;
 use crate::report::ReportContext;
 use crate::simulate::{NoiseModel, Simulator, TrackerPlacement};
-use crate::Error;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{SystemTime, UNIX_EPOCH};
 use ta40_model::ErrorModel;
@@ -49,28 +50,14 @@ fn utc_stamp(secs: u64) -> String {
     )
 }
 
-/// A new folder `ta40-demo-<UTC time>` (with `-2`, `-3`, … when that exists) in the current
-/// directory, created atomically so that two runs never share one.
-fn new_demo_dir() -> Result<PathBuf, CliError> {
+/// `ta40-demo-<UTC time>`: the default folder (made unique with `-2`, `-3`, … when it is
+/// committed, see [`StagingDir::new_unique`]).
+fn demo_dir_name() -> PathBuf {
     let secs = SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map(|d| d.as_secs())
         .unwrap_or(0);
-    let base = format!("ta40-demo-{}", utc_stamp(secs));
-    let mut i = 1u64;
-    loop {
-        let name = if i == 1 {
-            base.clone()
-        } else {
-            format!("{base}-{i}")
-        };
-        let p = PathBuf::from(name);
-        match std::fs::create_dir(&p) {
-            Ok(()) => return Ok(p),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => i += 1,
-            Err(e) => return Err(Error::io(&p, e).into()),
-        }
-    }
+    PathBuf::from(format!("ta40-demo-{}", utc_stamp(secs)))
 }
 
 fn noise_text(n: &NoiseModel, kind: ta40_model::Measurement) -> String {
@@ -102,17 +89,29 @@ fn noise_text(n: &NoiseModel, kind: ta40_model::Measurement) -> String {
 /// Runs the demo for robot `R` and prints its table and file list.
 pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutcome, CliError> {
     let config = a.sim.config();
-    // Check everything that can fail on the arguments before creating the folder.
+    // Check everything that can fail on the arguments before any work.
     let sim = Simulator::<R>::new(config)?;
+    let kind = config.kind;
     if a.poses == 0 {
         return Err(CliError::Usage("--poses must be at least 1".into()));
+    }
+    let p = R::kept(kind).len();
+    if let Err(e) = crate::redundancy::check(kind, a.poses, a.poses * kind.rows(), p) {
+        return Err(CliError::Usage(format!("--poses {}: {e}", a.poses)));
+    }
+    if a.solver.max_iterations == 0 {
+        return Err(CliError::Usage(
+            "--max-iterations must be at least 1".into(),
+        ));
     }
     if let Some(d) = &a.out {
         check_out_dir(d)?;
     }
-    let kind = config.kind;
     let registered = config.tracker == TrackerPlacement::Random;
-    println!(
+    // Printed once the files are written.
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
         "{} calibration demo (simulated arm, seed {}): {} identification + {} held-out poses, {}",
         R::NAME,
         config.seed,
@@ -123,7 +122,8 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
             ta40_model::Measurement::Position => "position only measured",
         }
     );
-    println!(
+    let _ = writeln!(
+        text,
         "true errors σ {:.3} mm / {:.3} mrad, {}{}",
         config.true_errors.sigma_translation * 1e3,
         config.true_errors.sigma_rotation * 1e3,
@@ -140,26 +140,6 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         .transpose()?;
     let truth = ground_truth(&sim, &train, progress)?;
 
-    let dir = match &a.out {
-        Some(d) => {
-            create_out_dir(d)?;
-            d.clone()
-        }
-        None => new_demo_dir()?,
-    };
-    let mut files = Vec::new();
-    let p = dir.join("identification.csv");
-    train.data.write_csv(&p, Overwrite::Never)?;
-    files.push(p);
-    if let Some(h) = &holdout {
-        let p = dir.join("holdout.csv");
-        h.data.write_csv(&p, Overwrite::Never)?;
-        files.push(p);
-    }
-    let p = dir.join("ground_truth.yaml");
-    truth.write_yaml(&p, Overwrite::Never)?;
-    files.push(p);
-
     let options = CalibrationOptions {
         identify: identify_options(kind, &a.solver),
         register: registered,
@@ -170,7 +150,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         &options,
         progress,
     )?;
-    print!("{}", c.summary_table());
+    text.push_str(&c.summary_table());
 
     // After a registration the frame-0 errors absorb its residual: no comparison with the truth.
     let true_star = (!registered)
@@ -186,18 +166,20 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
             .fold(0.0, f64::max)
     });
     if let Some(d) = max_dev {
-        println!(
+        let _ = writeln!(
+            text,
             "{} parameters identified; largest |estimate − truth| = {d:.2} σ",
             id.estimate.len()
         );
     }
     let holdout_rms = match &c.holdout {
         Some(h) => {
-            println!(
-                "held-out RMS position error {:.1} µm → {:.2} µm ({:.0}× smaller)",
+            let _ = writeln!(
+                text,
+                "held-out RMS position error {:.1} µm → {:.2} µm ({} smaller)",
                 h.before.stats.position.rms * 1e6,
                 h.after.stats.position.rms * 1e6,
-                h.improvement()
+                super::commands::ratio(h.before.stats.position.rms, h.after.stats.position.rms)
             );
             (h.before.stats.position.rms, h.after.stats.position.rms)
         }
@@ -230,7 +212,35 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         ],
         truth: true_star,
     };
-    files.extend(write_outputs(&dir, &c, &ctx)?);
+    // Everything into a staging folder, renamed into place when complete.
+    let staging = match &a.out {
+        Some(d) => StagingDir::new(d)?,
+        None => StagingDir::new_unique(&demo_dir_name())?,
+    };
+    let write_all = || -> Result<Vec<PathBuf>, CliError> {
+        let mut names = Vec::new();
+        let n = PathBuf::from("identification.csv");
+        train
+            .data
+            .write_csv(staging.path().join(&n), Overwrite::Never)?;
+        names.push(n);
+        if let Some(h) = &holdout {
+            let n = PathBuf::from("holdout.csv");
+            h.data
+                .write_csv(staging.path().join(&n), Overwrite::Never)?;
+            names.push(n);
+        }
+        let n = PathBuf::from("ground_truth.yaml");
+        truth.write_yaml(staging.path().join(&n), Overwrite::Never)?;
+        names.push(n);
+        names.extend(write_outputs(staging.path(), &c, &ctx)?);
+        Ok(names)
+    };
+    let names = write_all().map_err(|e| super::commands::relabel(&staging, e))?;
+    let dir = staging.commit()?;
+    let files: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
+
+    super::console::out(format_args!("{text}"));
     print_files(&dir, &files);
     Ok(DemoOutcome {
         dir,

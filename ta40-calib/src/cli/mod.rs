@@ -22,12 +22,18 @@
 //! | `export` | a calibrated model as URDF |
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
-//! must be new or empty. Errors print `error: …` on standard error and exit with status 1
-//! (command-line usage errors: status 2); progress bars go to standard error and are hidden with
+//! must be new or empty. Outputs are all or nothing: files are written under temporary names
+//! beside their targets and renamed into place when complete ([`crate::atomic`]); a failure
+//! removes everything the command wrote. Results are printed only after the files are safe.
+//! Errors print `error: …` (one line, echoed input capped) on standard error and exit with
+//! status 1; command-line usage errors: status 2; a closed standard output (`| head -1`) is
+//! not an error (status 0, files complete); another failure to write standard output after a
+//! successful command: status 3. Progress bars go to standard error and are hidden with
 //! `--quiet` or when it is not a terminal.
 
 mod commands;
 pub mod compensate;
+pub(crate) mod console;
 mod demo;
 mod progress;
 
@@ -279,6 +285,9 @@ pub struct ValidateArgs {
     /// Write the per-pose residuals to this new CSV
     #[arg(long, value_name = "FILE")]
     pub residuals: Option<PathBuf>,
+    /// Use a model calibrated for another version of the arm's description (warn, not refuse)
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `export`.
@@ -290,6 +299,9 @@ pub struct ExportArgs {
     /// The URDF to write (a new file)
     #[arg(long, value_name = "FILE")]
     pub urdf_out: PathBuf,
+    /// Use a model calibrated for another version of the arm's description (warn, not refuse)
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Why a command failed.
@@ -310,6 +322,10 @@ pub fn command<R: ErrorModel>() -> clap::Command {
         R::DESCRIPTION_FILE
     ))
 }
+
+/// Exit status of a command that succeeded (files written) whose standard output could not be
+/// written for a reason other than a closed pipe.
+pub const EXIT_STDOUT_FAILED: u8 = 3;
 
 /// Parses the process's arguments and runs the command for robot `R`.
 pub fn run<R: ErrorModel + AnalyticIk>() -> ExitCode {
@@ -335,9 +351,18 @@ where
         }
     };
     match execute::<R>(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => match console::stdout_failure() {
+            None => ExitCode::SUCCESS,
+            Some(what) => {
+                console::tell!(
+                    "error: {what}: the printed results are incomplete (the command succeeded \
+                     and its files are written)"
+                );
+                ExitCode::from(EXIT_STDOUT_FAILED)
+            }
+        },
         Err(e) => {
-            eprintln!("error: {e}");
+            console::tell!("error: {}", crate::message::one_line(&e.to_string()));
             ExitCode::FAILURE
         }
     }
