@@ -179,7 +179,7 @@ impl CalibratedModel {
             };
             Error::InFile {
                 path: path.to_path_buf(),
-                line: key.and_then(|k| output::line_of_key(text, k)),
+                line: key.map(|k| output::line_of_key(text, k)),
                 source: Box::new(e),
             }
         };
@@ -225,10 +225,7 @@ impl CalibratedModel {
                     short(&expected)
                 ),
                 found: match found {
-                    Some(h) => format!(
-                        "another description (sha256 {}): calibrated for a different version of the arm's description",
-                        short(h)
-                    ),
+                    Some(h) => format!("sha256 {}… (another version of the description)", short(h)),
                     None => "no description fingerprint (written by an older ta40-calib)".into(),
                 },
             }),

@@ -13,27 +13,60 @@ pub struct NamedValue {
     pub value: f64,
 }
 
+/// A finite `f64` (optionally ≥ 0) checked while the scalar is read, so that a parser error
+/// names the scalar's own line.
+struct FiniteVisitor {
+    non_negative: bool,
+}
+
+impl serde::de::Visitor<'_> for FiniteVisitor {
+    type Value = f64;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.non_negative {
+            "a finite number ≥ 0"
+        } else {
+            "a finite number"
+        })
+    }
+
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<f64, E> {
+        if !v.is_finite() {
+            Err(E::custom(format!("{v} is not a finite number")))
+        } else if self.non_negative && v < 0.0 {
+            Err(E::custom(format!("{v} is negative (a standard deviation)")))
+        } else {
+            Ok(v)
+        }
+    }
+
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<f64, E> {
+        self.visit_f64(v as f64)
+    }
+
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<f64, E> {
+        self.visit_f64(v as f64)
+    }
+}
+
 /// Deserializes a finite `f64` (`.nan`, `.inf` are errors, with the file's line).
 pub(crate) fn finite<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "{v} is not a finite number"
-        )))
-    }
+    d.deserialize_f64(FiniteVisitor {
+        non_negative: false,
+    })
 }
 
 /// Deserializes a finite `f64` that is not negative (a standard deviation).
 pub(crate) fn finite_non_negative<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = finite(d)?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "{v} is negative (a standard deviation)"
-        )))
+    d.deserialize_f64(FiniteVisitor { non_negative: true })
+}
+
+/// One element of [`finite_array`].
+pub(crate) struct Finite(f64);
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        finite(d).map(Finite)
     }
 }
 
@@ -42,15 +75,10 @@ pub(crate) fn finite_array<'de, D: serde::Deserializer<'de>, const N: usize>(
     d: D,
 ) -> Result<[f64; N], D::Error>
 where
-    [f64; N]: Deserialize<'de>,
+    [Finite; N]: Deserialize<'de>,
 {
-    let v = <[f64; N]>::deserialize(d)?;
-    match v.iter().find(|x| !x.is_finite()) {
-        None => Ok(v),
-        Some(x) => Err(serde::de::Error::custom(format!(
-            "{x} is not a finite number"
-        ))),
-    }
+    let v = <[Finite; N]>::deserialize(d)?;
+    Ok(v.map(|f| f.0))
 }
 
 /// Pairs ids with values.

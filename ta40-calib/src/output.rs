@@ -169,12 +169,15 @@ pub(crate) fn cap_quoted(message: &str) -> String {
     one_line(&out)
 }
 
-/// The 1-based line of the first line of `text` that starts (after indentation) with `key:`.
-pub(crate) fn line_of_key(text: &str, key: &str) -> Option<u64> {
+/// The 1-based line where `key:` is set in `text`: the first line that starts (after
+/// indentation) with it, else the first that contains it (flow style), else line 1 (the field
+/// is missing: the document as a whole).
+pub(crate) fn line_of_key(text: &str, key: &str) -> u64 {
     let pat = format!("{key}:");
-    text.split('\n')
-        .position(|l| l.trim_start().starts_with(&pat))
-        .map(|i| i as u64 + 1)
+    let find = |f: &dyn Fn(&str) -> bool| text.split('\n').position(f).map(|i| i as u64 + 1);
+    find(&|l| l.trim_start().starts_with(&pat))
+        .or_else(|| find(&|l| l.contains(&pat)))
+        .unwrap_or(1)
 }
 
 /// Parses YAML `text` read from `path` (named in the error): nesting checked first

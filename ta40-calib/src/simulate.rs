@@ -506,8 +506,14 @@ impl GroundTruth {
         output::write_yaml(path.as_ref(), self, overwrite)
     }
 
+    /// Reads a ground-truth file (numbers finite, quaternion a unit one; errors give the line).
     pub fn read_yaml(path: impl AsRef<Path>) -> Result<Self, Error> {
         output::read_yaml(path.as_ref())
+    }
+
+    /// Parses ground-truth YAML (`path` only names the source in errors).
+    pub fn from_yaml(text: &str, path: &Path) -> Result<Self, Error> {
+        output::parse_yaml(text, path)
     }
 
     /// The true ε as the robot's vector, after checking robot and names.
