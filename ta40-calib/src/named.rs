@@ -98,18 +98,39 @@ pub(crate) fn values_for<R: Robot>(
     ids: &[ErrorId],
     named: &[NamedValue],
 ) -> Result<Vec<f64>, Error> {
-    let names = |it: &mut dyn Iterator<Item = String>| it.collect::<Vec<_>>().join(", ");
-    let ok = named.len() == ids.len()
-        && named
-            .iter()
-            .zip(ids)
-            .all(|(n, id)| ErrorId::parse(&n.name) == Some(*id));
-    if !ok {
+    // The first entry that differs (names echoed capped: the file may hold anything).
+    let first_bad = named
+        .iter()
+        .zip(ids)
+        .position(|(n, id)| ErrorId::parse(&n.name) != Some(*id));
+    let mismatch = match first_bad {
+        Some(k) => Some((
+            format!("{} at entry {}", ids[k].name(), k + 1),
+            format!(
+                "`{}` at entry {}",
+                crate::message::echo(&named[k].name),
+                k + 1
+            ),
+        )),
+        None if named.len() != ids.len() => Some((
+            format!(
+                "{} entries{}",
+                ids.len(),
+                match (ids.first(), ids.last()) {
+                    (Some(a), Some(b)) => format!(" ({} … {})", a.name(), b.name()),
+                    _ => String::new(),
+                }
+            ),
+            format!("{} entries", named.len()),
+        )),
+        None => None,
+    };
+    if let Some((expected, found)) = mismatch {
         return Err(Error::ModelMismatch {
             robot: R::NAME,
             what,
-            expected: names(&mut ids.iter().map(|i| i.name())),
-            found: names(&mut named.iter().map(|n| n.name.clone())),
+            expected,
+            found,
         });
     }
     if let Some(n) = named.iter().find(|n| !n.value.is_finite()) {
@@ -117,7 +138,7 @@ pub(crate) fn values_for<R: Robot>(
             robot: R::NAME,
             what,
             expected: "finite values".into(),
-            found: format!("{} = {}", n.name, n.value),
+            found: format!("{} = {}", crate::message::echo(&n.name), n.value),
         });
     }
     Ok(named.iter().map(|n| n.value).collect())
@@ -132,6 +153,6 @@ pub(crate) fn check_robot<R: Robot>(found: &str) -> Result<(), Error> {
         robot: R::NAME,
         what: "robot",
         expected: R::NAME.into(),
-        found: found.into(),
+        found: crate::message::echo(found),
     })
 }
