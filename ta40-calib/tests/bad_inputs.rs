@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 use ta40_calib::CalibratedModel;
-use ta40_model::{Robot, Ta40};
+use ta40_model::Ta40;
 
 const BIN: &str = env!("CARGO_BIN_EXE_ta40-calib");
 

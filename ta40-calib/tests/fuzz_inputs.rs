@@ -93,12 +93,11 @@ enum Edit {
 fn edit() -> impl Strategy<Value = Edit> {
     let at = any::<usize>();
     prop_oneof![
-        (at.clone(), any::<u8>()).prop_map(|(a, b)| Edit::Flip(a, b)),
-        (at.clone(), prop::collection::vec(any::<u8>(), 1..8))
-            .prop_map(|(a, v)| Edit::Insert(a, v)),
-        (at.clone(), 1usize..40).prop_map(|(a, n)| Edit::Delete(a, n)),
-        (at.clone(), 1usize..200).prop_map(|(a, n)| Edit::Duplicate(a, n)),
-        (at.clone(), 0..TOKENS.len()).prop_map(|(a, t)| Edit::Token(a, t)),
+        (at, any::<u8>()).prop_map(|(a, b)| Edit::Flip(a, b)),
+        (at, prop::collection::vec(any::<u8>(), 1..8)).prop_map(|(a, v)| Edit::Insert(a, v)),
+        (at, 1usize..40).prop_map(|(a, n)| Edit::Delete(a, n)),
+        (at, 1usize..200).prop_map(|(a, n)| Edit::Duplicate(a, n)),
+        (at, 0..TOKENS.len()).prop_map(|(a, t)| Edit::Token(a, t)),
         // A token repeated: deep nesting, long fields (up to 200,000 bytes).
         (at, 0..TOKENS.len(), 1u32..100_000).prop_map(|(a, t, n)| Edit::Repeat(a, t, n)),
     ]
