@@ -6,8 +6,8 @@
 //!   [`Overwrite::Allow`]). A failure at any point (full disk, `ulimit -f`, a read-only folder)
 //!   removes the temporary file: the target is either complete or absent.
 //! * A folder `cal/` is filled as `.cal.XXXXXX.partial/` beside it ([`StagingDir`]) and renamed
-//!   to `cal/` by [`StagingDir::commit`] (an existing empty `cal/` is replaced; a non-empty one
-//!   is refused). Dropping an uncommitted staging folder removes it with everything in it, and
+//!   to `cal/` by [`StagingDir::commit`] (into an existing empty `cal/` the files are moved one
+//!   rename each, keeping the folder; a non-empty one is refused). Dropping an uncommitted staging folder removes it with everything in it, and
 //!   the parent folders it created.
 //!
 //! Temporary names start with a dot and end in `.partial`; permissions are the usual ones
@@ -160,7 +160,14 @@ impl StagingDir {
         let path = match &target {
             Target::Fixed(p) | Target::Unique(p) => p.clone(),
         };
-        let parent = parent_of(&path).to_path_buf();
+        // An existing (empty) folder such as `.`: stage beside its real path, not inside it.
+        let real = match &target {
+            Target::Fixed(p) if occupied(p) => {
+                std::fs::canonicalize(p).map_err(|e| Error::io(p, e))?
+            }
+            _ => path.clone(),
+        };
+        let parent = parent_of(&real).to_path_buf();
         // The missing ancestors, innermost last.
         let mut created = Vec::new();
         let mut a = parent.as_path();
@@ -178,7 +185,7 @@ impl StagingDir {
             created,
         };
         std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
-        let prefix = prefix_of(&path);
+        let prefix = prefix_of(&real);
         let tmp = builder(&prefix, 0o777)
             .tempdir_in(&parent)
             .map_err(|e| Error::io(&path, e))?;
@@ -232,8 +239,10 @@ impl StagingDir {
             Target::Fixed(p) => match std::fs::create_dir(p) {
                 Ok(()) => (p.clone(), true),
                 Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
+                    // The user's empty folder stays (its permissions, a shell's current
+                    // directory): the files move into it, each by one rename.
                     check_out_dir(p)?;
-                    (p.clone(), false)
+                    return move_entries(staged, p).map(|()| p.clone());
                 }
                 Err(e) => return Err(Error::io(p, e)),
             },
@@ -280,6 +289,33 @@ impl StagingDir {
             }
         }
     }
+}
+
+/// Moves every entry of `staged` into the empty folder `target` (renames within one file
+/// system) and removes `staged`; on failure the entries already moved are removed again.
+fn move_entries(staged: &Path, target: &Path) -> Result<(), Error> {
+    let names: Vec<std::ffi::OsString> = std::fs::read_dir(staged)
+        .and_then(|d| d.map(|e| e.map(|e| e.file_name())).collect())
+        .map_err(|e| Error::io(staged, e))?;
+    for (k, n) in names.iter().enumerate() {
+        let to = target.join(n);
+        let moved = if occupied(&to) {
+            Err(io::Error::from(io::ErrorKind::AlreadyExists))
+        } else {
+            std::fs::rename(staged.join(n), &to)
+        };
+        if let Err(e) = moved {
+            for n in &names[..k] {
+                let _ = std::fs::remove_file(target.join(n));
+            }
+            return Err(if e.kind() == io::ErrorKind::AlreadyExists {
+                Error::OutputDirNotEmpty(target.to_path_buf())
+            } else {
+                Error::io(&to, e)
+            });
+        }
+    }
+    std::fs::remove_dir(staged).map_err(|e| Error::io(staged, e))
 }
 
 impl Drop for StagingDir {
@@ -361,6 +397,15 @@ mod tests {
         std::fs::write(s.path().join("g"), b"2").unwrap();
         s.commit().unwrap();
         assert_eq!(names(&empty), ["g"]);
+        // The current directory, empty: staged beside it, the files moved in.
+        let cwd_like = d.path().join("c");
+        std::fs::create_dir(&cwd_like).unwrap();
+        let dot = cwd_like.join(".");
+        let s = StagingDir::new(&dot).unwrap();
+        assert!(!s.path().starts_with(&cwd_like));
+        std::fs::write(s.path().join("k"), b"4").unwrap();
+        s.commit().unwrap();
+        assert_eq!(names(&cwd_like), ["k"]);
         // Unique names.
         let base = d.path().join("u");
         for _ in 0..2 {
