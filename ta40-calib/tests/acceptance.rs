@@ -220,16 +220,23 @@ fn rank_error(set: &MeasurementSet<Ta40>, kind: Measurement) -> RankDeficiency {
 }
 
 #[test]
-fn too_few_poses_is_an_error_naming_parameters() {
+fn too_few_poses_is_an_error_naming_the_poses_needed() {
+    // Fewer rows than parameters, and exactly as many (no redundancy: σ would be 0/0).
     let sim = Simulator::<Ta40>::new(config(41, Measurement::Pose, 1e-3)).unwrap();
-    let data = sim.sample(4, 0).unwrap().data;
-    let r = rank_error(&data, Measurement::Pose);
-    assert_eq!((r.rows, r.parameters), (24, 30));
-    assert!(r.rank <= 24);
-    assert!(!r.unidentifiable.is_empty());
-    let msg = Error::RankDeficient(r.clone()).to_string();
-    assert!(msg.contains("fewer rows than parameters"), "{msg}");
-    assert!(msg.contains(&r.unidentifiable[0].id.to_string()), "{msg}");
+    for (poses, more) in [(4, 2), (5, 1)] {
+        let data = sim.sample(poses, 0).unwrap().data;
+        match identify(&data, &options(Measurement::Pose)) {
+            Err(Error::TooFewRows(t)) => {
+                assert_eq!((t.rows, t.parameters), (6 * poses, 30));
+                let msg = t.to_string();
+                assert!(
+                    msg.contains(&format!("at least 6 poses ({more} more)")),
+                    "{msg}"
+                );
+            }
+            other => panic!("expected too few rows, got {other:?}"),
+        }
+    }
 }
 
 #[test]
