@@ -249,7 +249,7 @@ fn empty_and_extreme_data_are_errors_not_panics() {
     use ta40_model::nalgebra::{Isometry3, Vector3};
     let empty = MeasurementSet::<Ta40>::empty(Measurement::Pose);
     match identify(&empty, &IdentifyOptions::pose()) {
-        Err(Error::RankDeficient(r)) => assert_eq!((r.rank, r.unidentifiable.len()), (0, 30)),
+        Err(Error::TooFewRows(t)) => assert_eq!((t.poses, t.rows, t.parameters), (0, 0, 30)),
         other => panic!("{other:?}"),
     }
     assert!(ta40_calib::register::register(&empty).is_err());
@@ -257,8 +257,12 @@ fn empty_and_extreme_data_are_errors_not_panics() {
     let samples = (0..10)
         .map(|i| Sample::pose([0.1 * i as f64; 6], &huge))
         .collect();
-    let set = MeasurementSet::<Ta40>::new(Measurement::Pose, samples).unwrap();
-    assert!(identify(&set, &IdentifyOptions::pose()).is_err());
+    // Values whose squares overflow are refused when the set is made, naming the sample.
+    let e = MeasurementSet::<Ta40>::new(Measurement::Pose, samples).unwrap_err();
+    assert!(
+        e.to_string().starts_with("sample 0: column `x`: 1e300"),
+        "{e}"
+    );
     let bad = Sample::<Ta40>::position([0.0; 6], Vector3::new(f64::NAN, 0.0, 0.0));
     assert!(MeasurementSet::new(Measurement::Position, vec![bad]).is_err());
 }
