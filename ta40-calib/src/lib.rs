@@ -48,6 +48,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+pub mod atomic;
 pub mod calibrate;
 pub mod cli;
 pub mod data;
@@ -57,11 +58,13 @@ pub mod export_urdf;
 pub mod identify;
 pub mod kind;
 pub mod measure;
+pub mod message;
 pub mod model_io;
 pub mod named;
 pub mod output;
 pub mod param;
 mod qr;
+pub mod redundancy;
 pub mod register;
 pub mod report;
 pub mod residual;

@@ -492,6 +492,7 @@ pub struct GroundTruth {
     /// `p_tracker = T·p_world` when the data is in a tracker frame.
     pub tracker_from_world: Option<RigidTransform>,
     /// The tracker's position in the world (m).
+    #[serde(deserialize_with = "crate::named::finite_array")]
     pub tracker_origin: [f64; 3],
 }
 
@@ -505,8 +506,14 @@ impl GroundTruth {
         output::write_yaml(path.as_ref(), self, overwrite)
     }
 
+    /// Reads a ground-truth file (numbers finite, quaternion a unit one; errors give the line).
     pub fn read_yaml(path: impl AsRef<Path>) -> Result<Self, Error> {
         output::read_yaml(path.as_ref())
+    }
+
+    /// Parses ground-truth YAML (`path` only names the source in errors).
+    pub fn from_yaml(text: &str, path: &Path) -> Result<Self, Error> {
+        output::parse_yaml(text, path)
     }
 
     /// The true ε as the robot's vector, after checking robot and names.
