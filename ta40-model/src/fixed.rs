@@ -6,7 +6,9 @@ use nalgebra::{DMatrix, SMatrix};
 pub trait FixedVector:
     Copy + core::fmt::Debug + PartialEq + AsRef<[f64]> + AsMut<[f64]> + 'static
 {
+    /// Number of entries.
     const LEN: usize;
+    /// All zeros.
     fn zeros() -> Self;
     /// `None` when the slice length is not [`Self::LEN`].
     fn from_slice(s: &[f64]) -> Option<Self>;
@@ -24,11 +26,15 @@ impl<const N: usize> FixedVector for [f64; N] {
 
 /// A fixed-size `f64` matrix (`SMatrix<f64, R, C>`): Jacobians.
 pub trait FixedMatrix: Clone + core::fmt::Debug + PartialEq + 'static {
+    /// Rows.
     const ROWS: usize;
+    /// Columns.
     const COLS: usize;
+    /// All zeros.
     fn zeros() -> Self;
     /// Entries in column-major order.
     fn as_slice(&self) -> &[f64];
+    /// The same matrix with a dynamic size.
     fn to_dmatrix(&self) -> DMatrix<f64> {
         DMatrix::from_column_slice(Self::ROWS, Self::COLS, self.as_slice())
     }

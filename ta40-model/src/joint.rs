@@ -5,8 +5,11 @@ use crate::JointKind;
 /// A joint as the description names it, with its limits (rad or m; `None` = continuous).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointSpec {
+    /// The joint name in the description.
     pub name: &'static str,
+    /// Revolute or prismatic.
     pub kind: JointKind,
+    /// Limits `(lower, upper)` in rad or m; `None` for a continuous joint.
     pub limits: Option<(f64, f64)>,
 }
 
@@ -27,10 +30,15 @@ impl JointSpec {
 /// `theta` and `d` are the constant parts θ⁰ and d⁰.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DhRow {
+    /// Revolute or prismatic.
     pub kind: JointKind,
+    /// θ⁰ (rad): θ = q + θ⁰ for a revolute joint, the constant θ for a prismatic one.
     pub theta: f64,
+    /// d⁰ (m): d = q + d⁰ for a prismatic joint, the constant d for a revolute one.
     pub d: f64,
+    /// a (m), along x_i.
     pub a: f64,
+    /// α (rad), about x_i.
     pub alpha: f64,
 }
 
@@ -62,6 +70,8 @@ pub struct UrdfFrame {
 /// The kind of description a model was compiled from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DescriptionKind {
+    /// A URDF.
     Urdf,
+    /// A DH table in YAML.
     DhYaml,
 }

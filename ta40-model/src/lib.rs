@@ -12,6 +12,7 @@
 //! assert!((pose.translation.vector - ta40_model::nalgebra::Vector3::new(0.99, 0.0, 1.075)).norm() < 1e-12);
 //! assert_eq!(<Ta40 as Robot>::DOF, 6);
 //! ```
+#![warn(missing_docs)]
 extern crate self as ta40_model;
 
 pub use nalgebra;

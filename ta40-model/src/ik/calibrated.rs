@@ -369,6 +369,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
 /// Calibrated IK for one error vector (build once, solve many targets).
 #[derive(Debug, Clone, Copy)]
 pub struct CalibratedIk<R: ErrorModel + AnalyticIk> {
+    /// The errored chain the Newton steps run on.
     pub chain: CalibratedChain<R>,
     /// Newton settings on the errored chain (1e-11 m / 1e-11 rad, 12 iterations; the damping
     /// and restart fields are not used there).

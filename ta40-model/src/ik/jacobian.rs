@@ -11,11 +11,14 @@ pub const MAX_DOF: usize = 12;
 /// `o_{i−1}` the axis and origin of DH frame i−1 (joint i's axis, DESIGN.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jacobian {
+    /// Columns `[v; ω]` per joint (the first `n` are used).
     pub cols: [[f64; 6]; MAX_DOF],
+    /// Number of joints.
     pub n: usize,
 }
 
 impl Jacobian {
+    /// All zero, for `n` ≤ [`MAX_DOF`] joints (panics above: callers check the DOF first).
     pub fn zeros(n: usize) -> Self {
         assert!(n <= MAX_DOF, "at most {MAX_DOF} joints");
         Jacobian {

@@ -50,6 +50,7 @@ pub struct IkOptions {
     /// Extra starts after the first, from deterministic pseudo-random configurations inside
     /// the limits (seeded by [`Self::rng_seed`]).
     pub restarts: usize,
+    /// Seed of the deterministic random restarts.
     pub rng_seed: u64,
     /// Initial Levenberg–Marquardt damping λ (m²): the step solves `(J Jᵀ + λ I) y = e`, `Δq = Jᵀ y`.
     pub initial_damping: f64,
@@ -77,6 +78,7 @@ impl Default for IkOptions {
 /// A converged solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkSolution<J> {
+    /// The joint values found.
     pub q: J,
     /// ‖Δp‖ at `q` (m).
     pub position_residual: f64,
@@ -94,8 +96,11 @@ pub enum IkError<J> {
     /// No start converged: the target is out of reach (or out of the limits). `best` is the
     /// configuration with the smallest residual found, and its residuals.
     Unreachable {
+        /// The configuration with the smallest residual.
         best: J,
+        /// Its position residual (m).
         position_residual: f64,
+        /// Its orientation residual (rad).
         orientation_residual: f64,
     },
     /// The chain has more joints than [`MAX_DOF`].

@@ -20,6 +20,7 @@ impl<J: FixedVector> Default for Solutions<J> {
 }
 
 impl<J: FixedVector> Solutions<J> {
+    /// No solutions.
     pub fn new() -> Self {
         Solutions {
             items: [J::zeros(); MAX_SOLUTIONS],
@@ -48,6 +49,7 @@ impl<J: FixedVector> Solutions<J> {
         !dup && self.push(q)
     }
 
+    /// The solutions found.
     pub fn as_slice(&self) -> &[J] {
         &self.items[..self.len]
     }
