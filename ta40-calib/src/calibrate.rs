@@ -32,6 +32,7 @@ use ta40_model::ErrorModel;
 /// Options of [`calibrate`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CalibrationOptions {
+    /// How to identify (kind, method, weights, robust loss, …).
     pub identify: IdentifyOptions,
     /// The data is in an unknown tracker frame: register it to the nominal model first (the
     /// held-out set is assumed to be in the same tracker frame).
@@ -40,7 +41,9 @@ pub struct CalibrationOptions {
 
 /// The result of [`calibrate`]. The comparisons are in the world frame (after registration).
 pub struct Calibration<R: ErrorModel> {
+    /// The tracker → world registration, when the data was registered.
     pub registration: Option<Registration>,
+    /// The identification.
     pub identification: Identification<R>,
     /// The identification set before and after.
     pub training: Comparison,

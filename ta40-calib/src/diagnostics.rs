@@ -66,10 +66,13 @@ pub fn observability(singular_values: &[f64], poses: usize) -> Observability {
 /// The conditioning of an identification problem at one linearisation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostics {
+    /// The observation the unknowns belong to.
     pub kind: Measurement,
     /// The unknowns' names, in column order.
     pub names: Vec<String>,
+    /// Number of measured configurations.
     pub poses: usize,
+    /// Number of rows of the stacked system.
     pub rows: usize,
     /// Singular values of the weighted, scaled stacked G, descending.
     pub singular_values: Vec<f64>,
@@ -77,6 +80,7 @@ pub struct Diagnostics {
     pub column_scale: Vec<f64>,
     /// `σ_max/σ_min` (same as `observability.o2`).
     pub condition_number: f64,
+    /// The observability indices O1–O4.
     pub observability: Observability,
     /// Numerical rank (equal to the parameter count: a deficient set is an error).
     pub rank: usize,
@@ -133,8 +137,11 @@ impl Diagnostics {
 /// Options of [`analyze`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalyzeOptions {
+    /// Declared measurement σ (row weights).
     pub weights: Weights,
+    /// Column scaling before the SVD.
     pub scaling: ColumnScaling,
+    /// Relative singular-value threshold of the rank test.
     pub rank_tolerance: f64,
 }
 
@@ -197,10 +204,15 @@ pub struct Unidentifiable {
 /// The stacked G of a data set does not have full column rank.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RankDeficiency {
+    /// The kind of data (`pose` or `position`).
     pub kind: &'static str,
+    /// Number of measured configurations.
     pub poses: usize,
+    /// Number of rows of the stacked system.
     pub rows: usize,
+    /// Number of unknowns.
     pub parameters: usize,
+    /// The numerical rank found.
     pub rank: usize,
     /// All singular values, descending (for a report).
     pub singular_values: Vec<f64>,

@@ -11,18 +11,27 @@ pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// What the system said.
         source: std::io::Error,
     },
     /// Malformed measurement data (with the line or sample concerned).
     #[error("{}{source}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
     Data {
+        /// The file, when the data came from one.
         path: Option<PathBuf>,
+        /// What is wrong, and where.
         source: DataError,
     },
     /// A YAML file that does not parse or does not have the expected fields.
     #[error("{}: {message}", path.display())]
-    Yaml { path: PathBuf, message: String },
+    Yaml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
     /// An output path that already exists (outputs never replace files unless asked).
     #[error("{}: already exists; refusing to overwrite it (choose a new path)", .0.display())]
     OutputExists(PathBuf),
@@ -35,8 +44,11 @@ pub enum Error {
     /// A problem with the content of a model or ground-truth file, with the line when known.
     #[error("{}: {}{source}", path.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default())]
     InFile {
+        /// The file.
         path: PathBuf,
+        /// The 1-based line, when known.
         line: Option<u64>,
+        /// The problem.
         source: Box<Error>,
     },
     /// The data cannot determine every parameter.
@@ -45,15 +57,21 @@ pub enum Error {
     /// Full-pose identification asked of a position-only set, and the like.
     #[error("the measurements are {available} data, but {requested} identification was asked for")]
     KindMismatch {
+        /// The kind asked for.
         requested: &'static str,
+        /// The kind the data is.
         available: &'static str,
     },
     /// A calibrated model or ground-truth file that belongs to another robot or model variant.
     #[error("{what}: the file has {found}, the robot {robot} has {expected}")]
     ModelMismatch {
+        /// The robot's name.
         robot: &'static str,
+        /// What differs (robot name, parameter names, …).
         what: &'static str,
+        /// What the robot has.
         expected: String,
+        /// What the file has.
         found: String,
     },
     /// A rigid registration that the points cannot determine.
@@ -62,7 +80,9 @@ pub enum Error {
     /// An option out of range.
     #[error("invalid {option}: {reason}")]
     InvalidOption {
+        /// The option.
         option: &'static str,
+        /// Why it is invalid.
         reason: String,
     },
     /// The computation produced NaN or infinity (diverging iteration, extreme data).

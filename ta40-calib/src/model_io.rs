@@ -49,10 +49,13 @@ use ta40_model::{ErrorModel, FixedVector, Measurement};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParameterRecord {
+    /// The error's name (`εy3`).
     pub name: String,
     #[serde(deserialize_with = "finite")]
+    /// Estimate (m or rad).
     pub value: f64,
     #[serde(deserialize_with = "finite_non_negative")]
+    /// Standard deviation (m or rad).
     pub sigma: f64,
 }
 
@@ -77,6 +80,7 @@ pub const WRITTEN_BY: &str = concat!("ta40-calib ", env!("CARGO_PKG_VERSION"));
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CalibratedModel {
+    /// The robot's name (checked on load).
     pub robot: String,
     /// The description file's name (information only).
     #[serde(default)]
@@ -88,14 +92,18 @@ pub struct CalibratedModel {
     #[serde(default)]
     pub written_by: Option<String>,
     #[serde(with = "serde_kind")]
+    /// The observation the parameters are the independent errors of.
     pub kind: Measurement,
+    /// Whether the model has the base frame's errors `E_0`.
     pub base_errors: bool,
+    /// The solver used.
     pub method: Method,
     /// Poses the identification used.
     pub poses: usize,
     /// A-posteriori σ of unit weight.
     #[serde(deserialize_with = "finite_non_negative")]
     pub sigma0: f64,
+    /// Whether the iteration converged.
     pub converged: bool,
     /// `ε*` in the order of [`ErrorModel::kept`].
     pub parameters: Vec<ParameterRecord>,
@@ -144,6 +152,7 @@ impl CalibratedModel {
         self
     }
 
+    /// The YAML text.
     pub fn to_yaml(&self) -> String {
         output::to_yaml(self)
     }

@@ -8,8 +8,10 @@ use ta40_model::{ErrorId, Robot};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NamedValue {
+    /// The error's name (`εy3`).
     pub name: String,
     #[serde(deserialize_with = "finite")]
+    /// Its value (m or rad).
     pub value: f64,
 }
 

@@ -25,11 +25,13 @@ use ta40_model::Robot;
 /// The rigid transform `T` minimising `Σ ‖T·a_i − b_i‖²`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidFit {
+    /// The fitted `T`.
     pub transform: Isometry3<f64>,
     /// RMS of `‖T·a_i − b_i‖` (m).
     pub rms: f64,
     /// Largest `‖T·a_i − b_i‖` (m).
     pub max: f64,
+    /// Number of point pairs.
     pub points: usize,
 }
 

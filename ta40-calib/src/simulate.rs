@@ -66,10 +66,18 @@ pub enum NoiseModel {
     /// Noiseless.
     None,
     /// Isotropic Gaussian: σ per position coordinate (m) and per orientation component (rad).
-    Gaussian { position: f64, orientation: f64 },
+    Gaussian {
+        /// σ per position coordinate (m).
+        position: f64,
+        /// σ per orientation component (rad).
+        orientation: f64,
+    },
     /// Laser tracker: per position coordinate `σ = MPE/2` with [`tracker_mpe`] of the point's
     /// distance from the tracker (isotropic); orientation as Gaussian with σ in rad.
-    LaserTracker { orientation: f64 },
+    LaserTracker {
+        /// σ per orientation component (rad).
+        orientation: f64,
+    },
 }
 
 impl NoiseModel {
@@ -110,25 +118,36 @@ pub struct Outliers {
 #[serde(tag = "placement", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum TrackerPlacement {
     /// Measurements in the world frame; the tracker (for distance-dependent noise) at `position`.
-    World { position: [f64; 3] },
+    World {
+        /// The tracker's position in the world (m).
+        position: [f64; 3],
+    },
     /// Unknown tracker frame: a random rigid transform (uniform rotation, origin 2–4 m from the
     /// base, 0–1 m high); measurements expressed in it.
     Random,
     /// A given tracker frame; measurements expressed in it.
-    Fixed { tracker_from_world: RigidTransform },
+    Fixed {
+        /// World → tracker.
+        tracker_from_world: RigidTransform,
+    },
 }
 
 /// Settings of a simulated campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimConfig {
+    /// Seed of every random stream (errors, configurations, noise, tracker).
     pub seed: u64,
     /// Full pose (positions and quaternions) or position only.
     #[serde(with = "serde_kind")]
     pub kind: Measurement,
+    /// The σ of the simulated arm's true errors.
     pub true_errors: TrueErrors,
+    /// The measurement noise.
     pub noise: NoiseModel,
+    /// Gross outliers added to some rows, if any.
     pub outliers: Option<Outliers>,
+    /// Where the tracker is and which frame the data is in.
     pub tracker: TrackerPlacement,
     /// Write each row's noise σ into the data (`sigma_p`, `sigma_r` columns).
     pub write_sigma: bool,
@@ -239,8 +258,11 @@ fn unit_vector(rng: &mut impl Rng) -> Vector3<f64> {
 
 /// A simulated data set and the rows that received an outlier.
 pub struct Simulation<R: Robot> {
+    /// The simulated measurements.
     pub data: MeasurementSet<R>,
+    /// Indices of the rows that got a gross outlier.
     pub outliers: Vec<usize>,
+    /// The stream the configurations and noise were drawn from.
     pub stream: u64,
 }
 
@@ -305,6 +327,7 @@ impl<R: ErrorModel> Simulator<R> {
         })
     }
 
+    /// The configuration the simulator was built with.
     pub fn config(&self) -> &SimConfig {
         &self.config
     }
@@ -470,10 +493,13 @@ impl<R: ErrorModel> Simulator<R> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroundTruth {
+    /// The robot's name.
     pub robot: String,
+    /// Whether the model has the base frame's errors `E_0`.
     pub base_errors: bool,
     /// The settings, including seed and noise model.
     pub config: SimConfig,
+    /// Number of poses in the data set.
     pub poses: usize,
     /// Data-set stream of the seed.
     pub stream: u64,
@@ -497,6 +523,7 @@ pub struct GroundTruth {
 }
 
 impl GroundTruth {
+    /// The YAML text.
     pub fn to_yaml(&self) -> String {
         output::to_yaml(self)
     }

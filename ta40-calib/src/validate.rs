@@ -18,8 +18,11 @@ use ta40_model::{ErrorModel, FixedVector, Measurement};
 /// RMS, mean and maximum of a list of non-negative errors.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Stat {
+    /// Root mean square.
     pub rms: f64,
+    /// Mean.
     pub mean: f64,
+    /// Maximum.
     pub max: f64,
 }
 
@@ -45,6 +48,7 @@ impl Stat {
 /// Error statistics of a set against one model.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ErrorStats {
+    /// Number of poses.
     pub poses: usize,
     /// `‖Δp‖` (m).
     pub position: Stat,
@@ -53,6 +57,7 @@ pub struct ErrorStats {
 }
 
 impl ErrorStats {
+    /// The statistics of a list of residuals.
     pub fn of(residuals: &[Residual]) -> ErrorStats {
         let has_o = !residuals.is_empty() && residuals.iter().all(|r| r.orientation.is_some());
         ErrorStats {
@@ -67,7 +72,9 @@ impl ErrorStats {
 /// The residual of every pose and their statistics, for one model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
+    /// The residual of every pose.
     pub residuals: Vec<Residual>,
+    /// Their statistics.
     pub stats: ErrorStats,
 }
 
@@ -89,8 +96,11 @@ pub fn evaluate<R: ErrorModel>(
 /// A set evaluated before (nominal) and after calibration (with `eps`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
+    /// The rows compared.
     pub kind: Measurement,
+    /// At the nominal model.
     pub before: Evaluation,
+    /// At the calibrated model.
     pub after: Evaluation,
 }
 
@@ -185,18 +195,24 @@ pub struct Fold {
     pub held_out: Vec<usize>,
     /// Held-out statistics at the nominal model and at the fold's estimate.
     pub before: ErrorStats,
+    /// At the fold's estimate.
     pub after: ErrorStats,
+    /// The fold's estimate `ε*`.
     pub estimate: Vec<f64>,
+    /// Steps the fold's identification took.
     pub iterations: usize,
+    /// Whether it converged.
     pub converged: bool,
 }
 
 /// The result of [`k_fold`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct CrossValidation {
+    /// Every fold.
     pub folds: Vec<Fold>,
     /// All held-out residuals pooled (every pose once), before and after.
     pub before: ErrorStats,
+    /// At the folds' estimates.
     pub after: ErrorStats,
 }
 
