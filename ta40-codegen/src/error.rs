@@ -12,12 +12,24 @@ pub struct DescError {
     pub message: String,
 }
 
+/// Longest text echoed from the input in a message (names, values), in characters.
+pub const ECHO_MAX: usize = 80;
+/// Most items of a list (links, roots, leaves) echoed in a message.
+pub const LIST_MAX: usize = 10;
+/// Longest message kept (a safety net: the parts taken from the input are capped already).
+pub const MESSAGE_MAX: usize = 4000;
+
 impl DescError {
+    /// An error about `file`; the message is capped at [`MESSAGE_MAX`] characters.
     pub fn new(file: &str, message: impl Into<String>) -> Self {
+        let mut message: String = message.into();
+        if message.chars().count() > MESSAGE_MAX {
+            message = message.chars().take(MESSAGE_MAX).collect::<String>() + "…";
+        }
         DescError {
-            file: file.to_owned(),
+            file: show(file),
             line: None,
-            message: message.into(),
+            message,
         }
     }
 
@@ -38,6 +50,43 @@ impl fmt::Display for DescError {
 }
 
 impl std::error::Error for DescError {}
+
+/// Input text as it may appear in a message: control characters escaped (`\n`, `\u{1b}`), at
+/// most [`ECHO_MAX`] characters, then `…` — a 10 MB name must not become a 10 MB compile error.
+pub fn show(text: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in text.chars().enumerate() {
+        if k == ECHO_MAX {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A comma-separated list of input names, each through [`show`], at most [`LIST_MAX`] of them
+/// followed by `… and N more`.
+pub fn show_list<'a>(items: impl IntoIterator<Item = &'a str>) -> String {
+    let mut out = Vec::new();
+    let mut more = 0usize;
+    for it in items {
+        if out.len() < LIST_MAX {
+            out.push(show(it));
+        } else {
+            more += 1;
+        }
+    }
+    let mut s = out.join(", ");
+    if more > 0 {
+        s += &format!(", … and {more} more");
+    }
+    s
+}
 
 /// The 1-based line of the first occurrence of `needle` in `text`.
 pub fn line_of(text: &str, needle: &str) -> Option<usize> {
@@ -100,6 +149,21 @@ fn line_at(text: &str, pos: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn echoed_input_is_capped_and_escaped() {
+        let long = "x".repeat(10_000_000);
+        let s = show(&long);
+        assert_eq!(s.chars().count(), ECHO_MAX + 1);
+        assert!(s.ends_with('…'));
+        assert_eq!(show("a\nb\u{1b}[31m"), "a\\nb\\u{1b}[31m");
+        let many: Vec<String> = (0..100_000).map(|i| format!("root{i}")).collect();
+        let l = show_list(many.iter().map(String::as_str));
+        assert!(l.len() < 200, "{l}");
+        assert!(l.ends_with("… and 99990 more"), "{l}");
+        let e = DescError::new("f.urdf", "y".repeat(1_000_000));
+        assert!(e.to_string().len() < 5 * MESSAGE_MAX);
+    }
 
     #[test]
     fn element_and_yaml_lines_are_exact() {

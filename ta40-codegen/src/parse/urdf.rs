@@ -1,8 +1,25 @@
-//! URDF → serial [`Chain`]: pick the path from `base` to `tip`, merge fixed joints, validate.
+//! URDF → serial [`Chain`]: read the kinematic subset, pick the path from `base` to `tip`, merge
+//! fixed joints, validate.
+//!
+//! The file is parsed as XML (roxmltree) and only the kinematic subset is read:
+//! `<robot name>`, its `<link name>` children, and its `<joint name type>` children with their
+//! `<origin xyz rpy>`, `<parent link>`, `<child link>`, `<axis xyz>`, `<limit lower upper>` and
+//! `<mimic joint>`. Everything else — `<visual>`, `<collision>`, `<inertial>`, `<material>`
+//! (with or without `<texture filename>`), `<gazebo>`, `<transmission>`, `<dynamics>`,
+//! `<calibration>`, `<safety_controller>`, unknown elements and attributes — plays no part in
+//! kinematics and is ignored, so it can never block a model. A `<limit>` without `effort` or
+//! `velocity` is accepted for the same reason (the URDF spec requires both; they are dynamics).
+//!
+//! Every error about an element carries the line of its tag as the XML parser saw it (so a
+//! comment quoting a tag, or a name written with entities, cannot mislead it); XML syntax errors
+//! carry the parser's line. Names echoed in messages are capped and escaped ([`show`]).
+//!
+//! The link graph is checked as a whole before a chain is chosen: a link with two parents or a
+//! cycle anywhere in the file is an immediate error naming the links, so no later walk can loop.
 
 use crate::chain::{Chain, ChainJoint};
 use crate::dh::JointKind;
-use crate::error::{element_line, DescError};
+use crate::error::{show, show_list, DescError};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -15,24 +32,185 @@ pub struct ChainSelection {
     pub tip: Option<String>,
 }
 
-/// Parses URDF text (`file` names it in messages) and extracts the selected serial chain.
-pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain, DescError> {
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| DescError::new(file, format!("cannot parse the URDF: {e}")))?;
-    // Errors about an element carry the line of its tag (the `nth` one with that name).
-    let err_at = |element: &str, name: &str, nth: usize, msg: String| {
-        DescError::new(file, msg).at_line(element_line(text, element, name, nth))
+/// URDF joint types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum JointType {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+    Floating,
+    Planar,
+}
+
+/// A `<joint>` as read: only what kinematics needs, plus its line.
+#[derive(Debug, Clone)]
+struct RawJoint {
+    name: String,
+    line: usize,
+    kind: JointType,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    parent: String,
+    child: String,
+    axis: [f64; 3],
+    /// `(lower, upper)` of `<limit>`, each defaulting to 0 as the URDF spec says.
+    limit: Option<(f64, f64)>,
+    mimic: Option<String>,
+}
+
+#[derive(Debug, Clone)]
+struct RawRobot {
+    name: String,
+    /// Link names with the lines of their tags.
+    links: Vec<(String, usize)>,
+    joints: Vec<RawJoint>,
+}
+
+/// Upper bound on XML nodes (elements, text, comments) in one description: far above any real
+/// robot (a 300-link humanoid with meshes has ~20k) and a bound on the memory a file can claim.
+const NODES_LIMIT: u32 = 20_000_000;
+
+fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
+    let opt = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        nodes_limit: NODES_LIMIT,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(text, opt).map_err(|e| {
+        let pos = e.pos();
+        DescError::new(file, format!("cannot parse the URDF: {}", show(&e.to_string())))
+            .at_line(Some(pos.row as usize))
+    })?;
+    let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
+    let root = doc.root_element();
+    if root.tag_name().name() != "robot" {
+        return Err(DescError::new(
+            file,
+            format!(
+                "the root element is <{}>; a URDF's root element is <robot>",
+                show(root.tag_name().name())
+            ),
+        )
+        .at_line(Some(line(root))));
+    }
+    let err = |n: roxmltree::Node, msg: String| DescError::new(file, msg).at_line(Some(line(n)));
+    let name_of = |n: roxmltree::Node, what: &str| -> Result<String, DescError> {
+        n.attribute("name")
+            .map(str::to_owned)
+            .ok_or_else(|| err(n, format!("<{what}> without a `name` attribute")))
     };
 
-    let mut links = BTreeSet::new();
-    for l in &robot.links {
-        if !links.insert(l.name.as_str()) {
-            return Err(err_at(
-                "link",
-                &l.name,
-                1,
-                format!("duplicate link name `{}`", l.name),
-            ));
+    let mut links = Vec::new();
+    let mut joints = Vec::new();
+    for n in root.children().filter(|n| n.is_element()) {
+        match n.tag_name().name() {
+            "link" => links.push((name_of(n, "link")?, line(n))),
+            "joint" => {
+                let name = name_of(n, "joint")?;
+                let jerr = |at: roxmltree::Node, msg: String| {
+                    err(at, format!("joint `{}`: {msg}", show(&name)))
+                };
+                let ty = n
+                    .attribute("type")
+                    .ok_or_else(|| jerr(n, "<joint> without a `type` attribute".into()))?;
+                let kind = match ty {
+                    "revolute" => JointType::Revolute,
+                    "continuous" => JointType::Continuous,
+                    "prismatic" => JointType::Prismatic,
+                    "fixed" => JointType::Fixed,
+                    "floating" => JointType::Floating,
+                    "planar" => JointType::Planar,
+                    other => {
+                        return Err(jerr(
+                            n,
+                            format!(
+                                "unknown joint type `{}` (URDF: revolute, continuous, prismatic, fixed, floating, planar)",
+                                show(other)
+                            ),
+                        ))
+                    }
+                };
+                let child = |tag: &str| n.children().find(|c| c.has_tag_name(tag));
+                let triple = |tag: &str, attr: &str, default: [f64; 3]| {
+                    match child(tag).and_then(|c| c.attribute(attr).map(|v| (c, v))) {
+                        None => Ok(default),
+                        Some((c, v)) => parse_triple(v).ok_or_else(|| {
+                            jerr(
+                                c,
+                                format!(
+                                    "<{tag} {attr}=\"{}\"> is not three numbers",
+                                    show(v)
+                                ),
+                            )
+                        }),
+                    }
+                };
+                let link_of = |tag: &str| -> Result<String, DescError> {
+                    let c = child(tag)
+                        .ok_or_else(|| jerr(n, format!("<{tag} link=\"...\"> is missing")))?;
+                    c.attribute("link")
+                        .map(str::to_owned)
+                        .ok_or_else(|| jerr(c, format!("<{tag}> without a `link` attribute")))
+                };
+                let limit = match child("limit") {
+                    None => None,
+                    Some(c) => {
+                        let num = |attr: &str| match c.attribute(attr) {
+                            None => Ok(0.0),
+                            Some(v) => parse_f64(v).ok_or_else(|| {
+                                jerr(
+                                    c,
+                                    format!("<limit {attr}=\"{}\"> is not a number", show(v)),
+                                )
+                            }),
+                        };
+                        Some((num("lower")?, num("upper")?))
+                    }
+                };
+                joints.push(RawJoint {
+                    line: line(n),
+                    kind,
+                    xyz: triple("origin", "xyz", [0.0; 3])?,
+                    rpy: triple("origin", "rpy", [0.0; 3])?,
+                    parent: link_of("parent")?,
+                    child: link_of("child")?,
+                    axis: triple("axis", "xyz", [1.0, 0.0, 0.0])?,
+                    limit,
+                    mimic: child("mimic").map(|m| m.attribute("joint").unwrap_or("").to_owned()),
+                    name,
+                });
+            }
+            _ => {} // material, gazebo, transmission, …: not kinematics
+        }
+    }
+    Ok(RawRobot {
+        name: root.attribute("name").unwrap_or("").to_owned(),
+        links,
+        joints,
+    })
+}
+
+fn parse_f64(v: &str) -> Option<f64> {
+    v.trim().parse().ok()
+}
+
+fn parse_triple(v: &str) -> Option<[f64; 3]> {
+    let mut it = v.split_whitespace().map(|t| t.parse::<f64>());
+    let out = [it.next()?.ok()?, it.next()?.ok()?, it.next()?.ok()?];
+    it.next().is_none().then_some(out)
+}
+
+/// Parses URDF text (`file` names it in messages) and extracts the selected serial chain.
+pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain, DescError> {
+    let robot = read(file, text)?;
+    let at = |line: usize, msg: String| DescError::new(file, msg).at_line(Some(line));
+
+    // Duplicates are reported at their repetition.
+    let mut links: BTreeMap<&str, usize> = BTreeMap::new();
+    for (name, line) in &robot.links {
+        if links.insert(name.as_str(), *line).is_some() {
+            return Err(at(*line, format!("duplicate link name `{}`", show(name))));
         }
     }
     let mut joint_names = BTreeSet::new();
@@ -40,53 +218,65 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     let mut children: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (k, j) in robot.joints.iter().enumerate() {
         if !joint_names.insert(j.name.as_str()) {
-            return Err(err_at(
-                "joint",
-                &j.name,
-                1,
-                format!("duplicate joint name `{}`", j.name),
-            ));
+            return Err(at(j.line, format!("duplicate joint name `{}`", show(&j.name))));
         }
-        for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
-            if !links.contains(l.as_str()) {
-                return Err(err_at(
-                    "joint",
-                    &j.name,
-                    0,
-                    format!("joint `{}`: {role} link `{l}` is not defined", j.name),
+        for (role, l) in [("parent", &j.parent), ("child", &j.child)] {
+            if !links.contains_key(l.as_str()) {
+                return Err(at(
+                    j.line,
+                    format!(
+                        "joint `{}`: {role} link `{}` is not defined",
+                        show(&j.name),
+                        show(l)
+                    ),
                 ));
             }
         }
-        if parent_joint.insert(j.child.link.as_str(), k).is_some() {
-            return Err(err_at(
-                "joint",
-                &j.name,
-                0,
+        if j.parent == j.child {
+            return Err(at(
+                j.line,
                 format!(
-                    "link `{}` is the child of more than one joint (not a tree)",
-                    j.child.link
+                    "joint `{}`: link `{}` is its own parent (a cycle)",
+                    show(&j.name),
+                    show(&j.child)
                 ),
             ));
         }
+        if let Some(&other) = parent_joint.get(j.child.as_str()) {
+            let o = &robot.joints[other];
+            return Err(at(
+                j.line,
+                format!(
+                    "link `{}` is the child of joint `{}` (line {}) and of joint `{}`: a URDF is a tree, each link has at most one parent",
+                    show(&j.child),
+                    show(&o.name),
+                    o.line,
+                    show(&j.name)
+                ),
+            ));
+        }
+        parent_joint.insert(j.child.as_str(), k);
         children
-            .entry(j.parent.link.as_str())
+            .entry(j.parent.as_str())
             .or_default()
-            .push(j.child.link.as_str());
+            .push(j.child.as_str());
     }
+    check_acyclic(file, &robot, &parent_joint)?;
 
     let roots: Vec<&str> = links
-        .iter()
+        .keys()
         .copied()
         .filter(|l| !parent_joint.contains_key(l))
         .collect();
     let base = match &sel.base {
         Some(b) => {
-            if !links.contains(b.as_str()) {
+            if !links.contains_key(b.as_str()) {
                 return Err(DescError::new(
                     file,
                     format!(
-                        "base link `{b}` is not a link of this URDF (links: {})",
-                        list(&links)
+                        "base link `{}` is not a link of this URDF (links: {})",
+                        show(b),
+                        show_list(links.keys().copied())
                     ),
                 ));
             }
@@ -94,18 +284,13 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
         }
         None => match roots.as_slice() {
             [r] => r.to_string(),
-            [] => {
-                return Err(DescError::new(
-                    file,
-                    "the URDF has no root link (a joint cycle?)",
-                ))
-            }
+            [] => return Err(DescError::new(file, "the URDF has no links")),
             many => {
                 return Err(DescError::new(
                     file,
                     format!(
                         "the URDF has several root links ({}); choose one with `base = \"...\"`",
-                        many.join(", ")
+                        show_list(many.iter().copied())
                     ),
                 ))
             }
@@ -113,18 +298,20 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     };
     let tip = match &sel.tip {
         Some(t) => {
-            if !links.contains(t.as_str()) {
+            if !links.contains_key(t.as_str()) {
                 return Err(DescError::new(
                     file,
                     format!(
-                        "tip link `{t}` is not a link of this URDF (links: {})",
-                        list(&links)
+                        "tip link `{}` is not a link of this URDF (links: {})",
+                        show(t),
+                        show_list(links.keys().copied())
                     ),
                 ));
             }
             t.clone()
         }
         None => {
+            // The graph is a forest (checked above): this walk visits each link once.
             let mut leaves = Vec::new();
             let mut stack = vec![base.as_str()];
             while let Some(l) = stack.pop() {
@@ -140,8 +327,9 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
                     return Err(DescError::new(
                         file,
                         format!(
-                            "the tree below `{base}` has several leaves ({}); choose the chain's end with `tip = \"...\"`",
-                            many.join(", ")
+                            "the tree below `{}` has several leaves ({}); choose the chain's end with `tip = \"...\"`",
+                            show(&base),
+                            show_list(many.iter().copied())
                         ),
                     ))
                 }
@@ -149,19 +337,23 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
         }
     };
 
-    // Walk up from the tip to the base.
+    // Walk up from the tip to the base (at most one step per joint: the graph is acyclic).
     let mut path = Vec::new();
     let mut link = tip.as_str();
     while link != base {
         match parent_joint.get(link) {
             Some(&k) => {
                 path.push(k);
-                link = robot.joints[k].parent.link.as_str();
+                link = robot.joints[k].parent.as_str();
             }
             None => {
                 return Err(DescError::new(
                     file,
-                    format!("tip link `{tip}` is not reachable from base link `{base}`"),
+                    format!(
+                        "tip link `{}` is not reachable from base link `{}`",
+                        show(&tip),
+                        show(&base)
+                    ),
                 ))
             }
         }
@@ -170,24 +362,24 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
 
     let mut pending = Isometry3::identity();
     let mut joints = Vec::new();
-    let mut links = vec![(
+    let mut chain_links = vec![(
         base.clone(),
         path.first().map(|&k| robot.joints[k].name.clone()),
     )];
     for (pos, &k) in path.iter().enumerate() {
         let j = &robot.joints[k];
-        let bad = |msg: String| err_at("joint", &j.name, 0, format!("joint `{}`: {msg}", j.name));
-        let origin = pose(&j.origin.xyz.0, &j.origin.rpy.0).ok_or_else(|| {
+        let bad = |msg: String| at(j.line, format!("joint `{}`: {msg}", show(&j.name)));
+        let origin = pose(&j.xyz, &j.rpy).ok_or_else(|| {
             bad("<origin> has a non-finite value (NaN or inf) in xyz or rpy".into())
         })?;
-        let kind = match j.joint_type {
-            urdf_rs::JointType::Fixed => {
+        let kind = match j.kind {
+            JointType::Fixed => {
                 pending *= origin;
                 continue;
             }
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute,
-            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-            ref other => {
+            JointType::Revolute | JointType::Continuous => JointKind::Revolute,
+            JointType::Prismatic => JointKind::Prismatic,
+            other => {
                 return Err(bad(format!(
                     "joint type `{}` is not supported (a serial chain takes revolute, continuous, prismatic and fixed joints)",
                     format!("{other:?}").to_lowercase()
@@ -197,24 +389,33 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
         if let Some(m) = &j.mimic {
             return Err(bad(format!(
                 "mimics joint `{}`; mimic joints are not supported inside the calibrated chain",
-                m.joint
+                show(m)
             )));
         }
-        let axis = Vector3::from(j.axis.xyz.0);
+        let axis = Vector3::from(j.axis);
         if !axis.iter().all(|v| v.is_finite()) {
             return Err(bad("<axis xyz> has a non-finite value (NaN or inf)".into()));
         }
-        if axis.norm() < 1e-9 {
+        // Relative to the largest component, so that any finite non-zero vector is an axis.
+        let amax = axis.amax();
+        if amax == 0.0 {
             return Err(bad("<axis xyz> is the zero vector".into()));
         }
-        let limits = if j.joint_type == urdf_rs::JointType::Continuous {
+        let axis = Unit::new_normalize(axis / amax);
+        let limits = if j.kind == JointType::Continuous {
             None
         } else {
-            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            let (lo, hi) = j.limit.unwrap_or((0.0, 0.0));
+            if j.limit.is_none() {
+                return Err(bad(format!(
+                    "a {} joint needs <limit lower=\"…\" upper=\"…\"/>; a revolute joint without limits is type `continuous`",
+                    format!("{:?}", j.kind).to_lowercase()
+                )));
+            }
             if lo.is_nan() || hi.is_nan() {
                 return Err(bad("<limit> lower/upper is NaN".into()));
             }
-            if lo.is_infinite() && hi.is_infinite() && kind == JointKind::Revolute {
+            if lo.is_infinite() && hi.is_infinite() && lo < hi && kind == JointKind::Revolute {
                 None
             } else if !(lo.is_finite() && hi.is_finite()) || lo >= hi {
                 return Err(bad(format!(
@@ -228,11 +429,11 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             name: j.name.clone(),
             kind,
             origin: pending * origin,
-            axis: Unit::new_normalize(axis),
+            axis,
             limits,
         });
-        links.push((
-            j.child.link.clone(),
+        chain_links.push((
+            j.child.clone(),
             path.get(pos + 1).map(|&k| robot.joints[k].name.clone()),
         ));
         pending = Isometry3::identity();
@@ -240,15 +441,77 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     if joints.is_empty() {
         return Err(DescError::new(
             file,
-            format!("the chain from `{base}` to `{tip}` has no moving joints"),
+            format!(
+                "the chain from `{}` to `{}` has no moving joints",
+                show(&base),
+                show(&tip)
+            ),
         ));
     }
     Ok(Chain {
         name: robot.name.clone(),
         joints,
         tip: pending,
-        links,
+        links: chain_links,
     })
+}
+
+/// With at most one parent per link (checked before), the graph is a forest unless following
+/// parents from some link comes back to it. Each link is visited once (colouring), so this is
+/// linear in the file's size; a cycle is reported with its links and the line of one joint on it.
+fn check_acyclic(
+    file: &str,
+    robot: &RawRobot,
+    parent_joint: &BTreeMap<&str, usize>,
+) -> Result<(), DescError> {
+    // 0 = unvisited, 1 = on the current walk, 2 = done (leads to a root).
+    let mut state: BTreeMap<&str, u8> = BTreeMap::new();
+    for (start, _) in &robot.links {
+        let mut walk = Vec::new();
+        let mut link = start.as_str();
+        loop {
+            match state.get(link).copied().unwrap_or(0) {
+                2 => break,
+                1 => {
+                    // `link` is on the current walk: the cycle is the walk from its first visit.
+                    let from = walk.iter().position(|&l| l == link).unwrap_or(0);
+                    let cycle: Vec<&str> = walk[from..]
+                        .iter()
+                        .copied()
+                        .chain(std::iter::once(link))
+                        .collect();
+                    let line = parent_joint.get(link).map(|&k| robot.joints[k].line);
+                    let mut names = cycle
+                        .iter()
+                        .take(crate::error::LIST_MAX)
+                        .map(|l| show(l))
+                        .collect::<Vec<_>>()
+                        .join(" → ");
+                    if cycle.len() > crate::error::LIST_MAX {
+                        names += &format!(" → … ({} links)", cycle.len() - 1);
+                    }
+                    return Err(DescError::new(
+                        file,
+                        format!(
+                            "the links form a cycle ({names}): each link's parent is the link of the joint that names it as child, and a URDF must be a tree"
+                        ),
+                    )
+                    .at_line(line));
+                }
+                _ => {}
+            }
+            state.insert(link, 1);
+            walk.push(link);
+            match parent_joint.get(link) {
+                Some(&k) => link = robot.joints[k].parent.as_str(),
+                None => break,
+            }
+        }
+        for l in walk {
+            state.insert(l, 2);
+        }
+    }
+    Ok(())
 }
 
 /// URDF `<origin xyz rpy>`: `R = Rz(yaw)·Ry(pitch)·Rx(roll)`; `None` if any value is not finite.
@@ -260,8 +523,4 @@ pub fn pose(xyz: &[f64; 3], rpy: &[f64; 3]) -> Option<Isometry3<f64>> {
         Translation3::new(xyz[0], xyz[1], xyz[2]),
         UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
     ))
-}
-
-fn list(links: &BTreeSet<&str>) -> String {
-    links.iter().copied().collect::<Vec<_>>().join(", ")
 }
