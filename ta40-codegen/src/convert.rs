@@ -6,25 +6,87 @@
 //!   base link's x axis projected onto the plane normal to `z_0` (its y axis if x is along `z_0`).
 //!   `B` is whatever remains, so a base link already on joint 1's axis gives `B = I`.
 //! - Frame i (0 < i < n), from axis i to axis i+1:
-//!   skew → the unique common normal; intersecting → origin at the intersection, `x_i = ±z_{i−1}×z_i`
-//!   with the sign that keeps |θ⁰_i| ≤ 90°; parallel or anti-parallel → the common normal through
-//!   `o_{i−1}`, i.e. `d_i = 0` as the source prescribes; coincident → `x_i = x_{i−1}`, `a_i = d_i = 0`.
+//!   skew → the common normal; intersecting (within [`MEET_RTOL`]·L) → origin at the
+//!   intersection, `x_i = ±z_{i−1}×z_i` with the sign that keeps |θ⁰_i| ≤ 90°; parallel or
+//!   anti-parallel → the common normal through `o_{i−1}`, i.e. `d_i = 0` as the source
+//!   prescribes; coincident → `x_i = x_{i−1}`, `a_i = d_i = 0`.
 //! - Frame n: `z_n = z_{n−1}` (`a_n = α_n = 0`), origin at the point of axis n nearest the tool
 //!   origin, `x_n` the tool's x axis projected onto the plane normal to `z_n` (else `x_{n−1}`).
 //!   So a tool frame aligned with axis n gives a pure-translation `T_tool`.
+//!
+//! # Numerics
+//! Each pair is computed in the coordinates of frame i−1, where `z_{i−1} = e_z` exactly: the
+//! common-normal direction is `(−w_y, w_x, 0)/|w_xy|` (no cancellation, however small the gap or
+//! the angle), `a_i` is the offset along it, and the feet follow from one division by `|w_xy|`.
+//! The lines are taken relative to joint 1's frame (its `<origin>` goes into `B`), so a base
+//! placed 1e6 m away costs nothing in the arm's own geometry.
+//!
+//! # Nearly parallel axes
+//! Consecutive axes at a small angle β whose common normal lies far away — farther than
+//! [`FAR_RTOL`]·L from frame i−1 (in standard DH `d_i ≈ offset/β`: a vendor's π written with 9
+//! digits puts it 1e9 m away and the FK then rounds to 1e-7 m) — are *snapped*: the DH table
+//! takes them as exactly parallel (anti-parallel), with the common normal through `o_{i−1}`
+//! (`d_i = 0`, `α_i = 0` or π), and the residual — the constant rigid displacement `K_i` from the
+//! snapped frame i to the frame on the true axis i+1, a rotation by β plus a translation of order
+//! β² — becomes a *nominal frame error* `E_i = K_i` of the DH error model (DESIGN §3), returned in
+//! [`Conversion::residual`]. So `T(q, ε_res) = B·A_1·E_1⋯A_n·T_tool` equals the URDF chain to
+//! rounding (checked at [`CHECK_RTOL`]), while the nominal table `T(q, 0)` differs from it by at
+//! most about `2β` rad and `2β·reach` m (recorded in [`Conversion::nominal_deviation`]). The
+//! angle between consecutive axes is an invariant of the FK (it is `|α_i|` in any exact table),
+//! so no standard-DH table with frames near the arm can do better; a calibration identifies the
+//! residual like any other geometric error (ε_s, ε_p, … of frame i are kept by DESIGN §4).
+//!
+//! Tolerances are relative to the chain's length scale L ([`chain_scale`]): a TA-40 scaled by 3e5
+//! or 1e-9 converts to the same table, scaled.
 
+use crate::analysis::fk_with_errors;
 use crate::chain::{AxisLine, Chain};
 use crate::dh::{DhJoint, DhModel};
-use crate::error::DescError;
+use crate::error::{show, DescError};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
-/// Below this sine two axes are parallel; below this distance (m) two lines meet.
-const PARALLEL_TOL: f64 = 1e-12;
-const MEET_TOL: f64 = 1e-12;
-/// DH constants this close to 0 or a multiple of 90° are snapped so the generator can fold them.
-const SNAP_TOL: f64 = 1e-13;
-/// Largest admissible difference between the URDF chain and the DH model (m, rad).
-const CHECK_TOL: f64 = 1e-10;
+/// Two lines closer than this fraction of L meet (the sign of `x_i` then follows `x_{i−1}`).
+pub const MEET_RTOL: f64 = 1e-12;
+/// A common normal farther than this multiple of L from frame i−1 makes the pair "nearly
+/// parallel" and snapped (see the module docs). At 1e4·L the DH rounding is ~1e-11·L, ten times
+/// below [`CHECK_RTOL`]; no built arm has a common normal 10,000 arm lengths away.
+pub const FAR_RTOL: f64 = 1e4;
+/// DH lengths below this fraction of L are snapped to 0 (angles: [`SNAP_ANGLE`] rad).
+pub const SNAP_RTOL: f64 = 1e-13;
+/// DH angles this close to a multiple of 90° are snapped so the generator can fold them.
+pub const SNAP_ANGLE: f64 = 1e-13;
+/// Largest admissible difference between the URDF chain and the converted model: this fraction
+/// of L in position (plus the rounding of the base offset), and this many radians.
+pub const CHECK_RTOL: f64 = 1e-10;
+
+/// A pair of consecutive axes taken as parallel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SnappedPair {
+    /// The two joints, in chain order.
+    pub joints: (String, String),
+    /// The DH frame (1…n−1) whose nominal error holds the residual.
+    pub frame: usize,
+    /// Angle between the axes (from parallel, or from anti-parallel), radians.
+    pub angle: f64,
+    /// `K_i`: the snapped frame i → the frame on the true axis i+1.
+    pub residual: Isometry3<f64>,
+}
+
+/// The converted model and what the conversion had to put outside the standard DH table.
+#[derive(Debug, Clone)]
+pub struct Conversion {
+    pub model: DhModel,
+    /// Full error vector (6(n+1), frame-major, DESIGN §3 order) of the nominal frame errors that
+    /// make the model exact: zero except in the frames of [`Conversion::snapped`].
+    /// `analysis::fk_with_errors(model, q, residual)` equals the URDF chain to [`CHECK_RTOL`].
+    pub residual: Vec<f64>,
+    pub snapped: Vec<SnappedPair>,
+    /// Largest difference (m, rad) between the nominal table and the URDF over the check's
+    /// configurations: rounding (≲ 1e-15·L) unless a pair was snapped.
+    pub nominal_deviation: (f64, f64),
+    /// The chain's length scale L (m) the tolerances refer to.
+    pub scale: f64,
+}
 
 /// An orthonormal frame during the conversion.
 #[derive(Debug, Clone, Copy)]
@@ -41,72 +103,101 @@ impl Frame {
         let r = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
         Isometry3::from_parts(Translation3::from(self.o), r)
     }
+
+    fn y(&self) -> Vector3<f64> {
+        self.z.cross(&self.x)
+    }
+
+    /// World coordinates of a point given in this frame.
+    fn point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.o + self.vector(p)
+    }
+
+    /// World coordinates of a vector given in this frame.
+    fn vector(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.x * v.x + self.y() * v.y + self.z * v.z
+    }
+
+    /// This frame's coordinates of a world vector.
+    fn local(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(v.dot(&self.x), v.dot(&self.y()), v.dot(&self.z))
+    }
+}
+
+/// The length scale L of a chain: the sum of its joint offsets after the first joint plus the
+/// tip offset (the first `<origin>` only places the arm; it goes into `B`), or 1 m when all are 0.
+pub fn chain_scale(chain: &Chain) -> f64 {
+    let l: f64 = chain
+        .joints
+        .iter()
+        .skip(1)
+        .map(|j| j.origin.translation.vector.norm())
+        .sum::<f64>()
+        + chain.tip.translation.vector.norm();
+    if l > 0.0 && l.is_finite() {
+        l
+    } else {
+        1.0
+    }
 }
 
 /// Converts a chain into a DH model whose FK equals the chain's for every q, then checks it.
+/// Nearly parallel pairs are snapped (module docs); use [`chain_to_dh_exact`] for the residual.
 pub fn chain_to_dh(file: &str, chain: &Chain) -> Result<DhModel, DescError> {
-    let (lines, tip) = chain.zero_lines();
-    let n = lines.len();
+    chain_to_dh_exact(file, chain).map(|c| c.model)
+}
+
+/// [`chain_to_dh`] with the nominal frame errors of snapped pairs and the deviation they cause.
+pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescError> {
+    let n = chain.joints.len();
+    if n == 0 {
+        return Err(DescError::new(file, "the chain has no moving joints"));
+    }
+    let scale = chain_scale(chain);
+    // Lines relative to joint 1's frame; the first origin goes into B.
+    let head = chain.joints[0].origin;
+    let mut local = chain.clone();
+    local.joints[0].origin = Isometry3::identity();
+    let (lines, tip) = local.zero_lines();
+    let base_link = head.inverse();
 
     let z0 = lines[0].dir.into_inner();
-    let o0 = foot(&lines[0], &Vector3::zeros());
-    let x0 = project(&Vector3::x(), &z0)
-        .or_else(|| project(&Vector3::y(), &z0))
-        .expect("x and y cannot both be parallel to a unit z");
-    let mut frames = vec![Frame {
+    let o0 = foot(&lines[0], &base_link.translation.vector);
+    let x0 = project(&(base_link.rotation * Vector3::x()), &z0)
+        .or_else(|| project(&(base_link.rotation * Vector3::y()), &z0))
+        .unwrap_or_else(|| any_normal(&z0));
+    let first = Frame {
         o: o0,
         x: x0,
         z: z0,
-    }];
-
+    };
+    // Frame k where A_k ends (`arrive`) and where A_{k+1} starts (`depart`): the same frame
+    // unless the pair (k, k+1) was snapped, then depart = arrive · K_k.
+    let mut arrive = vec![first];
+    let mut depart = vec![first];
+    let mut snapped = Vec::new();
     for i in 1..n {
-        let prev = frames[i - 1];
-        let next = &lines[i];
-        let w = next.dir.into_inner();
-        let cross = prev.z.cross(&w);
-        let frame = if cross.norm() > PARALLEL_TOL {
-            let (t, s) = closest_params(&prev.o, &prev.z, &next.point, &w);
-            let c1 = prev.o + prev.z * t;
-            let c2 = next.point + w * s;
-            let gap = c2 - c1;
-            if gap.norm() > MEET_TOL {
-                Frame {
-                    o: c2,
-                    x: gap.normalize(),
-                    z: w,
-                }
-            } else {
-                let mut x = cross.normalize();
-                if x.dot(&prev.x) < 0.0 {
-                    x = -x;
-                }
-                Frame { o: c1, x, z: w }
-            }
-        } else {
-            let r = next.point - prev.o;
-            let perp = r - prev.z * r.dot(&prev.z);
-            if perp.norm() > MEET_TOL {
-                Frame {
-                    o: prev.o + perp,
-                    x: perp.normalize(),
-                    z: w,
-                }
-            } else {
-                Frame {
-                    o: prev.o,
-                    x: prev.x,
-                    z: w,
-                }
-            }
-        };
-        frames.push(frame);
+        let prev = depart[i - 1];
+        let (a, d, residual) = pair_frames(&prev, &lines[i], scale);
+        if let Some((angle, k)) = residual {
+            snapped.push(SnappedPair {
+                joints: (
+                    chain.joints[i - 1].name.clone(),
+                    chain.joints[i].name.clone(),
+                ),
+                frame: i,
+                angle,
+                residual: k,
+            });
+        }
+        arrive.push(a);
+        depart.push(d);
     }
-
-    let last = frames[n - 1];
+    let last = depart[n - 1];
     let tip_o = tip.translation.vector;
     let dn = (tip_o - last.o).dot(&last.z);
     let xn = project(&(tip.rotation * Vector3::x()), &last.z).unwrap_or(last.x);
-    frames.push(Frame {
+    arrive.push(Frame {
         o: last.o + last.z * dn,
         x: xn,
         z: last.z,
@@ -114,12 +205,12 @@ pub fn chain_to_dh(file: &str, chain: &Chain) -> Result<DhModel, DescError> {
 
     let mut joints = Vec::with_capacity(n);
     for (i, cj) in chain.joints.iter().enumerate() {
-        let (f0, f1) = (frames[i], frames[i + 1]);
+        let (f0, f1) = (depart[i], arrive[i + 1]);
         let theta = snap_angle(f0.x.cross(&f1.x).dot(&f0.z).atan2(f0.x.dot(&f1.x)));
         let alpha = snap_angle(f0.z.cross(&f1.z).dot(&f1.x).atan2(f0.z.dot(&f1.z)));
         let delta = f1.o - f0.o;
-        let d = snap_len(delta.dot(&f0.z));
-        let a = snap_len(delta.dot(&f1.x));
+        let d = snap_len(delta.dot(&f0.z), scale);
+        let a = snap_len(delta.dot(&f1.x), scale);
         joints.push(DhJoint {
             name: cj.name.clone(),
             kind: cj.kind,
@@ -130,39 +221,185 @@ pub fn chain_to_dh(file: &str, chain: &Chain) -> Result<DhModel, DescError> {
             limits: cj.limits,
         });
     }
-    let base = frames[0].iso();
-    let tool = frames[n].iso().inverse() * tip;
+    let base = head * first.iso();
+    let tool = arrive[n].iso().inverse() * tip;
     let model = DhModel {
         name: chain.name.clone(),
         joints,
         base,
         tool,
     };
-    check_equivalence(file, chain, &model)?;
-    Ok(model)
+    let mut residual = vec![0.0; 6 * (n + 1)];
+    for s in &snapped {
+        residual[6 * s.frame..6 * s.frame + 6].copy_from_slice(&frame_error(&s.residual));
+    }
+    check_finite(file, &model, &residual)?;
+    let nominal_deviation = check_equivalence(file, chain, &model, &residual, scale)?;
+    Ok(Conversion {
+        model,
+        residual,
+        snapped,
+        nominal_deviation,
+        scale,
+    })
 }
 
-/// The FK of the DH model must equal the URDF chain's; a mismatch is reported, never emitted.
-fn check_equivalence(file: &str, chain: &Chain, model: &DhModel) -> Result<(), DescError> {
-    for k in 0..64 {
-        let q = model.sample_q(k);
-        let a = chain.fk(&q);
-        let b = model.fk(&q);
-        let dp = (a.translation.vector - b.translation.vector).norm();
-        let dr = a.rotation.angle_to(&b.rotation);
-        if dp > CHECK_TOL || dr > CHECK_TOL {
-            let names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+/// Frames i (arriving, departing) for the pair (axis i = `prev.z` through `prev.o`, `next`), and
+/// for a snapped pair its angle and `K_i`.
+#[allow(clippy::type_complexity)]
+fn pair_frames(
+    prev: &Frame,
+    next: &AxisLine,
+    scale: f64,
+) -> (Frame, Frame, Option<(f64, Isometry3<f64>)>) {
+    // Frame i−1 coordinates: axis i is the z axis through the origin.
+    let w = prev.local(&next.dir.into_inner());
+    let p = prev.local(&(next.point - prev.o));
+    let h = w.x.hypot(w.y); // sin of the angle between the axes
+    let meet = MEET_RTOL * scale;
+    if h > 0.0 {
+        let nrm = Vector3::new(-w.y, w.x, 0.0) / h; // common-normal direction
+        let m = Vector3::new(-w.x, -w.y, 0.0) / h; // z × nrm
+        let s = p.dot(&m) / h; // foot of the common normal on axis i+1: p + s·w
+        let foot2 = p + w * s;
+        let far = FAR_RTOL * scale;
+        if s.is_finite() && foot2.iter().all(|v| v.is_finite()) && s.abs().max(foot2.z.abs()) <= far
+        {
+            let a = foot2.dot(&nrm);
+            let x = if a.abs() > meet {
+                nrm * a.signum()
+            } else if nrm.x < 0.0 {
+                -nrm // keep x_i on the side of x_{i−1}: |θ⁰_i| ≤ 90°
+            } else {
+                nrm
+            };
+            let f = Frame {
+                o: prev.point(&foot2),
+                x: prev.vector(&x),
+                z: next.dir.into_inner(),
+            };
+            return (f, f, None);
+        }
+    }
+    // Parallel, anti-parallel, or nearly so with the common normal far away: snap.
+    let sign = if w.z < 0.0 { -1.0 } else { 1.0 };
+    let pivot = p - w * p.dot(&w); // point of axis i+1 nearest o_{i−1}
+    let perp = Vector3::new(pivot.x, pivot.y, 0.0);
+    let x_loc = if perp.norm() > meet {
+        perp.normalize()
+    } else {
+        Vector3::x()
+    };
+    let arrive = Frame {
+        o: prev.point(&perp),
+        x: prev.vector(&x_loc),
+        z: prev.z * sign,
+    };
+    if h == 0.0 {
+        // Exactly parallel: the snapped line is axis i+1 itself, nothing to move.
+        return (arrive, arrive, None);
+    }
+    // The frame on the true axis nearest the snapped one: origin = foot of the snapped origin on
+    // axis i+1, z = the true direction, x = x_i turned by the smallest rotation taking z_i to it.
+    let z_loc = Vector3::new(0.0, 0.0, sign);
+    let turn =
+        UnitQuaternion::rotation_between(&z_loc, &w).unwrap_or_else(UnitQuaternion::identity);
+    let xt = turn * x_loc;
+    let xt = (xt - w * xt.dot(&w)).normalize();
+    let ot = p + w * (perp - p).dot(&w);
+    let true_frame = Frame {
+        o: prev.point(&ot),
+        x: prev.vector(&xt),
+        z: next.dir.into_inner(),
+    };
+    let k = arrive.iso().inverse() * true_frame.iso();
+    let angle = h.atan2(w.z.abs());
+    (arrive, true_frame, Some((angle, k)))
+}
+
+/// `(x, y, z, s, r, p)` of the exact error transform equal to `k` (DESIGN §3:
+/// `E = Trans(x, y, z)·Rot(exp([ω]×))`, ω = (p, s, r)).
+fn frame_error(k: &Isometry3<f64>) -> [f64; 6] {
+    let t = k.translation.vector;
+    let w = k.rotation.scaled_axis();
+    [t.x, t.y, t.z, w.y, w.z, w.x]
+}
+
+/// Every number of the model must be finite; a non-finite one names the joint (or B / T_tool).
+fn check_finite(file: &str, model: &DhModel, residual: &[f64]) -> Result<(), DescError> {
+    let iso_ok = |t: &Isometry3<f64>| {
+        t.translation.vector.iter().all(|v| v.is_finite())
+            && t.rotation.coords.iter().all(|v| v.is_finite())
+    };
+    for (i, j) in model.joints.iter().enumerate() {
+        let vals = [j.theta, j.d, j.a, j.alpha];
+        let res = &residual[6 * (i + 1)..6 * (i + 2)];
+        if !vals.iter().chain(res).all(|v| v.is_finite()) {
+            let next = model
+                .joints
+                .get(i + 1)
+                .map(|n| format!(" and `{}`", show(&n.name)))
+                .unwrap_or_default();
             return Err(DescError::new(
                 file,
                 format!(
-                    "the standard-DH form of the chain ({}) differs from the URDF by {dp:.3e} m / {dr:.3e} rad; \
-                     this happens when consecutive axes are nearly but not exactly parallel — make them parallel or clearly not",
-                    names.join(", ")
+                    "converting the axes of joints `{}`{next} gave a non-finite DH value (θ = {}, d = {}, a = {}, α = {}); please report this description",
+                    show(&j.name), j.theta, j.d, j.a, j.alpha
+                ),
+            ));
+        }
+    }
+    for (what, t) in [
+        ("base transform B", &model.base),
+        ("tool transform", &model.tool),
+    ] {
+        if !iso_ok(t) {
+            return Err(DescError::new(
+                file,
+                format!(
+                    "converting the chain gave a non-finite {what}; please report this description"
                 ),
             ));
         }
     }
     Ok(())
+}
+
+/// The model with its residual must equal the URDF chain (a mismatch is reported, never
+/// emitted; `NaN` fails too). Returns the nominal model's largest deviation (m, rad).
+fn check_equivalence(
+    file: &str,
+    chain: &Chain,
+    model: &DhModel,
+    residual: &[f64],
+    scale: f64,
+) -> Result<(f64, f64), DescError> {
+    let reach = scale + chain.joints[0].origin.translation.vector.norm();
+    let tol_p = CHECK_RTOL * scale + 64.0 * f64::EPSILON * reach;
+    let mut nominal: (f64, f64) = (0.0, 0.0);
+    for k in 0..64 {
+        let q = model.sample_q(k);
+        let a = chain.fk(&q);
+        let b = fk_with_errors(model, &q, residual);
+        let dp = (a.translation.vector - b.translation.vector).norm();
+        let dr = a.rotation.angle_to(&b.rotation);
+        if !(dp <= tol_p && dr <= CHECK_RTOL) {
+            let names: Vec<String> = model.joints.iter().map(|j| show(&j.name)).collect();
+            return Err(DescError::new(
+                file,
+                format!(
+                    "the standard-DH form of the chain ({}) differs from the URDF by {dp:.3e} m / {dr:.3e} rad (tolerance {tol_p:.1e} m / {CHECK_RTOL:.0e} rad); please report this description",
+                    crate::error::show_list(names.iter().map(String::as_str))
+                ),
+            ));
+        }
+        let c = model.fk(&q);
+        nominal.0 = nominal
+            .0
+            .max((a.translation.vector - c.translation.vector).norm());
+        nominal.1 = nominal.1.max(a.rotation.angle_to(&c.rotation));
+    }
+    Ok(nominal)
 }
 
 /// Foot of the perpendicular from `p` onto the line.
@@ -177,24 +414,20 @@ fn project(v: &Vector3<f64>, z: &Vector3<f64>) -> Option<Vector3<f64>> {
     (p.norm() > 1e-9).then(|| Unit::new_normalize(p).into_inner())
 }
 
-/// Parameters (t, s) of the closest points `o + t·z` and `p + s·w` of two non-parallel lines.
-fn closest_params(
-    o: &Vector3<f64>,
-    z: &Vector3<f64>,
-    p: &Vector3<f64>,
-    w: &Vector3<f64>,
-) -> (f64, f64) {
-    let r = p - o;
-    let c = z.dot(w);
-    let denom = 1.0 - c * c;
-    let (rz, rw) = (r.dot(z), r.dot(w));
-    ((rz - rw * c) / denom, (rz * c - rw) / denom)
+/// Some unit vector normal to unit `z`.
+fn any_normal(z: &Vector3<f64>) -> Vector3<f64> {
+    let e = if z.x.abs() < 0.6 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    (e - z * e.dot(z)).normalize()
 }
 
-/// Lengths within rounding of 0, or of a decimal with at most 12 places (0.08499999999999996 →
-/// 0.085), are snapped: the table then reads as the file was written.
-fn snap_len(v: f64) -> f64 {
-    if v.abs() < SNAP_TOL {
+/// Lengths within `SNAP_RTOL·scale` of 0, or within rounding of a decimal with at most 12 places
+/// (0.08499999999999996 → 0.085), are snapped: the table then reads as the file was written.
+fn snap_len(v: f64, scale: f64) -> f64 {
+    if v.abs() < SNAP_RTOL * scale {
         return 0.0;
     }
     let decimal = (v * 1e12).round() / 1e12;
@@ -205,11 +438,11 @@ fn snap_len(v: f64) -> f64 {
     }
 }
 
-/// Snaps angles within [`SNAP_TOL`] of a multiple of 90° to that multiple.
+/// Snaps angles within [`SNAP_ANGLE`] of a multiple of 90° to that multiple.
 pub fn snap_angle(v: f64) -> f64 {
     let quarter = std::f64::consts::FRAC_PI_2;
     let k = (v / quarter).round();
-    if (v - k * quarter).abs() < SNAP_TOL {
+    if (v - k * quarter).abs() < SNAP_ANGLE {
         match k as i64 {
             0 => 0.0,
             1 => quarter,

@@ -2,7 +2,7 @@
 
 use crate::attr::Source;
 use crate::chain::Chain;
-use crate::convert::chain_to_dh;
+use crate::convert::{chain_to_dh_exact, SnappedPair};
 use crate::dh::DhModel;
 use crate::error::DescError;
 use crate::parse::{dh_yaml::parse_dh_yaml, urdf::parse_urdf, urdf::ChainSelection};
@@ -16,6 +16,12 @@ pub struct Loaded {
     pub chain: Option<Chain>,
     /// Absolute path, for `include_str!` so that cargo rebuilds when the file changes.
     pub abs_path: PathBuf,
+    /// Consecutive URDF axes the conversion took as parallel ([`crate::convert`]); empty for a
+    /// DH table.
+    pub snapped: Vec<SnappedPair>,
+    /// The nominal frame errors that make `model` equal the URDF exactly
+    /// (`analysis::fk_with_errors(&model, q, &residual)`); all zero unless a pair was snapped.
+    pub residual: Vec<f64>,
 }
 
 /// Loads `source` with paths taken relative to `manifest_dir`.
@@ -41,18 +47,26 @@ pub fn load_text(source: &Source, text: &str, abs_path: PathBuf) -> Result<Loade
                 tip: tip.clone(),
             };
             let chain = parse_urdf(file, text, &sel)?;
-            let model = chain_to_dh(file, &chain)?;
+            let conv = chain_to_dh_exact(file, &chain)?;
             Ok(Loaded {
-                model,
+                model: conv.model,
                 chain: Some(chain),
                 abs_path,
+                snapped: conv.snapped,
+                residual: conv.residual,
             })
         }
-        Source::Dh { .. } => Ok(Loaded {
-            model: parse_dh_yaml(file, text)?,
-            chain: None,
-            abs_path,
-        }),
+        Source::Dh { .. } => {
+            let model = parse_dh_yaml(file, text)?;
+            let residual = vec![0.0; 6 * (model.dof() + 1)];
+            Ok(Loaded {
+                model,
+                chain: None,
+                abs_path,
+                snapped: Vec::new(),
+                residual,
+            })
+        }
     }
 }
 

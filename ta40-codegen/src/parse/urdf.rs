@@ -79,8 +79,11 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
     };
     let doc = roxmltree::Document::parse_with_options(text, opt).map_err(|e| {
         let pos = e.pos();
-        DescError::new(file, format!("cannot parse the URDF: {}", show(&e.to_string())))
-            .at_line(Some(pos.row as usize))
+        DescError::new(
+            file,
+            format!("cannot parse the URDF: {}", show(&e.to_string())),
+        )
+        .at_line(Some(pos.row as usize))
     })?;
     let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
     let root = doc.root_element();
@@ -132,19 +135,16 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
                     }
                 };
                 let child = |tag: &str| n.children().find(|c| c.has_tag_name(tag));
-                let triple = |tag: &str, attr: &str, default: [f64; 3]| {
-                    match child(tag).and_then(|c| c.attribute(attr).map(|v| (c, v))) {
-                        None => Ok(default),
-                        Some((c, v)) => parse_triple(v).ok_or_else(|| {
-                            jerr(
-                                c,
-                                format!(
-                                    "<{tag} {attr}=\"{}\"> is not three numbers",
-                                    show(v)
-                                ),
-                            )
-                        }),
-                    }
+                let triple = |tag: &str, attr: &str, default: [f64; 3]| match child(tag)
+                    .and_then(|c| c.attribute(attr).map(|v| (c, v)))
+                {
+                    None => Ok(default),
+                    Some((c, v)) => parse_triple(v).ok_or_else(|| {
+                        jerr(
+                            c,
+                            format!("<{tag} {attr}=\"{}\"> is not three numbers", show(v)),
+                        )
+                    }),
                 };
                 let link_of = |tag: &str| -> Result<String, DescError> {
                     let c = child(tag)
@@ -159,10 +159,7 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
                         let num = |attr: &str| match c.attribute(attr) {
                             None => Ok(0.0),
                             Some(v) => parse_f64(v).ok_or_else(|| {
-                                jerr(
-                                    c,
-                                    format!("<limit {attr}=\"{}\"> is not a number", show(v)),
-                                )
+                                jerr(c, format!("<limit {attr}=\"{}\"> is not a number", show(v)))
                             }),
                         };
                         Some((num("lower")?, num("upper")?))
@@ -218,7 +215,10 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     let mut children: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (k, j) in robot.joints.iter().enumerate() {
         if !joint_names.insert(j.name.as_str()) {
-            return Err(at(j.line, format!("duplicate joint name `{}`", show(&j.name))));
+            return Err(at(
+                j.line,
+                format!("duplicate joint name `{}`", show(&j.name)),
+            ));
         }
         for (role, l) in [("parent", &j.parent), ("child", &j.child)] {
             if !links.contains_key(l.as_str()) {
