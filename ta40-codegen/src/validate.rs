@@ -1,12 +1,15 @@
 //! Validation before anything is emitted: the analytic elimination (DESIGN.md §4) and its
 //! numerical proof (rank of the stacked identification Jacobian), for both measurement kinds.
 
-use crate::analysis::{check_identifiability, eliminate, Measurement, Reduction};
+use crate::analysis::{
+    check_identifiability, eliminate, proof_configs, ErrorSpace, Measurement, Reduction,
+};
 use crate::dh::DhModel;
 use crate::error::DescError;
 
-/// Configurations stacked by the compile-time identifiability proof.
-pub const PROOF_CONFIGS: usize = 30;
+/// Configurations stacked by the compile-time identifiability proof for small arms; larger ones
+/// stack more ([`proof_configs`]: at least twice as many rows as error parameters).
+pub const PROOF_CONFIGS: usize = crate::analysis::MIN_PROOF_CONFIGS;
 
 /// The two reductions, proven.
 #[derive(Debug, Clone)]
@@ -25,8 +28,10 @@ pub fn validate(
 ) -> Result<Validated, DescError> {
     let pose = eliminate(model, Measurement::Pose, relative_to_base);
     let position = eliminate(model, Measurement::Position, relative_to_base);
+    let params = ErrorSpace::of(model, relative_to_base).existing().len();
     for red in [&pose, &position] {
-        let chk = check_identifiability(model, red, relative_to_base, PROOF_CONFIGS);
+        let configs = proof_configs(params, red.kind.rows());
+        let chk = check_identifiability(model, red, relative_to_base, configs);
         if !chk.is_ok() {
             return Err(DescError::new(
                 file,

@@ -22,10 +22,12 @@ use crate::dh::{DhModel, JointKind};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
-/// Distance (metres) within which the measured point counts as lying on a joint axis in the
+/// Distance, as a fraction of the arm's [`super::characteristic_length`] L (so: metres for an
+/// arm of metre size), within which the measured point counts as lying on a joint axis in the
 /// position-only walk back: far above the rounding of a converted URDF (the converter snaps to
-/// 1e-13) and far below any offset a real arm is built with. It matches [`super::RANK_RTOL`] for
-/// arms of metre size: an offset δ leaves the folded columns independent only by about δ/L.
+/// 1e-13·L) and far below any offset a real arm is built with. It matches [`super::RANK_RTOL`]:
+/// an offset δ leaves the folded columns independent only by about δ/L. Relative, so that an arm
+/// scaled by 1e-9 or 3e5 gets the same counts.
 pub const ON_AXIS_TOL: f64 = 1e-9;
 
 /// Fold coefficients smaller than this are rounding noise (e.g. `cos(π/2) ≈ 6e-17`) and dropped,
@@ -137,8 +139,9 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
 
         // Walk back while the point is on a revolute joint's axis.
         let mut point = p; // P in frame i
+        let tol = ON_AXIS_TOL * super::characteristic_length(model);
         for (idx, joint) in model.joints.iter().enumerate().rev() {
-            let Some(h) = on_axis_height(joint, &point) else {
+            let Some(h) = on_axis_height(joint, &point, tol) else {
                 break;
             };
             // Frame i−1 = idx. With relative_to_base and i = 1 these do not exist: fold() does
@@ -153,8 +156,9 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
 }
 
 /// For a revolute joint i and a point `p` fixed in frame i: if the point lies on joint i's axis
-/// (z_{i−1} through o_{i−1}) within [`ON_AXIS_TOL`], its coordinate h along that axis from o_{i−1}.
-fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>) -> Option<f64> {
+/// (z_{i−1} through o_{i−1}) within `tol` ([`ON_AXIS_TOL`]·L), its coordinate h along that axis
+/// from o_{i−1}.
+fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>, tol: f64) -> Option<f64> {
     if joint.kind != JointKind::Revolute {
         return None;
     }
@@ -165,5 +169,5 @@ fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>) -> Option<f64> {
         c * p.y - s * p.z,
         joint.d + s * p.y + c * p.z,
     );
-    (v.x.hypot(v.y) <= ON_AXIS_TOL).then_some(v.z)
+    (v.x.hypot(v.y) <= tol).then_some(v.z)
 }

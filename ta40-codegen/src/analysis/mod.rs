@@ -22,7 +22,10 @@ mod tests;
 
 pub use eliminate::{eliminate, COEF_EPS, ON_AXIS_TOL};
 pub use jacobian::{error_jacobian, error_transform, fk_with_errors, left_jacobian_so3};
-pub use rank::{characteristic_length, check_identifiability, RankCheck, RANK_RTOL};
+pub use rank::{
+    characteristic_length, check_identifiability, proof_configs, RankCheck, MIN_PROOF_CONFIGS,
+    RANK_RTOL,
+};
 
 use crate::dh::DhModel;
 

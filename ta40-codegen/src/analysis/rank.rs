@@ -5,9 +5,15 @@
 //! * rows: pose → all 6 rows of each `J_e`, with the 3 orientation rows multiplied by the arm's
 //!   [`characteristic_length`] `L` (so that they are in metres like the position rows); position →
 //!   the top 3 rows;
-//! * columns: the existing errors only (6(n+1), or 6n with `relative_to_base`), each scaled to unit
-//!   Euclidean norm; a column whose norm is below `1e-12 ×` the largest column norm is identically
-//!   zero up to rounding and is set to exactly zero instead (scaling it up would invent rank);
+//! * columns: the existing errors only (6(n+1), or 6n with `relative_to_base`), rotation errors
+//!   measured in units of `L` (their columns divided by `L`, so that all are dimensionless), each scaled to unit
+//!   Euclidean norm — but never amplified by more than `1 / `[`COLUMN_FLOOR`] relative to the
+//!   largest column, and set to exactly zero below [`ZERO_COLUMN`] of it. A column's rounding
+//!   noise is ~1e-16 of the *largest* column, so a column of relative norm ν normalised to 1 carries
+//!   noise ~1e-16/ν: at ν = 1.7e-12 (a foot 1.7e-12 m off a line because π/2 was rounded) that is
+//!   1e-4, which would count as a false extra rank. With the floor the noise stays ≤ ~1e-11,
+//!   two orders under [`RANK_RTOL`]; all thresholds are relative, so the proof does not depend on
+//!   the arm's size;
 //! * numerical rank: the number of singular values (nalgebra SVD, after a Householder QR that
 //!   reduces the tall stack to its square R factor — same singular values) greater than
 //!   [`RANK_RTOL`]` · σ_max`.
@@ -26,8 +32,23 @@ use nalgebra::DMatrix;
 /// table models of DESIGN.md §4 are all above 1e-2 — six orders of margin on either side.
 pub const RANK_RTOL: f64 = 1e-9;
 
-/// Columns with a norm below this fraction of the largest are treated as exactly zero.
-const ZERO_COLUMN: f64 = 1e-12;
+/// Columns with a norm below this fraction of the largest are treated as exactly zero: their
+/// effect is indistinguishable from the rounding of the others.
+pub const ZERO_COLUMN: f64 = 1e-9;
+
+/// Columns are scaled to unit norm, but by at most `1 / (COLUMN_FLOOR · largest norm)`: a column
+/// below this fraction of the largest keeps its relative size from there on.
+pub const COLUMN_FLOOR: f64 = 1e-5;
+
+/// Configurations the proof stacks for a model with `params` error parameters and `rows` rows per
+/// configuration: at least [`MIN_PROOF_CONFIGS`], and at least twice as many rows as parameters
+/// (a 22-joint arm has 138 parameters: 30 position-only configurations would give 90 rows).
+pub fn proof_configs(params: usize, rows: usize) -> usize {
+    MIN_PROOF_CONFIGS.max((2 * params).div_ceil(rows.max(1)) + 4)
+}
+
+/// The fewest configurations the compile-time proof stacks.
+pub const MIN_PROOF_CONFIGS: usize = 30;
 
 /// Largest relative residual of `J_e = G_e·M` (stacked) that still counts as rounding.
 const IDENTITY_TOL: f64 = 1e-9;
@@ -109,7 +130,9 @@ pub fn characteristic_length(model: &DhModel) -> f64 {
         })
         .sum();
     let l = links + model.tool.translation.vector.norm();
-    if l > 1e-9 {
+    // Any positive length will do (an arm scaled by 1e-9 has L ≈ 2e-9): only an arm with no
+    // length at all falls back to 1 m.
+    if l > 0.0 && l.is_finite() {
         l
     } else {
         1.0
@@ -133,13 +156,14 @@ fn stacked(model: &DhModel, kind: Measurement, configs: usize, len: f64) -> DMat
     s
 }
 
-/// Scales every column to unit norm (numerically zero columns become exactly zero).
+/// Scales every column to unit norm, amplifying none by more than `1/COLUMN_FLOOR` relative to
+/// the largest; numerically zero columns become exactly zero.
 fn normalise_columns(m: &mut DMatrix<f64>) {
     let norms: Vec<f64> = m.column_iter().map(|c| c.norm()).collect();
     let max = norms.iter().cloned().fold(0.0, f64::max);
     for (mut c, &nrm) in m.column_iter_mut().zip(&norms) {
         if nrm > ZERO_COLUMN * max && nrm > 0.0 {
-            c /= nrm;
+            c /= nrm.max(COLUMN_FLOOR * max);
         } else {
             c.fill(0.0);
         }
@@ -169,7 +193,8 @@ pub fn check_identifiability(
     let space = ErrorSpace::of(model, relative_to_base);
     let existing = space.existing();
     let kind = red.kind;
-    let raw = stacked(model, kind, configs, characteristic_length(model));
+    let len = characteristic_length(model);
+    let raw = stacked(model, kind, configs, len);
 
     // Identity J_e = G_e·M on the stacked matrices, every existing column.
     let g_raw = red.select_columns(&raw);
@@ -196,6 +221,14 @@ pub fn check_identifiability(
         .collect();
     let order: Vec<usize> = red.kept.iter().chain(&removed).copied().collect();
     let mut a = raw.select_columns(order.iter());
+    // Rotation errors in units of L (their columns ÷ L) so that every column is dimensionless
+    // before the relative zero and floor thresholds: a rotation's position rows scale with the
+    // arm, and an arm of 1e-9 m must not look like one whose rotations do nothing.
+    for (mut c, &i) in a.column_iter_mut().zip(&order) {
+        if i % 6 >= 3 {
+            c /= len;
+        }
+    }
     normalise_columns(&mut a);
     let r = if a.nrows() > a.ncols() { a.qr().r() } else { a };
     let (numerical_rank, _) = rank_of(&r.clone().singular_values());
