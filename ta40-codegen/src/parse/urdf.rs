@@ -85,7 +85,14 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
         )
         .at_line(Some(pos.row as usize))
     })?;
-    let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
+    // Byte offsets of the line starts, once: `text_pos_at` rescans the text on every call,
+    // which is quadratic over a file with 100k elements.
+    let newlines: Vec<usize> = text
+        .bytes()
+        .enumerate()
+        .filter_map(|(i, b)| (b == b'\n').then_some(i))
+        .collect();
+    let line = |n: roxmltree::Node| newlines.partition_point(|&nl| nl < n.range().start) + 1;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(DescError::new(
