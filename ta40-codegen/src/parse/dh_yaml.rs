@@ -1,7 +1,7 @@
 //! DH YAML → [`DhModel`]. The schema is documented in `urdf/SCHEMA.md` and the README.
 
 use crate::dh::{DhJoint, DhModel, JointKind};
-use crate::error::{line_of, yaml_name_line, DescError};
+use crate::error::{line_of, show, yaml_name_line, DescError};
 use crate::parse::urdf::pose;
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -56,11 +56,24 @@ enum KindYaml {
     Prismatic,
 }
 
+/// A parser message may quote the input: keep it to a few lines.
+fn show_long(m: &str) -> String {
+    if m.chars().count() > 400 {
+        m.chars().take(400).collect::<String>() + "…"
+    } else {
+        m.to_owned()
+    }
+}
+
 /// Parses a DH table in YAML (`file` names it in messages).
 pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
     let raw: DhFile = serde_yaml::from_str(text).map_err(|e| {
         let line = e.location().map(|l| l.line());
-        DescError::new(file, format!("invalid DH description: {e}")).at_line(line)
+        DescError::new(
+            file,
+            format!("invalid DH description: {}", show_long(&e.to_string())),
+        )
+        .at_line(line)
     })?;
     let scale = match raw.angle_unit {
         AngleUnit::Deg => std::f64::consts::PI / 180.0,
@@ -93,7 +106,8 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
         let nth = raw.joints[..i].iter().filter(|o| o.name == j.name).count();
         let line = yaml_name_line(text, &j.name, nth);
         let bad = |msg: String| {
-            DescError::new(file, format!("joint {} `{}`: {msg}", i + 1, j.name)).at_line(line)
+            DescError::new(file, format!("joint {} `{}`: {msg}", i + 1, show(&j.name)))
+                .at_line(line)
         };
         if j.name.trim().is_empty() {
             return Err(bad("`name` is empty".into()));
