@@ -43,10 +43,13 @@ pub fn with_fallback(
         pose: eliminate(&model, Measurement::Pose, relative_to_base),
         position: eliminate(&model, Measurement::Position, relative_to_base),
     };
+    let residual = vec![0.0; 6 * (n + 1)];
     let loaded = Loaded {
         model,
         chain: None,
         abs_path: file.unwrap_or_default(),
+        snapped: Vec::new(),
+        residual,
     };
     out.extend(crate::expand::expand_robot(ident, &attr, &loaded, &proven));
     out

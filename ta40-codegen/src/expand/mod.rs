@@ -59,7 +59,21 @@ pub fn expand_robot(
     });
     let base = iso_tokens(&m.base);
     let tool = iso_tokens(&m.tool);
-    let table_doc = dh_table_doc(m, &loaded.abs_path.to_string_lossy());
+    let mut table_doc = dh_table_doc(m, &loaded.abs_path.to_string_lossy());
+    // Say so wherever the table is not the URDF exactly (see crate::convert's snapping).
+    for s in &loaded.snapped {
+        table_doc.push_str(&format!(
+            "\n**Nearly parallel axes:** joints `{}` and `{}` are parallel within {:.3e} rad; the \
+             DH table takes them as exactly parallel, so `fk` differs from the URDF by at most \
+             about {:.1e} rad (and that times the reach in metres). The residual is a nominal \
+             error of DH frame {}; a calibration identifies it like any geometric error.\n",
+            s.joints.0,
+            s.joints.1,
+            s.angle,
+            2.0 * s.angle,
+            s.frame
+        ));
+    }
 
     let fk = unroll(m, false);
     let fk_stmts = &fk.emitter.stmts;
