@@ -148,6 +148,36 @@ describe!(
 pub struct FixedContinuous;
 describe!(FixedContinuous, urdf = "../urdf/fixed_continuous.urdf");
 
+/// A 7R collaborative arm (Franka-Panda layout, flange tip; default chain).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/cobot7.urdf")]
+pub struct Cobot7;
+describe!(Cobot7, urdf = "../urdf/cobot7.urdf");
+
+/// A 6R industrial arm with an offset wrist (IRB 140 layout, axis 6 2 cm off).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/offset_wrist6.urdf")]
+pub struct OffsetWrist6;
+describe!(OffsetWrist6, urdf = "../urdf/offset_wrist6.urdf");
+
+/// A prismatic torso lift and a 6R arm in a mobile manipulator's tree (several leaves).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/lift_tree.urdf", tip = "tool0")]
+pub struct LiftTree;
+describe!(LiftTree, urdf = "../urdf/lift_tree.urdf", tip = "tool0");
+
+/// A 6R arm with continuous joints 1, 4 and 6.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/continuous6.urdf")]
+pub struct Continuous6;
+describe!(Continuous6, urdf = "../urdf/continuous6.urdf");
+
+/// A 6R arm (KUKA KR 6 layout) with π written to 9 digits in every `rpy`.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/pi_rounded.urdf")]
+pub struct PiRounded;
+describe!(PiRounded, urdf = "../urdf/pi_rounded.urdf");
+
 /// The Rust names of all models, in the order [`for_each_model!`](crate::for_each_model) visits them.
 pub const NAMES: &[&str] = &[
     "Ta40Urdf",
@@ -161,6 +191,11 @@ pub const NAMES: &[&str] = &[
     "SkewTilted",
     "GripperTree",
     "FixedContinuous",
+    "Cobot7",
+    "OffsetWrist6",
+    "LiftTree",
+    "Continuous6",
+    "PiRounded",
 ];
 
 /// Calls `f::<M>()` for every model `M` (a generic `fn f<M: Model>()` in scope), in [`NAMES`]
@@ -174,7 +209,7 @@ pub const NAMES: &[&str] = &[
 /// }
 /// let mut total = 0;
 /// for_each_model!(dof, &mut total);
-/// assert_eq!(total, 6 * 9 + 6 + 4);
+/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6);
 /// ```
 #[macro_export]
 macro_rules! for_each_model {
@@ -190,5 +225,10 @@ macro_rules! for_each_model {
         $f::<$crate::models::SkewTilted>($($arg),*);
         $f::<$crate::models::GripperTree>($($arg),*);
         $f::<$crate::models::FixedContinuous>($($arg),*);
+        $f::<$crate::models::Cobot7>($($arg),*);
+        $f::<$crate::models::OffsetWrist6>($($arg),*);
+        $f::<$crate::models::LiftTree>($($arg),*);
+        $f::<$crate::models::Continuous6>($($arg),*);
+        $f::<$crate::models::PiRounded>($($arg),*);
     }};
 }
