@@ -8,7 +8,7 @@ use crate::analysis::{eliminate, Measurement};
 use crate::attr::{RobotAttr, Source};
 use crate::dh::{DhJoint, DhModel, JointKind};
 use crate::load::Loaded;
-use crate::validate::Validated;
+use crate::prove::Proven;
 use nalgebra::Isometry3;
 use proc_macro2::{Span, TokenStream};
 use std::path::PathBuf;
@@ -39,7 +39,7 @@ pub fn with_fallback(
         relative_to_base,
         span: Span::call_site(),
     });
-    let proven = Validated {
+    let proven = Proven {
         pose: eliminate(&model, Measurement::Pose, relative_to_base),
         position: eliminate(&model, Measurement::Position, relative_to_base),
     };

@@ -1,6 +1,6 @@
 //! The ta40 model compiler, as a library so that its stages can be tested and reused:
 //! `attr` (the attribute) → `load` (parse a URDF or DH YAML into a [`chain::Chain`] and convert
-//! it to a [`dh::DhModel`]) → `validate` (redundancy elimination and its numerical proof) →
+//! it to a [`dh::DhModel`]) → `prove` (redundancy elimination and its numerical proof) →
 //! `expand` (straight-line Rust tokens).
 //!
 //! `ta40-macros` is a thin proc-macro wrapper around [`derive_robot`].
@@ -16,7 +16,7 @@ pub mod fallback;
 pub mod ik;
 pub mod load;
 pub mod parse;
-pub mod validate;
+pub mod prove;
 
 use proc_macro2::TokenStream;
 
@@ -63,7 +63,7 @@ fn derive_robot_inner(input: TokenStream) -> syn::Result<TokenStream> {
         Ok(l) => l,
         Err(e) => return Ok(fail(e, None, file)),
     };
-    match validate::validate(attr.source.path(), &loaded.model, attr.relative_to_base) {
+    match prove::prove(attr.source.path(), &loaded.model, attr.relative_to_base) {
         Ok(proven) => Ok(expand::expand_robot(ident, &attr, &loaded, &proven)),
         Err(e) => Ok(fail(e, Some(loaded.model.dof()), file)),
     }

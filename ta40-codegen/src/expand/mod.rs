@@ -7,7 +7,7 @@ pub mod symbolic;
 use crate::attr::RobotAttr;
 use crate::dh::{DhModel, JointKind};
 use crate::load::Loaded;
-use crate::validate::Validated;
+use crate::prove::Proven;
 use errors::{error_items, ErrorLayout};
 use frames::unroll;
 use nalgebra::Isometry3;
@@ -20,7 +20,7 @@ pub fn expand_robot(
     ident: &syn::Ident,
     attr: &RobotAttr,
     loaded: &Loaded,
-    proven: &Validated,
+    proven: &Proven,
 ) -> TokenStream {
     let m = &loaded.model;
     let n = m.dof();

@@ -10,7 +10,7 @@ use ta40_codegen::attr::Source;
 use ta40_codegen::dh::DhModel;
 use ta40_codegen::error::DescError;
 use ta40_codegen::load::{load_text, Loaded};
-use ta40_codegen::validate::{validate, Validated};
+use ta40_codegen::prove::{prove, Proven};
 use ta40_core::SplitMix64;
 
 pub fn fixture(name: &str) -> (String, String) {
@@ -40,9 +40,9 @@ pub fn compile(
     text: &str,
     base: Option<&str>,
     tip: Option<&str>,
-) -> Result<(Loaded, Validated), DescError> {
+) -> Result<(Loaded, Proven), DescError> {
     let l = load_urdf(file, text, base, tip)?;
-    let v = validate(file, &l.model, false)?;
+    let v = prove(file, &l.model, false)?;
     Ok((l, v))
 }
 

@@ -1,4 +1,4 @@
-//! Validation before anything is emitted: the analytic elimination (DESIGN.md §4) and its
+//! The proof before anything is emitted: the analytic elimination (DESIGN.md §4) and its
 //! numerical proof (rank of the stacked identification Jacobian), for both measurement kinds.
 
 use crate::analysis::{
@@ -13,7 +13,7 @@ pub const PROOF_CONFIGS: usize = crate::analysis::MIN_PROOF_CONFIGS;
 
 /// The two reductions, proven.
 #[derive(Debug, Clone)]
-pub struct Validated {
+pub struct Proven {
     pub pose: Reduction,
     pub position: Reduction,
 }
@@ -21,11 +21,7 @@ pub struct Validated {
 /// Runs the elimination for both kinds and fails when the numerical rank disagrees: the build
 /// then stops with a message naming the description, the kind, both numbers and the errors
 /// concerned, rather than generating a singular model.
-pub fn validate(
-    file: &str,
-    model: &DhModel,
-    relative_to_base: bool,
-) -> Result<Validated, DescError> {
+pub fn prove(file: &str, model: &DhModel, relative_to_base: bool) -> Result<Proven, DescError> {
     let pose = eliminate(model, Measurement::Pose, relative_to_base);
     let position = eliminate(model, Measurement::Position, relative_to_base);
     let params = ErrorSpace::of(model, relative_to_base).existing().len();
@@ -42,5 +38,5 @@ pub fn validate(
             ));
         }
     }
-    Ok(Validated { pose, position })
+    Ok(Proven { pose, position })
 }
