@@ -11,6 +11,7 @@
 //! | [`error_transform`] | the exact error transform `E_i` and its derivative (SO(3) left Jacobian) |
 //! | [`rng`] | [`SplitMix64`]: the deterministic generator of the compile-time proof and the IK restarts |
 //! | [`pieper`] | [`PieperParams`]: the constants of the generated spherical-wrist IK |
+//! | [`ik_family`] | [`IkFamily`] (the compile-time classification) and [`ThreeParallelParams`] (UR-type IK) |
 //!
 //! ```
 //! use ta40_core::{ErrorComponent, ErrorId, JointKind, Measurement};
@@ -24,6 +25,7 @@
 
 pub mod error_id;
 pub mod error_transform;
+pub mod ik_family;
 pub mod joint;
 pub mod measurement;
 pub mod pieper;
@@ -31,6 +33,7 @@ pub mod rng;
 
 pub use error_id::{ErrorComponent, ErrorId};
 pub use error_transform::{error_transform, exp_and_left_jacobian, left_jacobian};
+pub use ik_family::{IkFamily, ThreeParallelParams};
 pub use joint::JointKind;
 pub use measurement::Measurement;
 pub use pieper::{PieperCase, PieperParams, Rigid};

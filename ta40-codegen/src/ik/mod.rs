@@ -1,4 +1,6 @@
-//! Analytic IK generation: Pieper's condition on the DH table, and the items emitted for it.
+//! Analytic IK generation: the arm's IK family ([`family::classify`]), the constants of the
+//! family's generated solver (Pieper's for a spherical wrist at the end, [`three_parallel`] for
+//! the UR type) and the items emitted for it.
 //!
 //! A description gets an analytic solver when it is a 6R arm with a spherical wrist: the axes of
 //! joints 4, 5, 6 (DH z3, z4, z5) meet in one point, i.e. `a4 = a5 = 0` and `d5 = 0` (within
@@ -16,6 +18,10 @@ use nalgebra::Isometry3;
 use proc_macro2::TokenStream;
 use quote::quote;
 use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
+use ta40_core::ThreeParallelParams;
+
+pub mod family;
+pub use family::{classify, Classification, IkFamily};
 
 /// Lengths below this (m) count as zero in Pieper's test.
 pub const LENGTH_TOL: f64 = 1e-9;
@@ -49,11 +55,8 @@ pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
         ));
     }
     let j = &m.joints;
-    let scale = j
-        .iter()
-        .map(|j| j.a.abs().max(j.d.abs()))
-        .fold(1.0f64, f64::max);
-    let tol = LENGTH_TOL * scale;
+    // Scale-aware, as the classification (`family`).
+    let tol = family::REL_LENGTH_TOL * family::characteristic_length(m);
     let mut why = Vec::new();
     if j[3].a.abs() > tol {
         why.push(format!("a4 = {} m ≠ 0", j[3].a));
@@ -145,6 +148,79 @@ pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
     Ok(p)
 }
 
+/// The constants of the UR-type solver (axes 2, 3, 4 parallel, axes 5 and 6 meeting); `Err`
+/// says in words why the arm is not of that type or is degenerate within it.
+pub fn three_parallel(m: &DhModel) -> Result<ThreeParallelParams, String> {
+    let c = classify(m);
+    if c.family != IkFamily::ThreeParallelUr {
+        return Err(format!(
+            "the arm's IK family is {}: {}",
+            c.family.name(),
+            c.reason
+        ));
+    }
+    let j = &m.joints;
+    let l = family::characteristic_length(m);
+    let tol = family::REL_LENGTH_TOL * l;
+    // The planar 2R of joints 2 and 3 needs both links.
+    for k in [1, 2] {
+        if j[k].a.abs() <= tol {
+            return Err(format!(
+                "a{} = 0: parallel axes {} and {} coincide (no planar elbow)",
+                k + 1,
+                k + 1,
+                k + 2
+            ));
+        }
+    }
+    let cs: Vec<(f64, f64)> = j.iter().map(|j| exact_cos_sin(j.alpha)).collect();
+    let mut p = ThreeParallelParams {
+        theta0: [0.0; 6],
+        d: [0.0; 6],
+        a: [0.0; 6],
+        ca: [0.0; 6],
+        sa: [0.0; 6],
+        cb: 0.0,
+        sb: 0.0,
+        h: 0.0,
+        wrist_in_6: [0.0; 3],
+        base_inv: snapped_rigid(&m.base.inverse()),
+        base_identity: is_identity(&m.base),
+        tool_inv: snapped_rigid(&m.tool.inverse()),
+        tool_identity: is_identity(&m.tool),
+        tolerance: 0.0,
+        length: l,
+    };
+    for i in 0..6 {
+        p.theta0[i] = j[i].theta;
+        p.d[i] = snap(j[i].d);
+        p.a[i] = snap(j[i].a);
+        p.ca[i] = cs[i].0;
+        p.sa[i] = cs[i].1;
+    }
+    // Exact parallel axes and the exact intersection of axes 5 and 6.
+    for k in [1, 2] {
+        p.sa[k] = 0.0;
+        p.ca[k] = p.ca[k].signum();
+    }
+    p.a[4] = 0.0;
+    let (cb, sb) = exact_cos_sin(
+        j[3].alpha
+            + if p.ca[1] * p.ca[2] < 0.0 {
+                std::f64::consts::PI
+            } else {
+                0.0
+            },
+    );
+    (p.cb, p.sb) = (cb, sb);
+    p.h = p.d[1] + p.ca[1] * p.d[2] + p.ca[1] * p.ca[2] * p.d[3] + cb * p.d[4];
+    p.wrist_in_6 = [-p.a[5], -p.sa[5] * p.d[5], -p.ca[5] * p.d[5]];
+    let scale_sum = j.iter().map(|j| j.a.abs() + j.d.abs()).sum::<f64>();
+    // FK(IK) is checked against this: rounding leaves ~1e-15·L.
+    p.tolerance = 1e-11 * scale_sum.max(l);
+    Ok(p)
+}
+
 /// The rigid transform with rotation entries within rounding of 0 and ±1 made exact.
 fn snapped_rigid(t: &Isometry3<f64>) -> Rigid {
     let mut r = Rigid::from_isometry(t);
@@ -180,81 +256,58 @@ fn arr(v: &[f64]) -> TokenStream {
     quote!([#(#v),*])
 }
 
-/// The analytic-IK items of one robot: inherent `HAS_ANALYTIC_IK` (+ `IK_PARAMS`, `ik_all`) and
-/// the `ta40_model::ik::AnalyticIk` impl.
+/// The analytic-IK items of one robot: inherent `IK_FAMILY`, `IK_FAMILY_REASON`,
+/// `HAS_ANALYTIC_IK` (+ `IK_PARAMS`, `ik_all` when a solver is generated) and the
+/// `ta40_model::ik::AnalyticIk` impl.
 pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
     let n = m.dof();
-    match pieper(m) {
-        Ok(p) => {
-            let case = match p.case {
-                PieperCase::General => quote!(General),
-                PieperCase::A1Zero => quote!(A1Zero),
-                PieperCase::SinAlpha1Zero => quote!(SinAlpha1Zero),
-            };
-            let how = p.case.explanation();
-            let doc = format!(
-                "Analytic IK is generated: the axes of joints 4, 5, 6 meet in one point (spherical wrist, \
-                 Pieper's condition); {how}; up to 8 solutions from [`Self::ik_all`]."
-            );
-            let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
-            let ow = p.orthogonal_wrist;
-            let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
-            let (bid, tid) = (p.base_identity, p.tool_identity);
-            let w6 = arr(&p.wrist_in_6);
-            let tol = lit(p.tolerance);
-            quote! {
-                #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
-                #[automatically_derived]
-                impl #ident {
-                    #[doc = #doc]
-                    pub const HAS_ANALYTIC_IK: bool = true;
-                    /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`,
-                    /// the wrist centre in DH frame 6, Pieper's case).
-                    pub const IK_PARAMS: ::ta40_model::__private::PieperParams =
-                        ::ta40_model::__private::PieperParams {
-                            case: ::ta40_model::__private::PieperCase::#case,
-                            theta0: #t0,
-                            d: #d,
-                            a: #a,
-                            ca: #ca,
-                            sa: #sa,
-                            orthogonal_wrist: #ow,
-                            base_inv: #bi,
-                            base_identity: #bid,
-                            tool_inv: #ti,
-                            tool_identity: #tid,
-                            wrist_in_6: #w6,
-                            tolerance: #tol,
-                        };
+    let c = classify(m);
+    let fam = family_tokens(c.family);
+    let fam_doc = format!(
+        "IK family decided at compile time: {}, because {}.",
+        c.family.name(),
+        c.reason
+    );
+    let reason = &c.reason;
+    let family_items = quote! {
+        #[doc = #fam_doc]
+        pub const IK_FAMILY: ::ta40_model::ik::IkFamily = ::ta40_model::ik::IkFamily::#fam;
+        /// Why the arm is in [`Self::IK_FAMILY`] (the axes and DH values that decided it).
+        pub const IK_FAMILY_REASON: &'static str = #reason;
+    };
+    let solver = match c.family {
+        IkFamily::SphericalWristEnd => pieper(m).map(|p| pieper_solver(&p)),
+        IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
+        f => Err(format!(
+            "its IK family is {} ({}); a generated solver for it is not implemented yet",
+            f.name(),
+            c.reason
+        )),
+    };
+    match solver {
+        Ok((doc, params)) => quote! {
+            #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
+            #[automatically_derived]
+            impl #ident {
+                #family_items
+                #[doc = #doc]
+                pub const HAS_ANALYTIC_IK: bool = true;
+                #params
+            }
 
-                    /// All IK solutions for the world tool pose `target` (at most 8): inside the
-                    /// joint limits (revolute angles shifted by 2π when that fits; the shift
-                    /// nearest to the seed), sorted by joint-space distance to `seed` when given.
-                    /// Singular poses give finite solutions (free angles from the seed, else 0);
-                    /// an unreachable pose gives an empty list.
-                    #[inline]
-                    pub fn ik_all(
-                        target: &::ta40_model::nalgebra::Isometry3<f64>,
-                        seed: ::core::option::Option<&[f64; 6]>,
-                    ) -> ::ta40_model::ik::Solutions<[f64; 6]> {
-                        ::ta40_model::__private::pieper_solve(&Self::IK_PARAMS, &Self::JOINTS, target, seed)
-                    }
-                }
-
-                #[automatically_derived]
-
-                impl ::ta40_model::ik::AnalyticIk for #ident {
-                    const HAS_ANALYTIC_IK: bool = true;
-                    #[inline]
-                    fn ik_analytic(
-                        target: &::ta40_model::nalgebra::Isometry3<f64>,
-                        seed: ::core::option::Option<&[f64; 6]>,
-                    ) -> ::core::option::Option<::ta40_model::ik::Solutions<[f64; 6]>> {
-                        ::core::option::Option::Some(#ident::ik_all(target, seed))
-                    }
+            #[automatically_derived]
+            impl ::ta40_model::ik::AnalyticIk for #ident {
+                const HAS_ANALYTIC_IK: bool = true;
+                const IK_FAMILY: ::ta40_model::ik::IkFamily = ::ta40_model::ik::IkFamily::#fam;
+                #[inline]
+                fn ik_analytic(
+                    target: &::ta40_model::nalgebra::Isometry3<f64>,
+                    seed: ::core::option::Option<&[f64; 6]>,
+                ) -> ::core::option::Option<::ta40_model::ik::Solutions<[f64; 6]>> {
+                    ::core::option::Option::Some(#ident::ik_all(target, seed))
                 }
             }
-        }
+        },
         Err(why) => {
             let doc = format!(
                 "No analytic IK for this description: {why}. Use the numerical solver \
@@ -263,14 +316,15 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
             quote! {
                 #[automatically_derived]
                 impl #ident {
+                    #family_items
                     #[doc = #doc]
                     pub const HAS_ANALYTIC_IK: bool = false;
                 }
 
                 #[automatically_derived]
-
                 impl ::ta40_model::ik::AnalyticIk for #ident {
                     const HAS_ANALYTIC_IK: bool = false;
+                    const IK_FAMILY: ::ta40_model::ik::IkFamily = ::ta40_model::ik::IkFamily::#fam;
                     #[inline]
                     fn ik_analytic(
                         _target: &::ta40_model::nalgebra::Isometry3<f64>,
@@ -282,6 +336,124 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
             }
         }
     }
+}
+
+fn family_tokens(f: IkFamily) -> TokenStream {
+    match f {
+        IkFamily::SphericalWristEnd => quote!(SphericalWristEnd),
+        IkFamily::SphericalWristStart => quote!(SphericalWristStart),
+        IkFamily::ThreeParallelUr => quote!(ThreeParallelUr),
+        IkFamily::ThreeParallel => quote!(ThreeParallel),
+        IkFamily::TwoParallel => quote!(TwoParallel),
+        IkFamily::TwoIntersecting => quote!(TwoIntersecting),
+        IkFamily::General => quote!(General),
+        IkFamily::NotSixR => quote!(NotSixR),
+    }
+}
+
+/// The doc line of `HAS_ANALYTIC_IK` and the `IK_PARAMS` + `ik_all` items of Pieper's solver.
+fn pieper_solver(p: &PieperParams) -> (String, TokenStream) {
+    let case = match p.case {
+        PieperCase::General => quote!(General),
+        PieperCase::A1Zero => quote!(A1Zero),
+        PieperCase::SinAlpha1Zero => quote!(SinAlpha1Zero),
+    };
+    let how = p.case.explanation();
+    let doc = format!(
+        "Analytic IK is generated: the axes of joints 4, 5, 6 meet in one point (spherical wrist, \
+         Pieper's condition); {how}; up to 8 solutions from [`Self::ik_all`]."
+    );
+    let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
+    let ow = p.orthogonal_wrist;
+    let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
+    let (bid, tid) = (p.base_identity, p.tool_identity);
+    let w6 = arr(&p.wrist_in_6);
+    let tol = lit(p.tolerance);
+    let items = quote! {
+        /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`,
+        /// the wrist centre in DH frame 6, Pieper's case).
+        pub const IK_PARAMS: ::ta40_model::__private::PieperParams =
+            ::ta40_model::__private::PieperParams {
+                case: ::ta40_model::__private::PieperCase::#case,
+                theta0: #t0,
+                d: #d,
+                a: #a,
+                ca: #ca,
+                sa: #sa,
+                orthogonal_wrist: #ow,
+                base_inv: #bi,
+                base_identity: #bid,
+                tool_inv: #ti,
+                tool_identity: #tid,
+                wrist_in_6: #w6,
+                tolerance: #tol,
+            };
+
+        /// All IK solutions for the world tool pose `target` (at most 8): inside the
+        /// joint limits (revolute angles shifted by 2π when that fits; the shift
+        /// nearest to the seed), sorted by joint-space distance to `seed` when given.
+        /// Singular poses give finite solutions (free angles from the seed, else 0);
+        /// an unreachable pose gives an empty list.
+        #[inline]
+        pub fn ik_all(
+            target: &::ta40_model::nalgebra::Isometry3<f64>,
+            seed: ::core::option::Option<&[f64; 6]>,
+        ) -> ::ta40_model::ik::Solutions<[f64; 6]> {
+            ::ta40_model::__private::pieper_solve(&Self::IK_PARAMS, &Self::JOINTS, target, seed)
+        }
+    };
+    (doc, items)
+}
+
+/// The doc line of `HAS_ANALYTIC_IK` and the `IK_PARAMS` + `ik_all` items of the UR-type solver.
+fn three_parallel_solver(p: &ThreeParallelParams) -> (String, TokenStream) {
+    let doc = "Analytic IK is generated: axes 2, 3, 4 are parallel and axes 5, 6 meet (UR type): \
+               θ1 from the height of the axis-5/6 intersection along the parallel axes, θ5 from \
+               axis 6's component along them, θ6 and θ2 + θ3 + θ4 from the orientation, θ2 and θ3 \
+               as a planar 2R; up to 8 solutions from [`Self::ik_all`]."
+        .to_string();
+    let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
+    let (cb, sb, h) = (lit(p.cb), lit(p.sb), lit(p.h));
+    let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
+    let (bid, tid) = (p.base_identity, p.tool_identity);
+    let w6 = arr(&p.wrist_in_6);
+    let (tol, len) = (lit(p.tolerance), lit(p.length));
+    let items = quote! {
+        /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`, the
+        /// intersection of axes 5 and 6 in DH frame 6, the folded β and height h).
+        pub const IK_PARAMS: ::ta40_model::__private::ThreeParallelParams =
+            ::ta40_model::__private::ThreeParallelParams {
+                theta0: #t0,
+                d: #d,
+                a: #a,
+                ca: #ca,
+                sa: #sa,
+                cb: #cb,
+                sb: #sb,
+                h: #h,
+                wrist_in_6: #w6,
+                base_inv: #bi,
+                base_identity: #bid,
+                tool_inv: #ti,
+                tool_identity: #tid,
+                tolerance: #tol,
+                length: #len,
+            };
+
+        /// All IK solutions for the world tool pose `target` (at most 8): inside the
+        /// joint limits (revolute angles shifted by 2π when that fits; the shift
+        /// nearest to the seed), sorted by joint-space distance to `seed` when given.
+        /// Singular poses give finite solutions (a free angle from the seed, else its θ⁰:
+        /// one representative of the continuum); an unreachable pose gives an empty list.
+        #[inline]
+        pub fn ik_all(
+            target: &::ta40_model::nalgebra::Isometry3<f64>,
+            seed: ::core::option::Option<&[f64; 6]>,
+        ) -> ::ta40_model::ik::Solutions<[f64; 6]> {
+            ::ta40_model::__private::three_parallel_solve(&Self::IK_PARAMS, &Self::JOINTS, target, seed)
+        }
+    };
+    (doc, items)
 }
 
 #[cfg(test)]
@@ -328,5 +500,135 @@ mod tests {
         });
         let e = pieper(&ur5).unwrap_err();
         assert!(e.contains("spherical wrist"), "{e}");
+    }
+
+    fn urdf(file: &str, tip: Option<&str>) -> DhModel {
+        model(Source::Urdf {
+            path: file.into(),
+            base: None,
+            tip: tip.map(Into::into),
+        })
+    }
+
+    /// Every description in `urdf/`, with the family it must get.
+    #[test]
+    fn every_description_in_urdf_is_classified() {
+        use IkFamily::*;
+        let cases: Vec<(&str, DhModel, IkFamily)> = vec![
+            ("ta40.dh.yaml", dh("ta40.dh.yaml"), SphericalWristEnd),
+            (
+                "ta40.urdf",
+                urdf("ta40.urdf", Some("tool0")),
+                SphericalWristEnd,
+            ),
+            ("puma560.dh.yaml", dh("puma560.dh.yaml"), SphericalWristEnd),
+            (
+                "puma560_tool.dh.yaml",
+                dh("puma560_tool.dh.yaml"),
+                SphericalWristEnd,
+            ),
+            (
+                "puma560_offset_tool.dh.yaml",
+                dh("puma560_offset_tool.dh.yaml"),
+                SphericalWristEnd,
+            ),
+            ("ur5.urdf", urdf("ur5.urdf", Some("tool0")), ThreeParallelUr),
+            (
+                "gripper_tree.urdf",
+                urdf("gripper_tree.urdf", Some("tool0")),
+                ThreeParallelUr,
+            ),
+            (
+                "fixed_continuous.urdf",
+                urdf("fixed_continuous.urdf", None),
+                SphericalWristEnd,
+            ),
+            ("skew_tilted.urdf", urdf("skew_tilted.urdf", None), General),
+            ("stanford.dh.yaml", dh("stanford.dh.yaml"), NotSixR),
+            ("scara.dh.yaml", dh("scara.dh.yaml"), NotSixR),
+        ];
+        for (file, m, want) in &cases {
+            let c = classify(m);
+            println!("{file}: {} — {}", c.family.name(), c.reason);
+            assert_eq!(c.family, *want, "{file}: {}", c.reason);
+        }
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../urdf");
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|f| f.ends_with(".urdf") || f.ends_with(".yaml"))
+            .collect();
+        files.sort();
+        let mut covered: Vec<&str> = cases.iter().map(|c| c.0).collect();
+        covered.sort();
+        assert_eq!(
+            files, covered,
+            "a description in urdf/ is not classified here"
+        );
+        // The reasons name the deciding facts.
+        let c = classify(&urdf("ur5.urdf", Some("tool0")));
+        assert!(
+            c.reason.contains("axes 2, 3, 4 are parallel") && c.reason.contains("axes 5, 6"),
+            "{}",
+            c.reason
+        );
+        assert!(classify(&dh("stanford.dh.yaml"))
+            .reason
+            .contains("prismatic"));
+        assert!(classify(&dh("scara.dh.yaml")).reason.contains("4 joints"));
+    }
+
+    /// The tolerances follow the arm's size: the same geometry scaled by 1e-3 (a 1 mm arm) or
+    /// 1e3 classifies alike, and a 1e-7 relative offset is not mistaken for an intersection.
+    #[test]
+    fn classification_is_scale_aware() {
+        let base = urdf("ur5.urdf", Some("tool0"));
+        for f in [1e-3, 1.0, 1e3] {
+            let mut m = base.clone();
+            for j in &mut m.joints {
+                j.a *= f;
+                j.d *= f;
+            }
+            assert_eq!(classify(&m).family, IkFamily::ThreeParallelUr, "scale {f}");
+            let p = three_parallel(&m).expect("UR type at every scale");
+            assert!((p.length / f - 0.425).abs() < 1e-12);
+            // a5 = 1e-7·L: axes 5 and 6 no longer meet → only "three parallel".
+            m.joints[4].a = 1e-7 * p.length;
+            assert_eq!(classify(&m).family, IkFamily::ThreeParallel, "scale {f}");
+            // 1e-11·L is rounding: still the UR type.
+            m.joints[4].a = 1e-11 * p.length;
+            assert_eq!(classify(&m).family, IkFamily::ThreeParallelUr, "scale {f}");
+        }
+        // A near-parallel twist (sin α3 = 1e-6) breaks the three parallel axes: two remain.
+        let mut m = base.clone();
+        m.joints[2].alpha = 1e-6;
+        assert_eq!(classify(&m).family, IkFamily::TwoParallel);
+        // Offset wrist (axis 6 passing 2 cm from the wrist point of the TA-40): not spherical.
+        let mut m = dh("ta40.dh.yaml");
+        m.joints[4].d = 0.02;
+        assert_eq!(classify(&m).family, IkFamily::TwoParallel); // axes 2 ∥ 3 (α2 = 0)
+        m.joints[1].alpha = 0.3;
+        let c = classify(&m);
+        assert_eq!(c.family, IkFamily::TwoIntersecting, "{}", c.reason);
+        assert!(c.reason.contains("axes 4 and 5"), "{}", c.reason);
+        // Wrist at the start: the TA-40 reversed in spirit (a1 = a2 = d2 = 0).
+        let mut m = dh("ta40.dh.yaml");
+        m.joints[0].a = 0.0;
+        m.joints[1].alpha = std::f64::consts::FRAC_PI_2;
+        m.joints[1].a = 0.0;
+        m.joints[3].a = 0.3;
+        assert_eq!(classify(&m).family, IkFamily::SphericalWristStart);
+    }
+
+    #[test]
+    fn ur5_parameters_are_folded() {
+        let p = three_parallel(&urdf("ur5.urdf", Some("tool0"))).expect("UR5");
+        assert_eq!(p.sa[1], 0.0);
+        assert_eq!(p.sa[2], 0.0);
+        assert_eq!(p.a[4], 0.0);
+        assert!(p.sb.abs() == 1.0 && p.cb == 0.0, "{p:?}");
+        assert!(p.tolerance > 0.0 && p.tolerance < 1e-10);
+        let e = three_parallel(&dh("ta40.dh.yaml")).unwrap_err();
+        assert!(e.contains("spherical wrist at the end"), "{e}");
     }
 }

@@ -6,7 +6,7 @@
 //! |---|---|
 //! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
-//! | analytic, generated for Pieper arms | [`AnalyticIk`], [`Solutions`], [`PieperParams`] |
+//! | analytic, generated for Pieper and UR-type arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`] |
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
 //!
@@ -35,11 +35,13 @@ mod numerical;
 pub(crate) mod pieper;
 pub mod poly;
 mod solutions;
+pub(crate) mod three_parallel;
 
 pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, CalibratedIk};
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
 pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
+pub use ta40_core::ik_family::{IkFamily, ThreeParallelParams};
 pub use ta40_core::pieper::{PieperCase, PieperParams};
 
 use crate::Robot;
@@ -47,13 +49,17 @@ use nalgebra::Isometry3;
 
 /// The analytic IK the macro generates (implemented for every `#[derive(Robot)]`).
 ///
-/// [`Self::HAS_ANALYTIC_IK`] is true when the description satisfies Pieper's condition in the
-/// form the generator handles: six revolute joints whose last three axes meet in one point
-/// (a spherical wrist: `a4 = a5 = 0`, `d5 = 0`, `sin α4 ≠ 0`, `sin α5 ≠ 0`, checked on the DH
-/// table with a tolerance). Other descriptions return `None` and use [`solve`].
+/// [`Self::IK_FAMILY`] is the arm's family, classified at compile time from the DH table
+/// (special consecutive axis pairs, scale-aware tolerances). [`Self::HAS_ANALYTIC_IK`] is true
+/// for the families with a generated closed-form solver: six revolute joints whose last three
+/// axes meet in one point (a spherical wrist: `a4 = a5 = 0`, `d5 = 0`, `sin α4 ≠ 0`,
+/// `sin α5 ≠ 0`; Pieper), or whose axes 2, 3, 4 are parallel and axes 5, 6 meet (UR type).
+/// Other descriptions return `None` and use [`solve`].
 pub trait AnalyticIk: Robot {
-    /// Whether [`Self::ik_analytic`] solves (a spherical-wrist 6R arm).
+    /// Whether [`Self::ik_analytic`] solves (a spherical-wrist or UR-type 6R arm).
     const HAS_ANALYTIC_IK: bool;
+    /// The arm's IK family (decided by the model compiler).
+    const IK_FAMILY: IkFamily;
     /// All joint solutions for the tool pose `target` (world frame), at most
     /// [`MAX_SOLUTIONS`], within the joint limits (revolute angles shifted by 2π when that
     /// brings them inside), nearest to `seed` first when one is given. `None` when the arm has

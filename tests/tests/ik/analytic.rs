@@ -43,7 +43,7 @@ fn pieper_arms_have_analytic_ik_and_others_say_why_not() {
     const {
         assert!(Ta40::HAS_ANALYTIC_IK && Ta40Dh::HAS_ANALYTIC_IK && Puma::HAS_ANALYTIC_IK);
         assert!(SkewGeneral::HAS_ANALYTIC_IK && ParallelShoulder::HAS_ANALYTIC_IK);
-        assert!(!Stanford::HAS_ANALYTIC_IK && !Ur5::HAS_ANALYTIC_IK);
+        assert!(!Stanford::HAS_ANALYTIC_IK && Ur5::HAS_ANALYTIC_IK); // UR5: families.rs
         assert!(!SkewGeneral::IK_PARAMS.orthogonal_wrist);
     };
     assert!(<Stanford as AnalyticIk>::ik_analytic(
@@ -107,7 +107,7 @@ fn ta40_has_eight_solutions_away_from_the_limits() {
 }
 
 /// Distinct numerical solutions from many seeds all appear among the analytic ones.
-fn none_missed<R: AnalyticIk>(poses: usize, seeds: usize, seed: u64) -> (usize, usize) {
+pub(super) fn none_missed<R: AnalyticIk>(poses: usize, seeds: usize, seed: u64) -> (usize, usize) {
     let mut rng = Rng::new(seed);
     let opts = IkOptions {
         restarts: 0,

@@ -1,4 +1,5 @@
-//! Inverse kinematics: the generated analytic solver (`analytic.rs`), the numerical solver
+//! Inverse kinematics: the generated analytic solver (`analytic.rs`; the IK families and the
+//! UR-type solver in `families.rs`), the numerical solver
 //! (`numerical.rs`), calibrated IK and compensation (`calibrated.rs`). One test binary so that
 //! the models (here) are derived once; the shared sampling and comparison helpers are here too.
 //!
@@ -41,6 +42,14 @@ struct Stanford;
 #[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
 #[robot(urdf = "../urdf/ur5.urdf", base = "base_link", tip = "tool0")]
 struct Ur5;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_ur10.dh.yaml")]
+struct Ur10BaseTool;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_three_parallel_skew.dh.yaml")]
+struct ThreeParallelSkew;
 
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
@@ -130,4 +139,5 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 
 mod analytic;
 mod calibrated;
+mod families;
 mod numerical;
