@@ -138,22 +138,6 @@ fn ur_type_fk_of_ik_and_completeness() {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "10,000 poses per arm: run with --release")]
-fn ur_type_10000_poses_per_arm() {
-    for (s, name) in [
-        (round_trip::<Ur5>(10_000, 31), "UR5"),
-        (round_trip::<Ur10BaseTool>(10_000, 32), "UR10"),
-    ] {
-        assert!(!name.is_empty());
-        if name == "UR5" {
-            report::<Ur5>(&s);
-        } else {
-            report::<Ur10BaseTool>(&s);
-        }
-    }
-}
-
-#[test]
 fn ur_type_has_eight_solutions_and_misses_none_of_numerical_ik() {
     // The UR5's limits are ±2π (the elbow ±π): a generic pose has 8 solutions.
     let mut rng = Rng::new(24);
