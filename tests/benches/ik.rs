@@ -1,6 +1,6 @@
 //! TA-40 inverse kinematics: the generated analytic all-solutions IK vs `rs-opw-kinematics`
 //! (same arm through its OPW parameters, see tests/tests/ik_opw.rs) vs the numerical solver, and
-//! calibrated IK (source Fig. 6).
+//! calibrated IK (source Fig. 6); the UR5's generated UR-type (three-parallel) IK.
 //!
 //! `cargo bench -p ta40-tests --bench ik -- --warm-up-time 1 --measurement-time 3`
 //!
@@ -199,6 +199,51 @@ fn bench_ik(c: &mut Criterion) {
     g.finish();
 }
 
+/// The UR5 of `urdf/ur5.urdf`: the generated UR-type (three-parallel) IK.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(urdf = "../urdf/ur5.urdf", base = "base_link", tip = "tool0")]
+struct Ur5;
+
+fn bench_ur5(c: &mut Criterion) {
+    let mut r = Rng::new(0x5eed_0005);
+    let qs: Vec<[f64; 6]> = (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(Ur5::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                *v = lo + (hi - lo) * r.unit();
+            }
+            q
+        })
+        .collect();
+    let poses: Vec<Isometry3<f64>> = qs.iter().map(Ur5::fk).collect();
+    for (q, x) in qs.iter().zip(&poses) {
+        let sols = Ur5::ik_all(x, Some(q));
+        assert!(!sols.is_empty());
+        for s in sols.iter() {
+            let f = Ur5::fk(s);
+            assert!((f.translation.vector - x.translation.vector).norm() < 1e-10);
+            assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
+        }
+    }
+    let mut g = c.benchmark_group("ur5_ik");
+    g.bench_function("analytic_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ur5::ik_all(black_box(&poses[i]), None))
+        })
+    });
+    g.bench_function("analytic_all_solutions_sorted_by_seed", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ur5::ik_all(black_box(&poses[i]), Some(black_box(&qs[i]))))
+        })
+    });
+    g.finish();
+}
+
 /// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
 fn thread_cpu_ns() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
@@ -283,5 +328,5 @@ fn cpu_time_report(_: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_ik, cpu_time_report);
+criterion_group!(benches, bench_ik, bench_ur5, cpu_time_report);
 criterion_main!(benches);

@@ -8,8 +8,9 @@
 //! The emitted `const IK_PARAMS` holds the DH constants (exact 0/±1 for multiples of 90°),
 //! `B⁻¹`, `T_tool⁻¹`, the wrist centre in frame 6 and Pieper's case, decided here; the generated
 //! `ik_all` passes it to the inlined runtime solver (`ta40_model`'s Pieper solver), so every
-//! constant folds at compile time. Other descriptions get `HAS_ANALYTIC_IK = false` and docs
-//! that say why.
+//! constant folds at compile time. The UR type gets [`three_parallel`]'s constants and
+//! `ta40_model`'s three-parallel solver likewise; other descriptions get
+//! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
 use crate::expand::frames::exact_cos_sin;

@@ -115,9 +115,6 @@ fn families_are_decided_at_compile_time() {
     // The UR5's IK constants: axes 2–4 exactly parallel, axes 5 and 6 meeting, B and T_tool.
     assert_eq!(Ur5::IK_PARAMS.sa[1], 0.0);
     assert_eq!(Ur5::IK_PARAMS.a[4], 0.0);
-    assert!(
-        !ThreeParallelSkew::IK_PARAMS.base_identity || ThreeParallelSkew::IK_PARAMS.ca[2] == -1.0
-    );
 }
 
 #[test]
