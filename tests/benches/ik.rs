@@ -204,7 +204,8 @@ fn bench_ik(c: &mut Criterion) {
 #[robot(urdf = "../urdf/ur5.urdf", base = "base_link", tip = "tool0")]
 struct Ur5;
 
-fn bench_ur5(c: &mut Criterion) {
+/// 64 seeded configurations inside the UR5's limits, their poses checked (FK(IK(x)) = x).
+fn ur5_cases() -> (Vec<[f64; 6]>, Vec<Isometry3<f64>>) {
     let mut r = Rng::new(0x5eed_0005);
     let qs: Vec<[f64; 6]> = (0..N)
         .map(|_| {
@@ -226,6 +227,11 @@ fn bench_ur5(c: &mut Criterion) {
             assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
         }
     }
+    (qs, poses)
+}
+
+fn bench_ur5(c: &mut Criterion) {
+    let (qs, poses) = ur5_cases();
     let mut g = c.benchmark_group("ur5_ik");
     g.bench_function("analytic_all_solutions", |b| {
         let mut i = 0;
@@ -282,12 +288,19 @@ fn cpu_time_report(_: &mut Criterion) {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
     let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
+    let (_, ur5_poses) = ur5_cases();
     let reps = 200_000;
-    let rows: [(&str, Option<f64>); 4] = [
+    let rows: [(&str, Option<f64>); 5] = [
         (
             "analytic_all_solutions",
             cpu_per_call(reps, |i| {
                 black_box(Ta40::ik_all(black_box(&poses[i % N]), None));
+            }),
+        ),
+        (
+            "ur5 analytic_all_solutions (UR type)",
+            cpu_per_call(reps, |i| {
+                black_box(Ur5::ik_all(black_box(&ur5_poses[i % N]), None));
             }),
         ),
         (

@@ -119,13 +119,8 @@ fn families_are_decided_at_compile_time() {
 
 #[test]
 fn ur_type_fk_of_ik_and_completeness() {
-    // Debug builds (opt-level 0): 2,000 poses per arm; the 10,000 of the acceptance run with
-    // `cargo test --release -p ta40-tests --test ik families -- --include-ignored`.
-    let n = if cfg!(debug_assertions) {
-        2_000
-    } else {
-        10_000
-    };
+    // 10,000 poses per arm (issue 14's acceptance count): ~1.5 s in a debug build.
+    let n = 10_000;
     let s = round_trip::<Ur5>(n, 21);
     report::<Ur5>(&s);
     let s = round_trip::<Ur10BaseTool>(n, 22);
@@ -222,4 +217,45 @@ fn ur_type_singular_and_unreachable_targets() {
     assert!(Ur5::ik_all(&nan, None).is_empty());
     let inf = Isometry3::translation(f64::INFINITY, 0.0, 0.0);
     assert!(Ur5::ik_all(&inf, None).is_empty());
+}
+
+#[test]
+fn calibrated_ik_of_the_ur5_starts_from_its_analytic_branches() {
+    // 1 mm / 1 mrad errors: nominal commands miss by mm; the calibrated IK (Newton on the
+    // errored chain from the UR-type analytic solutions) reaches the target.
+    let mut rng = Rng::new(27);
+    let mut eps = <<Ur5 as ErrorModel>::Errors as FixedVector>::zeros();
+    for v in eps.as_mut() {
+        *v = 1e-3 * rng.gauss();
+    }
+    let cal = CalibratedIk::<Ur5>::new(&eps).expect("6 joints");
+    let (mut solved, mut same_branch) = (0, 0);
+    for _ in 0..100 {
+        let q = random_q::<Ur5>(&mut rng);
+        let x = Ur5::fk_with_errors(&q, &eps);
+        if let Ok(s) = cal.solve(&x, Some(&q)) {
+            let (p, o) = pose_err(&Ur5::fk_with_errors(&s.q, &eps), &x);
+            assert!(p < 1e-10 && o < 1e-10, "{p:e} m, {o:e} rad");
+            // Mostly the seed's branch (the errored arm's joints differ from q by a few mrad).
+            // Seed 27 gives 95 of 100; the other 5 (σ_min 2e-3…3e-2, not at a singularity)
+            // end on another branch: the calibrated IK's choice of start, not the analytic IK
+            // (which finds q itself for all 10,000 nominal poses) — open, see issue 14.
+            let d = joint_dist::<Ur5>(&s.q, &q);
+            if d < 0.05 {
+                same_branch += 1;
+            } else {
+                println!(
+                    "other branch: {d:.3} rad, σ_min = {:.2e}",
+                    sigma_min::<Ur5>(&q)
+                );
+            }
+            solved += 1;
+        }
+    }
+    println!("UR5 calibrated IK: {solved} of 100 solved, {same_branch} on the seed's branch");
+    assert!(solved >= 99, "{solved} of 100");
+    assert!(
+        same_branch >= 90,
+        "{same_branch} of 100 on the seed's branch"
+    );
 }
