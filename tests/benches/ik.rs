@@ -1,6 +1,6 @@
 //! TA-40 inverse kinematics: the generated analytic all-solutions IK vs `rs-opw-kinematics`
 //! (same arm through its OPW parameters, see tests/tests/ik_opw.rs) vs the numerical solver, and
-//! calibrated IK (source Fig. 6).
+//! calibrated IK (source Fig. 6); the UR5's generated UR-type (three-parallel) IK.
 //!
 //! `cargo bench -p ta40-tests --bench ik -- --warm-up-time 1 --measurement-time 3`
 //!
@@ -199,6 +199,57 @@ fn bench_ik(c: &mut Criterion) {
     g.finish();
 }
 
+/// The UR5 of `urdf/ur5.urdf`: the generated UR-type (three-parallel) IK.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(urdf = "../urdf/ur5.urdf", base = "base_link", tip = "tool0")]
+struct Ur5;
+
+/// 64 seeded configurations inside the UR5's limits, their poses checked (FK(IK(x)) = x).
+fn ur5_cases() -> (Vec<[f64; 6]>, Vec<Isometry3<f64>>) {
+    let mut r = Rng::new(0x5eed_0005);
+    let qs: Vec<[f64; 6]> = (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(Ur5::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                *v = lo + (hi - lo) * r.unit();
+            }
+            q
+        })
+        .collect();
+    let poses: Vec<Isometry3<f64>> = qs.iter().map(Ur5::fk).collect();
+    for (q, x) in qs.iter().zip(&poses) {
+        let sols = Ur5::ik_all(x, Some(q));
+        assert!(!sols.is_empty());
+        for s in sols.iter() {
+            let f = Ur5::fk(s);
+            assert!((f.translation.vector - x.translation.vector).norm() < 1e-10);
+            assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
+        }
+    }
+    (qs, poses)
+}
+
+fn bench_ur5(c: &mut Criterion) {
+    let (qs, poses) = ur5_cases();
+    let mut g = c.benchmark_group("ur5_ik");
+    g.bench_function("analytic_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ur5::ik_all(black_box(&poses[i]), None))
+        })
+    });
+    g.bench_function("analytic_all_solutions_sorted_by_seed", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(Ur5::ik_all(black_box(&poses[i]), Some(black_box(&qs[i]))))
+        })
+    });
+    g.finish();
+}
+
 /// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
 fn thread_cpu_ns() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
@@ -237,12 +288,19 @@ fn cpu_time_report(_: &mut Criterion) {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
     let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
+    let (_, ur5_poses) = ur5_cases();
     let reps = 200_000;
-    let rows: [(&str, Option<f64>); 4] = [
+    let rows: [(&str, Option<f64>); 5] = [
         (
             "analytic_all_solutions",
             cpu_per_call(reps, |i| {
                 black_box(Ta40::ik_all(black_box(&poses[i % N]), None));
+            }),
+        ),
+        (
+            "ur5 analytic_all_solutions (UR type)",
+            cpu_per_call(reps, |i| {
+                black_box(Ur5::ik_all(black_box(&ur5_poses[i % N]), None));
             }),
         ),
         (
@@ -283,5 +341,5 @@ fn cpu_time_report(_: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_ik, cpu_time_report);
+criterion_group!(benches, bench_ik, bench_ur5, cpu_time_report);
 criterion_main!(benches);
