@@ -547,6 +547,27 @@ mod tests {
             ("skew_tilted.urdf", urdf("skew_tilted.urdf", None), General),
             ("stanford.dh.yaml", dh("stanford.dh.yaml"), NotSixR),
             ("scara.dh.yaml", dh("scara.dh.yaml"), NotSixR),
+            ("cobot7.urdf", urdf("cobot7.urdf", None), NotSixR),
+            (
+                "lift_tree.urdf",
+                urdf("lift_tree.urdf", Some("tool0")),
+                NotSixR,
+            ),
+            (
+                "offset_wrist6.urdf",
+                urdf("offset_wrist6.urdf", None),
+                TwoParallel,
+            ),
+            (
+                "continuous6.urdf",
+                urdf("continuous6.urdf", None),
+                TwoParallel,
+            ),
+            (
+                "pi_rounded.urdf",
+                urdf("pi_rounded.urdf", None),
+                SphericalWristEnd,
+            ),
         ];
         for (file, m, want) in &cases {
             let c = classify(m);
