@@ -24,18 +24,88 @@ use crate::data::MeasurementSet;
 use crate::identify::{identify_with_progress, Identification, IdentifyOptions, IterationRecord};
 use crate::model_io::CalibratedModel;
 use crate::register::{register, Registration};
+use crate::robust::RobustLoss;
 use crate::validate::{compare, Comparison, ErrorStats};
 use crate::Error;
 use std::fmt::Write;
 use ta40_model::ErrorModel;
 
 /// Options of [`calibrate`].
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CalibrationOptions {
     pub identify: IdentifyOptions,
     /// The data is in an unknown tracker frame: register it to the nominal model first (the
     /// held-out set is assumed to be in the same tracker frame).
     pub register: bool,
+    /// Identify again without the flagged poses (the result is that second fit; the flags are
+    /// the first fit's).
+    pub exclude_outliers: bool,
+    /// Check the data against the nominal model before identifying ([`crate::plausibility`]):
+    /// units, degrees, a misfit no small geometric error explains. Default on.
+    pub plausibility: bool,
+    /// The CSV line of each identification sample ([`crate::data::Loaded::lines`]), for the
+    /// outlier list; empty: samples are named by their 0-based index.
+    pub lines: Vec<u64>,
+    /// The same for the held-out set.
+    pub holdout_lines: Vec<u64>,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        CalibrationOptions {
+            identify: IdentifyOptions::default(),
+            register: false,
+            exclude_outliers: false,
+            plausibility: true,
+            lines: Vec::new(),
+            holdout_lines: Vec::new(),
+        }
+    }
+}
+
+/// A pose whose RMS standardised residual exceeds the outlier threshold.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Flagged {
+    /// 0-based row of its set.
+    pub index: usize,
+    /// Its CSV line, when known.
+    pub line: Option<u64>,
+    /// RMS standardised residual `u/ŝ` (in robust σ).
+    pub standardised: f64,
+    /// Its robust weight in the fit (1 for held-out poses, which are not fitted).
+    pub weight: f64,
+    /// `‖Δp‖` at the calibrated model (m).
+    pub position: f64,
+    /// `‖δφ‖` at the calibrated model (rad), full-pose data.
+    pub orientation: Option<f64>,
+}
+
+impl Flagged {
+    /// `line 12` or `pose 10`.
+    pub fn place(&self) -> String {
+        match self.line {
+            Some(l) => format!("line {l}"),
+            None => format!("pose {}", self.index),
+        }
+    }
+}
+
+/// The outlier screening of a calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutlierReport {
+    pub loss: RobustLoss,
+    /// Poses beyond this many robust σ are flagged.
+    pub threshold: f64,
+    /// The robust σ `ŝ` in units of the declared σ.
+    pub scale: f64,
+    /// Flagged identification poses (of the first fit when they were excluded).
+    pub identification: Vec<Flagged>,
+    /// Poses of the identification set.
+    pub identification_poses: usize,
+    /// Flagged held-out poses (the calibrated model's residual against the same `ŝ`).
+    pub holdout: Vec<Flagged>,
+    /// Whether the flagged identification poses were left out of the final fit.
+    pub excluded: bool,
 }
 
 /// The result of [`calibrate`]. The comparisons are in the world frame (after registration).
@@ -46,6 +116,8 @@ pub struct Calibration<R: ErrorModel> {
     pub training: Comparison,
     /// The held-out set before and after.
     pub holdout: Option<Comparison>,
+    /// Flagged poses, the robust σ and the threshold.
+    pub outliers: OutlierReport,
 }
 
 /// Registers (optionally), identifies and validates.
@@ -55,25 +127,175 @@ pub fn calibrate<R: ErrorModel>(
     options: &CalibrationOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
+    if options.plausibility {
+        crate::plausibility::check_before_registration(data, &options.lines)?;
+    }
     let registration = options.register.then(|| register(data)).transpose()?;
     let world = |s: &MeasurementSet<R>| match &registration {
         Some(r) => r.to_world(s),
         None => s.clone(),
     };
     let train = world(data);
-    let identification = identify_with_progress(&train, &options.identify, progress)?;
-    let eps = identification.errors()?;
     let kind = options.identify.kind;
+    if options.plausibility {
+        crate::plausibility::check_misfit(&train, kind, options.register)?;
+    }
+    let first = identify_with_progress(&train, &options.identify, progress)?;
+    let flagged_first = first.outliers.clone();
+    let (identification, excluded) = if options.exclude_outliers && !first.outliers.is_empty() {
+        let keep: Vec<usize> = (0..train.len())
+            .filter(|i| first.outliers.binary_search(i).is_err())
+            .collect();
+        let refit = identify_with_progress(&train.subset(&keep), &options.identify, progress)?;
+        (refit, true)
+    } else {
+        (first.clone(), false)
+    };
+    let eps = identification.errors()?;
     let training = compare(&train, kind, &eps)?;
-    let holdout = holdout
-        .map(|h| compare(&world(h), kind, &eps))
+    let holdout_world = holdout.map(world);
+    let holdout = holdout_world
+        .as_ref()
+        .map(|h| compare(h, kind, &eps))
         .transpose()?;
+    let line = |lines: &[u64], i: usize| lines.get(i).copied();
+    let identification_flags = flagged_first
+        .iter()
+        .map(|&i| {
+            let r = &training.after.residuals[i];
+            Flagged {
+                index: i,
+                line: line(&options.lines, i),
+                standardised: first.standardised[i],
+                weight: first.pose_weights[i],
+                position: r.position_error(),
+                orientation: r.orientation_error(),
+            }
+        })
+        .collect();
+    let scale = first.robust_scale;
+    let threshold = options.identify.outlier_threshold;
+    let holdout_flags = match (&holdout_world, &holdout) {
+        (Some(h), Some(cmp)) => {
+            crate::identify::standardised(h, kind, &eps, &options.identify.weights, scale)?
+                .into_iter()
+                .enumerate()
+                .filter(|(_, z)| !(*z <= threshold))
+                .map(|(i, z)| {
+                    let r = &cmp.after.residuals[i];
+                    Flagged {
+                        index: i,
+                        line: line(&options.holdout_lines, i),
+                        standardised: z,
+                        weight: 1.0,
+                        position: r.position_error(),
+                        orientation: r.orientation_error(),
+                    }
+                })
+                .collect()
+        }
+        _ => Vec::new(),
+    };
     Ok(Calibration {
         registration,
         identification,
         training,
         holdout,
+        outliers: OutlierReport {
+            loss: options.identify.robust,
+            threshold,
+            scale,
+            identification: identification_flags,
+            identification_poses: train.len(),
+            holdout: holdout_flags,
+            excluded,
+        },
     })
+}
+
+/// `huber (k = 3)`, `cauchy (c = 2.385)`, `l2`.
+pub fn loss_name(loss: RobustLoss) -> String {
+    match loss {
+        RobustLoss::None => "l2 (least squares)".into(),
+        RobustLoss::Huber { k } => format!("huber (k = {k} robust σ)"),
+        RobustLoss::Cauchy { c } => format!("cauchy (c = {c} robust σ)"),
+    }
+}
+
+/// At most this many flagged poses are listed in the summary (all are in `outliers.csv`).
+const LISTED: usize = 10;
+
+impl OutlierReport {
+    /// The summary lines: how many poses were flagged, which (the first [`LISTED`]) and how far.
+    pub fn summary(&self) -> String {
+        let mut t = String::new();
+        let list = |flags: &[Flagged]| {
+            let mut s: Vec<String> = flags
+                .iter()
+                .take(LISTED)
+                .map(|f| format!("{} ({:.1} σ)", f.place(), f.standardised))
+                .collect();
+            if flags.len() > LISTED {
+                s.push(format!("… {} more", flags.len() - LISTED));
+            }
+            s.join(", ")
+        };
+        let _ = write!(
+            t,
+            "outliers: {} of {} identification poses flagged (RMS standardised residual > {} robust σ; \
+             robust σ = {:.3} × the declared σ; loss {})",
+            self.identification.len(),
+            self.identification_poses,
+            self.threshold,
+            self.scale,
+            loss_name(self.loss)
+        );
+        if !self.identification.is_empty() {
+            let _ = write!(t, ": {}", list(&self.identification));
+            if self.excluded {
+                t.push_str("; excluded from the fit (--exclude-outliers)");
+            }
+        }
+        t.push('\n');
+        if !self.holdout.is_empty() {
+            let _ = writeln!(
+                t,
+                "held-out poses beyond {} robust σ: {}: {}",
+                self.threshold,
+                self.holdout.len(),
+                list(&self.holdout)
+            );
+        }
+        t
+    }
+
+    /// All flagged poses as CSV: `set,line,pose,standardised,weight,position_m,orientation_rad`
+    /// (a header only when none was flagged).
+    pub fn write_to(&self, mut w: impl std::io::Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "set,line,pose,standardised,weight,position_m,orientation_rad,excluded"
+        )?;
+        for (set, flags, excluded) in [
+            ("identification", &self.identification, self.excluded),
+            ("holdout", &self.holdout, false),
+        ] {
+            for f in flags.iter() {
+                writeln!(
+                    w,
+                    "{set},{},{},{:?},{:?},{:?},{},{}",
+                    f.line.map(|l| l.to_string()).unwrap_or_default(),
+                    f.index,
+                    f.standardised,
+                    f.weight,
+                    f.position,
+                    f.orientation.map(|o| format!("{o:?}")).unwrap_or_default(),
+                    excluded
+                )?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl<R: ErrorModel> Calibration<R> {
@@ -136,6 +358,7 @@ impl<R: ErrorModel> Calibration<R> {
             row("held-out bef.", &h.before.stats);
             row("held-out after", &h.after.stats);
         }
+        t.push_str(&self.outliers.summary());
         t
     }
 }

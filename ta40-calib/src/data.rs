@@ -234,6 +234,8 @@ impl fmt::Display for LimitWarning {
 pub struct Loaded<R: Robot> {
     pub set: MeasurementSet<R>,
     pub warnings: Vec<LimitWarning>,
+    /// The 1-based line of each sample in the input.
+    pub lines: Vec<u64>,
 }
 
 /// The measurements of one campaign: all rows of one kind (full pose or position only).
@@ -477,6 +479,36 @@ impl<R: Robot> MeasurementSet<R> {
         }
     }
 
+    /// The set converted to metres and radians from data in other units: positions, `sigma_p`
+    /// and prismatic joint values are multiplied by `metres` (metres per unit of the data),
+    /// revolute joint values and `sigma_r` by `radians` (radians per unit). Quaternions are
+    /// unit-free.
+    pub fn converted(&self, metres: f64, radians: f64) -> Self {
+        MeasurementSet {
+            kind: self.kind,
+            samples: self
+                .samples
+                .iter()
+                .map(|s| {
+                    let mut q = s.q;
+                    for (v, j) in q.as_mut().iter_mut().zip(R::joints()) {
+                        *v *= match j.kind {
+                            ta40_model::JointKind::Revolute => radians,
+                            ta40_model::JointKind::Prismatic => metres,
+                        };
+                    }
+                    Sample {
+                        q,
+                        position: s.position * metres,
+                        sigma_position: s.sigma_position.map(|v| v * metres),
+                        sigma_orientation: s.sigma_orientation.map(|v| v * radians),
+                        ..*s
+                    }
+                })
+                .collect(),
+        }
+    }
+
     /// Joints outside their limits.
     pub fn limit_warnings(&self) -> Vec<LimitWarning> {
         self.samples
@@ -514,6 +546,7 @@ impl<R: Robot> MeasurementSet<R> {
         })?;
         let mut samples = Vec::new();
         let mut warnings = Vec::new();
+        let mut numbers = Vec::new();
         for (line, fields) in lines {
             let at = |kind| DataError {
                 location: Location::Line(line),
@@ -523,6 +556,7 @@ impl<R: Robot> MeasurementSet<R> {
             check_sample(header.kind(), &s).map_err(at)?;
             warnings.extend(limit_warnings_of(samples.len(), Some(line), &s));
             samples.push(s);
+            numbers.push(line);
         }
         Ok(Loaded {
             set: MeasurementSet {
@@ -530,6 +564,7 @@ impl<R: Robot> MeasurementSet<R> {
                 samples,
             },
             warnings,
+            lines: numbers,
         })
     }
 

@@ -166,6 +166,7 @@ pub fn analyze<R: ErrorModel>(
         &theta,
         &options.weights,
         RobustLoss::None,
+        1.0,
         true,
     )?;
     let tri = a

@@ -68,6 +68,10 @@ pub enum Error {
     /// The computation produced NaN or infinity (diverging iteration, extreme data).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// Data the nominal model cannot explain with small geometric errors (wrong units, frame,
+    /// joint values): what is likely wrong and the fix ([`crate::plausibility`]).
+    #[error("implausible data: {0}")]
+    Implausible(String),
     /// The calibrated URDF cannot be written (a description the exporter cannot edit).
     #[error("URDF export: {0}")]
     Urdf(String),

@@ -28,7 +28,7 @@ use crate::data::MeasurementSet;
 use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
 use crate::measure::{MeasurementKind, MAX_ROWS};
 use crate::param::{Geometric, Parametrisation};
-use crate::robust::RobustLoss;
+use crate::robust::{robust_scale, RobustLoss};
 use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
 use crate::Error;
 use std::fmt;
@@ -58,7 +58,12 @@ pub struct IdentifyOptions {
     pub method: Method,
     /// Declared σ of the measurements (row weights `1/σ`).
     pub weights: Weights,
+    /// The loss on each pose's RMS standardised residual `u_i/ŝ` (ŝ: the robust σ); default
+    /// [`crate::robust::DEFAULT_LOSS`] (Huber, k = 3). [`RobustLoss::None`]: least squares.
     pub robust: RobustLoss,
+    /// Poses whose RMS standardised residual `u_i/ŝ` exceeds this are listed in
+    /// [`Identification::outliers`] (default [`crate::robust::DEFAULT_THRESHOLD`] = 3).
+    pub outlier_threshold: f64,
     pub scaling: ColumnScaling,
     /// Maximum number of steps (per phase: least squares, then robust refinement).
     pub max_iterations: usize,
@@ -80,7 +85,8 @@ impl IdentifyOptions {
             kind: Measurement::Pose,
             method: Method::default(),
             weights: Weights::default(),
-            robust: RobustLoss::None,
+            robust: crate::robust::DEFAULT_LOSS,
+            outlier_threshold: crate::robust::DEFAULT_THRESHOLD,
             scaling: ColumnScaling::default(),
             max_iterations: 30,
             step_tolerance: 1e-4,
@@ -107,6 +113,12 @@ impl IdentifyOptions {
     fn check(&self, p: usize) -> Result<(), Error> {
         self.weights.check()?;
         self.robust.check()?;
+        if !(self.outlier_threshold.is_finite() && self.outlier_threshold > 0.0) {
+            return Err(Error::invalid(
+                "outlier threshold",
+                format!("must be positive, not {}", self.outlier_threshold),
+            ));
+        }
         let positive = |v: f64| v.is_finite() && v > 0.0;
         if !positive(self.step_tolerance) {
             return Err(Error::invalid("step tolerance", "must be positive"));
@@ -205,8 +217,8 @@ pub struct Identification<R: ErrorModel> {
     /// The unknowns actually identified ([`crate::param`]): `ε*` itself for the geometric
     /// parametrisation, else e.g. joint offsets or the free subset.
     pub unknowns: Vec<Unknown>,
-    /// A-posteriori standard deviation of unit weight `σ̂ = sqrt(cost/(rows − parameters))`:
-    /// ≈ 1 when the declared σ's are right.
+    /// A-posteriori standard deviation of unit weight `σ̂ = sqrt(Σ‖W·ΔX_i‖²/(rows − parameters))`
+    /// over the poses not flagged as outliers: ≈ 1 when the declared σ's are right.
     pub sigma0: f64,
     /// Steps taken (accepted).
     pub iterations: usize,
@@ -220,6 +232,18 @@ pub struct Identification<R: ErrorModel> {
     pub diagnostics: Diagnostics,
     /// Final robust weight of each pose (all 1 without a robust loss).
     pub pose_weights: Vec<f64>,
+    /// The loss used ([`IdentifyOptions::robust`]).
+    pub loss: RobustLoss,
+    /// The robust σ `ŝ` of the final fit in units of the declared σ
+    /// ([`crate::robust::robust_scale`]): ≈ 1 when the declared σ are right.
+    pub robust_scale: f64,
+    /// [`IdentifyOptions::outlier_threshold`].
+    pub outlier_threshold: f64,
+    /// Each pose's RMS standardised residual `u_i/ŝ` at the estimate.
+    pub standardised: Vec<f64>,
+    /// The poses (0-based rows of the set) whose standardised residual exceeds the threshold,
+    /// ascending.
+    pub outliers: Vec<usize>,
     _robot: PhantomData<fn() -> R>,
 }
 
@@ -239,6 +263,11 @@ impl<R: ErrorModel> Clone for Identification<R> {
             history: self.history.clone(),
             diagnostics: self.diagnostics.clone(),
             pose_weights: self.pose_weights.clone(),
+            loss: self.loss,
+            robust_scale: self.robust_scale,
+            outlier_threshold: self.outlier_threshold,
+            standardised: self.standardised.clone(),
+            outliers: self.outliers.clone(),
             _robot: PhantomData,
         }
     }
@@ -324,6 +353,32 @@ fn rms(a: &Assembled) -> (f64, Option<f64>) {
     ((p / n).sqrt(), o.map(|o| (o / n).sqrt()))
 }
 
+/// Each pose's RMS standardised residual `u_i/scale` against the arm with errors `eps`
+/// (`u_i = sqrt(‖W·ΔX_i‖²/rows)`, rows whitened by their own σ or `weights`): with the
+/// [`Identification::robust_scale`] of a fit, the measure its outliers were flagged by.
+pub fn standardised<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+    weights: &Weights,
+    scale: f64,
+) -> Result<Vec<f64>, Error> {
+    check_kind(set, kind)?;
+    weights.check()?;
+    Ok(set
+        .iter()
+        .map(|s| {
+            let model = R::fk_with_errors(&s.q, eps);
+            let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, weights);
+            let n = sr.rows.clamp(1, MAX_ROWS);
+            let ss: f64 = (0..n)
+                .map(|r| (sr.residual[r] * sr.weight[r]).powi(2))
+                .sum();
+            (ss / n as f64).sqrt() / scale
+        })
+        .collect())
+}
+
 /// Identifies `ε*` from `set` (see the module documentation).
 ///
 /// Errors: a kind mismatch, invalid options, a rank-deficient data set ([`Error::RankDeficient`]
@@ -395,7 +450,7 @@ pub fn identify_with<R: ErrorModel>(
         ));
     }
     measurement.accepts(set)?;
-    let eval = |est: &[f64], robust: RobustLoss| -> Result<Assembled, Error> {
+    let eval = |est: &[f64], robust: RobustLoss, scale: f64| -> Result<Assembled, Error> {
         assemble(
             set,
             measurement,
@@ -403,6 +458,7 @@ pub fn identify_with<R: ErrorModel>(
             est,
             &options.weights,
             robust,
+            scale,
             true,
         )
     };
@@ -434,45 +490,48 @@ pub fn identify_with<R: ErrorModel>(
         }
     };
 
-    let mut est = options.initial.clone().unwrap_or_else(|| params.initial());
+    let est = options.initial.clone().unwrap_or_else(|| params.initial());
     // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
-    let mut sys = eval(&est, RobustLoss::None)?;
+    let sys = eval(&est, RobustLoss::None, 1.0)?;
     crate::redundancy::check(kind, set.len(), sys.rows, p)?;
-    let (mut fac, mut diag) = factor(&sys)?;
-    let mut history = vec![record(&sys, 0, 0.0, 0.0, false)];
-    progress(&history[0]);
-    let mut at_est: Option<Assembled> = None;
-    let mut iterations = 0;
-    let mut evaluations = 1;
-    let mut termination = Termination::MaxIterations;
-
-    // Phase 0: least squares; phase 1: robust refinement (only with a robust loss).
-    let phases: &[RobustLoss] = if options.robust.is_none() {
-        &[RobustLoss::None]
-    } else {
-        &[RobustLoss::None, options.robust]
+    let (fac, diag) = factor(&sys)?;
+    let first = record(&sys, 0, 0.0, 0.0, false);
+    progress(&first);
+    let mut st = State {
+        est,
+        sys,
+        fac,
+        diag,
+        at_est: None,
+        history: vec![first],
+        iterations: 0,
+        evaluations: 1,
+        termination: Termination::MaxIterations,
     };
-    'phases: for (phase, &loss) in phases.iter().enumerate() {
+
+    // One phase: iterations with a fixed loss and scale from `st.est` (re-weighted there first
+    // unless it is the least-squares start).
+    let mut phase = |st: &mut State, loss: RobustLoss, scale: f64| -> Result<(), Error> {
         let robust = loss != RobustLoss::None;
-        if phase > 0 {
-            // Re-weight at the least-squares estimate.
-            sys = eval(&est, loss)?;
-            evaluations += 1;
-            (fac, diag) = factor(&sys)?;
-            at_est = None;
-            history.push(record(&sys, iterations, 0.0, 0.0, true));
-            progress(history.last().expect("just pushed"));
+        if robust {
+            st.sys = eval(&st.est, loss, scale)?;
+            st.evaluations += 1;
+            (st.fac, st.diag) = factor(&st.sys)?;
+            st.at_est = None;
+            st.history
+                .push(record(&st.sys, st.iterations, 0.0, 0.0, true));
+            progress(st.history.last().expect("just pushed"));
         }
         let mut damping = match options.method {
             Method::LevenbergMarquardt => options.initial_damping,
             _ => 0.0,
         };
         let mut steps = 0;
-        termination = Termination::MaxIterations;
+        st.termination = Termination::MaxIterations;
         while steps < options.max_iterations {
-            let smax2 = fac.s[0] * fac.s[0];
-            let (delta, _predicted) = fac.step(damping * smax2, p);
-            let unit = fac.unit_sigma();
+            let smax2 = st.fac.s[0] * st.fac.s[0];
+            let (delta, _predicted) = st.fac.step(damping * smax2, p);
+            let unit = st.fac.unit_sigma();
             let size = delta
                 .iter()
                 .zip(&unit)
@@ -481,7 +540,7 @@ pub fn identify_with<R: ErrorModel>(
             if !size.is_finite() {
                 return Err(Error::Numerical("the step is not finite".into()));
             }
-            let trial: Vec<f64> = est.iter().zip(&delta).map(|(e, d)| e + d).collect();
+            let trial: Vec<f64> = st.est.iter().zip(&delta).map(|(e, d)| e + d).collect();
             let small = size <= options.step_tolerance;
             if options.method == Method::Linear || small {
                 // Last step: the fit at the new estimate needs no new linearisation.
@@ -492,59 +551,120 @@ pub fn identify_with<R: ErrorModel>(
                     &trial,
                     &options.weights,
                     loss,
+                    scale,
                     false,
                 )?;
-                evaluations += 1;
-                if options.method == Method::LevenbergMarquardt && a.cost > sys.cost {
-                    termination = Termination::NoImprovement;
+                st.evaluations += 1;
+                if options.method == Method::LevenbergMarquardt && a.cost > st.sys.cost {
+                    st.termination = Termination::NoImprovement;
                     break;
                 }
-                est = trial;
-                iterations += 1;
-                history.push(record(&a, iterations, size, damping, robust));
-                progress(history.last().expect("just pushed"));
-                at_est = Some(a);
-                termination = if options.method == Method::Linear {
+                st.est = trial;
+                st.iterations += 1;
+                st.history
+                    .push(record(&a, st.iterations, size, damping, robust));
+                progress(st.history.last().expect("just pushed"));
+                st.at_est = Some(a);
+                st.termination = if options.method == Method::Linear {
                     Termination::SingleStep
                 } else {
                     Termination::StepBelowTolerance
                 };
-                if options.method == Method::Linear {
-                    break 'phases;
-                }
                 break;
             }
-            let next = eval(&trial, loss)?;
-            evaluations += 1;
+            let next = eval(&trial, loss, scale)?;
+            st.evaluations += 1;
             if !next.cost.is_finite() {
                 return Err(Error::Numerical(
                     "the iteration diverged (non-finite residuals)".into(),
                 ));
             }
-            if options.method == Method::LevenbergMarquardt && next.cost > sys.cost {
+            if options.method == Method::LevenbergMarquardt && next.cost > st.sys.cost {
                 // Rejected: raise the damping and retry from the same point.
                 damping = if damping == 0.0 { 1e-6 } else { damping * 10.0 };
                 if damping > 1e12 {
-                    termination = Termination::NoImprovement;
+                    st.termination = Termination::NoImprovement;
                     break;
                 }
                 continue;
             }
-            est = trial;
+            st.est = trial;
             steps += 1;
-            iterations += 1;
-            sys = next;
-            (fac, diag) = factor(&sys)?;
-            at_est = None;
-            history.push(record(&sys, iterations, size, damping, robust));
-            progress(history.last().expect("just pushed"));
+            st.iterations += 1;
+            st.sys = next;
+            (st.fac, st.diag) = factor(&st.sys)?;
+            st.at_est = None;
+            st.history
+                .push(record(&st.sys, st.iterations, size, damping, robust));
+            progress(st.history.last().expect("just pushed"));
             damping /= 10.0;
         }
+        Ok(())
+    };
+
+    // Least squares first; then the robust loss on `u_i/ŝ`, the scale ŝ re-estimated from the
+    // fit after each round until it settles (the method [`Method::Linear`] stays one step).
+    phase(&mut st, RobustLoss::None, 1.0)?;
+    let rows_per_sample = st.current().rows_per_sample;
+    let used = p as f64 / st.current().rows.max(1) as f64;
+    let mut scale = robust_scale(&st.current().u, rows_per_sample, used);
+    let loss = options.robust;
+    if !loss.is_none() && options.method != Method::Linear {
+        for round in 0..MAX_SCALE_ROUNDS {
+            // Every weight 1 at the least-squares fit: the robust fit is that fit.
+            if round == 0
+                && st
+                    .current()
+                    .u
+                    .iter()
+                    .all(|&u| loss.weight(u / scale) == 1.0)
+            {
+                break;
+            }
+            phase(&mut st, loss, scale)?;
+            let next = robust_scale(&st.current().u, rows_per_sample, used);
+            let settled = (next / scale - 1.0).abs() < 0.01;
+            scale = next;
+            if settled {
+                break;
+            }
+        }
     }
+    let State {
+        est,
+        sys,
+        fac,
+        diag,
+        at_est,
+        history,
+        iterations,
+        evaluations,
+        termination,
+    } = st;
     let sys = at_est.unwrap_or(sys);
-    let dof = sys.rows.saturating_sub(p);
+    let standardised: Vec<f64> = sys.u.iter().map(|u| u / scale).collect();
+    let outliers: Vec<usize> = standardised
+        .iter()
+        .enumerate()
+        .filter(|(_, z)| !(**z <= options.outlier_threshold))
+        .map(|(i, _)| i)
+        .collect();
+    // σ̂ from the poses within the threshold, unweighted (the least-squares σ̂ when none is
+    // flagged): a flagged pose's bounded but non-zero weighted residual would inflate it.
+    let n = sys.rows_per_sample as f64;
+    let mut ss = sys.weighted_ss;
+    let mut kept_rows = sys.rows;
+    for (i, (&u, &w)) in sys.u.iter().zip(&sys.pose_weights).enumerate() {
+        ss -= w * n * u * u;
+        if outliers.binary_search(&i).is_err() {
+            ss += n * u * u;
+        } else {
+            kept_rows = kept_rows.saturating_sub(sys.rows_per_sample);
+        }
+    }
+    let dof = kept_rows.saturating_sub(p);
     let sigma0 = if dof > 0 {
-        (sys.weighted_ss / dof as f64).sqrt()
+        (ss.max(0.0) / dof as f64).sqrt()
     } else {
         f64::NAN
     };
@@ -585,6 +705,34 @@ pub fn identify_with<R: ErrorModel>(
         history,
         diagnostics: diag,
         pose_weights: sys.pose_weights,
+        loss,
+        robust_scale: scale,
+        outlier_threshold: options.outlier_threshold,
+        standardised,
+        outliers,
         _robot: PhantomData,
     })
+}
+
+/// At most this many re-estimations of the robust scale (each a robust phase).
+const MAX_SCALE_ROUNDS: usize = 6;
+
+/// The state of an identification between phases.
+struct State {
+    est: Vec<f64>,
+    sys: Assembled,
+    fac: Factor,
+    diag: Diagnostics,
+    at_est: Option<Assembled>,
+    history: Vec<IterationRecord>,
+    iterations: usize,
+    evaluations: usize,
+    termination: Termination,
+}
+
+impl State {
+    /// The fit at the estimate.
+    fn current(&self) -> &Assembled {
+        self.at_est.as_ref().unwrap_or(&self.sys)
+    }
 }

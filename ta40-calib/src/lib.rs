@@ -63,6 +63,7 @@ pub mod model_io;
 pub mod named;
 pub mod output;
 pub mod param;
+pub mod plausibility;
 mod qr;
 pub mod redundancy;
 pub mod register;

@@ -70,3 +70,76 @@ impl RobustLoss {
         }
     }
 }
+
+/// Median of the χ² distribution with n = 1…6 degrees of freedom.
+const CHI2_MEDIAN: [f64; 6] = [
+    0.454_936_423,
+    1.386_294_361,
+    2.365_973_884,
+    3.356_694_001,
+    4.351_460_191,
+    5.348_120_627,
+];
+
+/// Smallest robust scale (in units of the declared σ): noiseless data would otherwise give 0.
+pub const MIN_SCALE: f64 = 1e-6;
+
+/// The robust σ of a fit, in units of the declared σ: the median of the per-pose RMS whitened
+/// residuals `u_i` divided by the median of `sqrt(χ²_rows/rows)` (what it is for Gaussian noise
+/// of the declared σ), and by `sqrt(1 − parameters/total rows)` for the degrees of freedom the
+/// fit used up. 1 when the declared σ are right; unaffected by up to half of the poses being
+/// gross outliers. Never below [`MIN_SCALE`].
+pub fn robust_scale(u: &[f64], rows: usize, used_fraction: f64) -> f64 {
+    let finite: Vec<f64> = u.iter().copied().filter(|v| v.is_finite()).collect();
+    if finite.is_empty() || rows == 0 {
+        return 1.0;
+    }
+    let median = median(finite);
+    let reference = (CHI2_MEDIAN[rows.clamp(1, 6) - 1] / rows.clamp(1, 6) as f64).sqrt();
+    let dof = (1.0 - used_fraction.clamp(0.0, 0.99)).sqrt();
+    (median / reference / dof).max(MIN_SCALE)
+}
+
+/// Median of a non-empty list (the mean of the middle two for an even count).
+fn median(mut v: Vec<f64>) -> f64 {
+    let n = v.len();
+    let cmp = |a: &f64, b: &f64| a.total_cmp(b);
+    let (_, &mut hi, _) = v.select_nth_unstable_by(n / 2, cmp);
+    if n % 2 == 1 {
+        hi
+    } else {
+        let lo = v[..n / 2].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (lo + hi)
+    }
+}
+
+/// The default loss: Huber with `k` = [`DEFAULT_THRESHOLD`] robust σ. On clean data no pose
+/// reaches it (every weight is 1: the least-squares fit), a gross outlier's influence is bounded.
+pub const DEFAULT_LOSS: RobustLoss = RobustLoss::Huber {
+    k: DEFAULT_THRESHOLD,
+};
+
+/// Default outlier threshold: a pose whose RMS standardised residual `u_i/ŝ` exceeds it is
+/// flagged. For Gaussian noise a clean pose exceeds 3 with probability `P(χ²_6 > 54)` ≈ 7e-10
+/// (full pose) or `P(χ²_3 > 27)` ≈ 6e-6 (position only).
+pub const DEFAULT_THRESHOLD: f64 = 3.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_of_gaussian_rms_is_one_and_ignores_outliers() {
+        // u = sqrt(χ²_6/6) at its median is the reference: scale 1.
+        let m = (CHI2_MEDIAN[5] / 6.0).sqrt();
+        let mut u = vec![m; 101];
+        assert!((robust_scale(&u, 6, 0.0) - 1.0).abs() < 1e-12);
+        // 40 % gross outliers on one side do not move the median past the clean values.
+        for v in u.iter_mut().take(40) {
+            *v = 1e6;
+        }
+        assert!((robust_scale(&u, 6, 0.0) - 1.0).abs() < 1e-12);
+        assert_eq!(robust_scale(&[0.0; 5], 3, 0.0), MIN_SCALE);
+        assert_eq!(median(vec![1.0, 3.0, 2.0, 4.0]), 2.5);
+    }
+}

@@ -81,7 +81,11 @@ pub(crate) struct Assembled {
     pub residuals: Vec<Residual>,
     /// Robust weight of each pose (all 1 without a robust loss).
     pub pose_weights: Vec<f64>,
-    /// `Σ 2·rows·ρ(u_i)`: the weighted sum of squares without a robust loss.
+    /// Whitened RMS residual `u_i = sqrt(‖W·ΔX_i‖²/rows)` of each pose (before the scale).
+    pub u: Vec<f64>,
+    /// Rows of each sample (the kind's).
+    pub rows_per_sample: usize,
+    /// `Σ 2·rows·s²·ρ(u_i/s)`: the weighted sum of squares without a robust loss.
     pub cost: f64,
     /// `Σ w_i·‖W·ΔX_i‖²`, the reweighted sum of squares.
     pub weighted_ss: f64,
@@ -91,7 +95,9 @@ pub(crate) struct Assembled {
 /// Evaluates `set` at the unknowns `theta` of `params`; with `jacobian`, also factors the
 /// system. The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]), the columns
 /// the unknowns' (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`]); the
-/// priors of `params` follow as one weighted row each.
+/// priors of `params` follow as one weighted row each. The robust loss is applied to `u_i/scale`
+/// (`scale`: the robust σ in units of the declared σ, see [`crate::robust::robust_scale`]).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble<R: ErrorModel>(
     set: &MeasurementSet<R>,
     kind: &dyn MeasurementKind<R>,
@@ -99,6 +105,7 @@ pub(crate) fn assemble<R: ErrorModel>(
     theta: &[f64],
     weights: &Weights,
     robust: RobustLoss,
+    scale: f64,
     jacobian: bool,
 ) -> Result<Assembled, Error> {
     let obs = kind.observation();
@@ -141,6 +148,7 @@ pub(crate) fn assemble<R: ErrorModel>(
     let mut qr = jacobian.then(|| IncrementalQr::new(m));
     let mut residuals = Vec::with_capacity(set.len());
     let mut pose_weights = Vec::with_capacity(set.len());
+    let mut us = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
     for s in set.iter() {
         let eps = match &fixed_eps {
@@ -159,8 +167,8 @@ pub(crate) fn assemble<R: ErrorModel>(
         }
         let ss: f64 = rhs[..n].iter().map(|v| v * v).sum();
         let u = (ss / n.max(1) as f64).sqrt();
-        let w = robust.weight(u);
-        cost += 2.0 * n as f64 * robust.rho(u);
+        let w = robust.weight(u / scale);
+        cost += 2.0 * n as f64 * scale * scale * robust.rho(u / scale);
         weighted_ss += w * ss;
         rows += n;
         if let Some(qr) = qr.as_mut() {
@@ -190,6 +198,7 @@ pub(crate) fn assemble<R: ErrorModel>(
         }
         residuals.push(kind.residual(s, &model));
         pose_weights.push(w);
+        us.push(u);
     }
     for prior in params.priors() {
         let r = (prior.value - theta[prior.index]) / prior.sigma;
@@ -205,6 +214,8 @@ pub(crate) fn assemble<R: ErrorModel>(
         tri: qr.map(IncrementalQr::finish),
         residuals,
         pose_weights,
+        u: us,
+        rows_per_sample: kind.rows(),
         cost,
         weighted_ss,
         rows,

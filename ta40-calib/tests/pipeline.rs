@@ -44,7 +44,15 @@ fn robust_losses_discount_outliers() {
     .unwrap()
     .data;
     let floor = 3f64.sqrt() * NOISE;
-    let ls = identify(&train.data, &IdentifyOptions::pose()).unwrap();
+    let ls_options = IdentifyOptions {
+        robust: RobustLoss::None,
+        ..IdentifyOptions::pose()
+    };
+    let ls = identify(&train.data, &ls_options).unwrap();
+    // Flagging does not depend on the loss: every planted outlier stands out of the LS fit too.
+    for &i in &train.outliers {
+        assert!(ls.outliers.contains(&i), "pose {i} not flagged by LS");
+    }
     let ls_rms = compare(&clean, Measurement::Pose, &ls.errors().unwrap())
         .unwrap()
         .after

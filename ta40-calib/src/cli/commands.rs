@@ -2,7 +2,9 @@
 
 use super::console::{say, tell};
 use super::progress::{show_iteration, Progress};
-use super::{CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, ValidateArgs};
+use super::{
+    CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, UnitArgs, ValidateArgs,
+};
 use crate::atomic::StagingDir;
 use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
 use crate::data::{LimitWarning, MeasurementSet};
@@ -45,8 +47,13 @@ fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
     }
 }
 
-/// Reads a measurement CSV (warnings on stderr); a file without data rows is an error.
-pub(super) fn read_set<R: ErrorModel>(path: &Path) -> Result<MeasurementSet<R>, CliError> {
+/// Reads a measurement CSV in the given units (see [`UnitArgs`]), converted to metres and
+/// radians, with the line of each sample; a file without data rows is an error. Joint-limit
+/// warnings (of the converted values) go to stderr unless the joints are implausible anyway.
+pub(super) fn read_set_lines<R: ErrorModel>(
+    path: &Path,
+    units: &UnitArgs,
+) -> Result<(MeasurementSet<R>, Vec<u64>), CliError> {
     let loaded = MeasurementSet::<R>::read_csv(path)?;
     if loaded.set.is_empty() {
         return Err(CliError::Usage(format!(
@@ -54,8 +61,31 @@ pub(super) fn read_set<R: ErrorModel>(path: &Path) -> Result<MeasurementSet<R>, 
             path.display()
         )));
     }
-    warn_limits(path, &loaded.warnings);
-    Ok(loaded.set)
+    let (m, r) = units.factors();
+    let set = if (m, r) == (1.0, 1.0) {
+        loaded.set
+    } else {
+        loaded.set.converted(m, r)
+    };
+    let mut warnings = set.limit_warnings();
+    for w in &mut warnings {
+        w.line = loaded.lines.get(w.sample).copied();
+    }
+    if crate::plausibility::check_joints(&set, &loaded.lines).is_ok() {
+        warn_limits(path, &warnings);
+    }
+    Ok((set, loaded.lines))
+}
+
+/// A plausibility error names the file.
+fn in_file(path: &Path, e: Error) -> CliError {
+    match e {
+        Error::Implausible(m) => CliError::Usage(format!(
+            "{}: implausible data: {m} (--no-plausibility identifies anyway)",
+            path.display()
+        )),
+        e => e.into(),
+    }
 }
 
 /// Reads a calibrated model; `force` turns a description mismatch into a warning.
@@ -134,13 +164,24 @@ pub(super) fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
 }
 
 /// The identification options of the command line for a measurement kind.
-pub(super) fn identify_options(kind: Measurement, solver: &SolverArgs) -> IdentifyOptions {
-    IdentifyOptions {
+pub(super) fn identify_options(
+    kind: Measurement,
+    solver: &SolverArgs,
+) -> Result<IdentifyOptions, CliError> {
+    let t = solver.outlier_threshold;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--outlier-threshold must be a positive number of robust σ, not {t}"
+        )));
+    }
+    Ok(IdentifyOptions {
         kind,
         method: solver.method.into(),
         max_iterations: solver.max_iterations,
+        robust: solver.loss.into(),
+        outlier_threshold: t,
         ..IdentifyOptions::pose()
-    }
+    })
 }
 
 /// Registration (optional), identification with a progress bar, validation.
@@ -195,6 +236,9 @@ pub(super) fn write_outputs<R: ErrorModel>(
         h.write_csv(dir.join(&p), never)?;
         files.push(p);
     }
+    let p = name("outliers.csv");
+    crate::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
+    files.push(p);
     let p = name("summary.txt");
     crate::output::write_with(&dir.join(&p), never, |w| {
         std::io::Write::write_all(w, c.summary_table().as_bytes())
@@ -213,6 +257,7 @@ fn describe(path: &Path) -> &'static str {
         "calibrated.yaml" => "calibrated model: ε* with σ, full ε",
         "calibrated.urdf" => "calibrated URDF (reproduces the calibrated FK)",
         "summary.txt" => "the before/after table",
+        "outliers.csv" => "flagged poses: line, standardised residual, weight",
         "residuals_identification.csv" => "per-pose residuals, identification set",
         "residuals_holdout.csv" => "per-pose residuals, held-out set",
         "identification.csv" => "simulated measurements, identification set",
@@ -314,8 +359,15 @@ pub(super) fn calibrate<R: ErrorModel>(
     progress: Progress,
 ) -> Result<(), CliError> {
     check_out_dir(&a.out)?;
-    let data = read_set::<R>(&a.data)?;
-    let holdout = a.holdout.as_deref().map(read_set::<R>).transpose()?;
+    let identify = identify_options(Measurement::Pose, &a.solver)?;
+    let (data, lines) = read_set_lines::<R>(&a.data, &a.units)?;
+    let (holdout, holdout_lines) = match a.holdout.as_deref() {
+        Some(h) => {
+            let (s, l) = read_set_lines::<R>(h, &a.units)?;
+            (Some(s), l)
+        }
+        None => (None, Vec::new()),
+    };
     let kind = if a.position_only {
         Measurement::Position
     } else {
@@ -329,11 +381,28 @@ pub(super) fn calibrate<R: ErrorModel>(
         .map(|t| truth_for::<R>(&t, kind))
         .transpose()?;
     check_out_dir(&a.out)?;
+    if !a.no_plausibility {
+        // The held-out set is checked here (the calibration checks the identification set).
+        if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
+            crate::plausibility::check_before_registration(h, &holdout_lines)
+                .map_err(|e| in_file(p, e))?;
+        }
+    }
     let options = CalibrationOptions {
-        identify: identify_options(kind, &a.solver),
+        identify: IdentifyOptions { kind, ..identify },
         register: a.register,
+        exclude_outliers: a.solver.exclude_outliers,
+        plausibility: !a.no_plausibility,
+        lines,
+        holdout_lines,
     };
-    let c = calibrate_with_progress(&data, holdout.as_ref(), &options, progress)?;
+    let c =
+        calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
+            |e| match e {
+                CliError::Calib(e) => in_file(&a.data, e),
+                e => e,
+            },
+        )?;
     let mut facts = vec![("data".to_string(), a.data.display().to_string())];
     if let Some(h) = &a.holdout {
         facts.push(("held-out data".into(), h.display().to_string()));
@@ -367,7 +436,7 @@ pub(super) fn calibrate<R: ErrorModel>(
 
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
-    let mut set = read_set::<R>(&a.data)?;
+    let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
     if let (Some(reg), false) = (&model.registration, a.world_frame) {
         // The model was identified from tracker data registered with this transform.
         set = set.transformed(&reg.to_isometry().inverse());

@@ -99,6 +99,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     if let Err(e) = crate::redundancy::check(kind, a.poses, a.poses * kind.rows(), p) {
         return Err(CliError::Usage(format!("--poses {}: {e}", a.poses)));
     }
+    let identify = identify_options(kind, &a.solver)?;
     if a.solver.max_iterations == 0 {
         return Err(CliError::Usage(
             "--max-iterations must be at least 1".into(),
@@ -141,8 +142,13 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     let truth = ground_truth(&sim, &train, progress)?;
 
     let options = CalibrationOptions {
-        identify: identify_options(kind, &a.solver),
+        identify: identify,
         register: registered,
+        exclude_outliers: a.solver.exclude_outliers,
+        // identification.csv: a header, then one line per pose.
+        lines: (2..).take(a.poses).collect(),
+        holdout_lines: (2..).take(a.holdout).collect(),
+        ..CalibrationOptions::default()
     };
     let c = calibrate_with_progress(
         &train.data,

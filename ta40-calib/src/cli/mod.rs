@@ -185,6 +185,92 @@ pub struct SolverArgs {
     /// Maximum number of iterations
     #[arg(long, default_value_t = 30, value_name = "N")]
     pub max_iterations: usize,
+    /// Loss on each pose's standardised residual (in robust σ): huber (k = 3) bounds a gross
+    /// error's influence and equals least squares on clean data; cauchy (c = 2.385) discounts
+    /// gross errors more strongly; l2 is plain least squares
+    #[arg(long, value_enum, default_value_t = LossArg::Huber)]
+    pub loss: LossArg,
+    /// Poses whose RMS standardised residual exceeds this many robust σ are flagged as outliers
+    /// (listed in the summary, the report and outliers.csv)
+    #[arg(long, default_value_t = crate::robust::DEFAULT_THRESHOLD, value_name = "SIGMAS")]
+    pub outlier_threshold: f64,
+    /// Identify again without the flagged poses (the result is that second fit)
+    #[arg(long)]
+    pub exclude_outliers: bool,
+}
+
+/// The loss of [`SolverArgs`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LossArg {
+    /// Least squares
+    L2,
+    /// Huber, k = 3 robust σ (the default)
+    Huber,
+    /// Cauchy, c = 2.385 robust σ
+    Cauchy,
+}
+
+/// Cauchy's c for 95 % efficiency on Gaussian data.
+pub const CAUCHY_C: f64 = 2.385;
+
+impl From<LossArg> for crate::robust::RobustLoss {
+    fn from(l: LossArg) -> Self {
+        match l {
+            LossArg::L2 => crate::robust::RobustLoss::None,
+            LossArg::Huber => crate::robust::DEFAULT_LOSS,
+            LossArg::Cauchy => crate::robust::RobustLoss::Cauchy { c: CAUCHY_C },
+        }
+    }
+}
+
+/// Units of a measurement CSV, converted to metres and radians on load.
+#[derive(Debug, Clone, Args)]
+pub struct UnitArgs {
+    /// Unit of x, y, z, sigma_p and prismatic joint values in the CSV files
+    #[arg(long, value_enum, default_value_t = LengthUnit::M)]
+    pub length_unit: LengthUnit,
+    /// Unit of revolute joint values and sigma_r in the CSV files
+    #[arg(long, value_enum, default_value_t = AngleUnit::Rad)]
+    pub angle_unit: AngleUnit,
+}
+
+/// `--length-unit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LengthUnit {
+    /// Metres
+    M,
+    /// Millimetres
+    Mm,
+    /// Centimetres
+    Cm,
+    /// Inches
+    In,
+}
+
+/// `--angle-unit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AngleUnit {
+    /// Radians
+    Rad,
+    /// Degrees
+    Deg,
+}
+
+impl UnitArgs {
+    /// Metres and radians per unit of the data.
+    pub fn factors(&self) -> (f64, f64) {
+        let m = match self.length_unit {
+            LengthUnit::M => 1.0,
+            LengthUnit::Mm => 1e-3,
+            LengthUnit::Cm => 1e-2,
+            LengthUnit::In => 0.0254,
+        };
+        let r = match self.angle_unit {
+            AngleUnit::Rad => 1.0,
+            AngleUnit::Deg => std::f64::consts::PI / 180.0,
+        };
+        (m, r)
+    }
 }
 
 /// [`Method`] on the command line.
@@ -268,6 +354,12 @@ pub struct CalibrateArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub solver: SolverArgs,
+    #[command(flatten)]
+    pub units: UnitArgs,
+    /// Identify even when the data fails the plausibility checks (units, degrees, a misfit no
+    /// small geometric error explains)
+    #[arg(long)]
+    pub no_plausibility: bool,
 }
 
 /// `validate`.
@@ -285,6 +377,8 @@ pub struct ValidateArgs {
     /// Write the per-pose residuals to this new CSV
     #[arg(long, value_name = "FILE")]
     pub residuals: Option<PathBuf>,
+    #[command(flatten)]
+    pub units: UnitArgs,
     /// Use a model calibrated for another version of the arm's description (warn, not refuse)
     #[arg(long)]
     pub force: bool,

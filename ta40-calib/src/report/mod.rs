@@ -222,6 +222,60 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
     }
     let _ = writeln!(h, "<pre>{}</pre>", escape(&c.summary_table()));
 
+    // Outliers.
+    let o = &c.outliers;
+    h.push_str("<h2>Outliers</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p>{} of {} identification poses flagged: RMS standardised residual above {} robust σ \
+         (robust σ = {:.3} × the declared σ, from the median per-pose residual); loss {}{}. \
+         All flagged poses are in outliers.csv.</p>",
+        o.identification.len(),
+        o.identification_poses,
+        o.threshold,
+        o.scale,
+        escape(&crate::calibrate::loss_name(o.loss)),
+        if o.excluded {
+            "; the flagged poses were excluded and the parameters identified again"
+        } else {
+            ""
+        }
+    );
+    let rows: Vec<Vec<String>> = [
+        ("identification", &o.identification),
+        ("held-out", &o.holdout),
+    ]
+    .iter()
+    .flat_map(|(set, flags)| {
+        flags.iter().take(200).map(move |f| {
+            vec![
+                (*set).to_string(),
+                f.place(),
+                format!("{:.1}", f.standardised),
+                format!("{:.3}", f.weight),
+                format!("{:.1}", f.position * 1e6),
+                f.orientation
+                    .map(|v| format!("{:.1}", v * 1e6))
+                    .unwrap_or_else(|| "–".into()),
+            ]
+        })
+    })
+    .collect();
+    if !rows.is_empty() {
+        table(
+            &mut h,
+            &[
+                "set",
+                "where",
+                "residual / robust σ",
+                "weight",
+                "position error µm",
+                "orientation error µrad",
+            ],
+            &rows,
+        );
+    }
+
     // Per-pose errors and histograms.
     h.push_str("<h2>Per-pose errors</h2>\n");
     for (name, cmp) in &sets {

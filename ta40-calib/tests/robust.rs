@@ -1,0 +1,160 @@
+//! Issue 11, robust identification by default: gross outliers are flagged by line and do not
+//! spoil the calibration; clean data gives the least-squares result with nothing flagged.
+//! The truth is the simulator's: its outliers are added to the measurement after the noise,
+//! independent of any model.
+
+use ta40_calib::calibrate::{calibrate, Calibration, CalibrationOptions};
+use ta40_calib::identify::IdentifyOptions;
+use ta40_calib::robust::RobustLoss;
+use ta40_calib::simulate::{Outliers, SimConfig, Simulator};
+use ta40_calib::MeasurementSet;
+use ta40_model::Ta40;
+
+const GROSS: Outliers = Outliers {
+    fraction: 0.05,
+    position: 3e-3,
+    orientation: 3e-3,
+};
+
+fn sim(seed: u64, outliers: Option<Outliers>) -> Simulator<Ta40> {
+    Simulator::new(SimConfig {
+        seed,
+        outliers,
+        ..SimConfig::default()
+    })
+    .unwrap()
+}
+
+fn run(
+    train: &MeasurementSet<Ta40>,
+    holdout: &MeasurementSet<Ta40>,
+    options: &CalibrationOptions,
+) -> Calibration<Ta40> {
+    calibrate(train, Some(holdout), options, &mut |_| {}).unwrap()
+}
+
+fn holdout_rms(c: &Calibration<Ta40>) -> f64 {
+    c.holdout.as_ref().unwrap().after.stats.position.rms
+}
+
+/// 5 % outliers of 3 mm / 3 mrad in 200 poses, 20 seeds: every planted outlier flagged, no clean
+/// row flagged (at the default threshold, also on the clean set), held-out RMS within 1.2× the
+/// clean calibration's; least squares on the same data is far worse.
+#[test]
+fn five_percent_gross_outliers_on_20_seeds() {
+    let default = CalibrationOptions::default();
+    let l2 = CalibrationOptions {
+        identify: IdentifyOptions {
+            robust: RobustLoss::None,
+            ..IdentifyOptions::pose()
+        },
+        ..CalibrationOptions::default()
+    };
+    let (mut worst_ratio, mut max_clean_z, mut clean_rows) = (0.0f64, 0.0f64, 0usize);
+    for seed in 1..=20 {
+        let clean_sim = sim(seed, None);
+        let clean = clean_sim.sample(200, 0).unwrap().data;
+        let holdout = clean_sim.sample(100, 1).unwrap().data;
+        let dirty = sim(seed, Some(GROSS)).sample(200, 0).unwrap();
+        assert_eq!(dirty.outliers.len(), 10);
+        // The planted errors are exactly 3 mm on the measured position, nothing else changed.
+        for (i, (d, c)) in dirty.data.iter().zip(clean.iter()).enumerate() {
+            let off = (d.position - c.position).norm();
+            if dirty.outliers.contains(&i) {
+                assert!((off - 3e-3).abs() < 1e-12, "seed {seed} pose {i}: {off}");
+            } else {
+                assert_eq!(d, c, "seed {seed} pose {i}");
+            }
+        }
+        let base = run(&clean, &holdout, &default);
+        assert!(
+            base.outliers.identification.is_empty(),
+            "seed {seed}: clean rows flagged: {:?}",
+            base.outliers.identification
+        );
+        let c = run(&dirty.data, &holdout, &default);
+        let flagged: Vec<usize> = c.outliers.identification.iter().map(|f| f.index).collect();
+        assert_eq!(flagged, dirty.outliers, "seed {seed}");
+        let ratio = holdout_rms(&c) / holdout_rms(&base);
+        assert!(
+            ratio <= 1.2,
+            "seed {seed}: held-out {ratio}× the clean result"
+        );
+        worst_ratio = worst_ratio.max(ratio);
+        for (i, z) in c.identification.standardised.iter().enumerate() {
+            if !dirty.outliers.contains(&i) {
+                max_clean_z = max_clean_z.max(*z);
+                clean_rows += 1;
+            }
+        }
+        for z in &base.identification.standardised {
+            max_clean_z = max_clean_z.max(*z);
+            clean_rows += 1;
+        }
+        if seed <= 3 {
+            let ls = run(&dirty.data, &holdout, &l2);
+            assert!(
+                holdout_rms(&ls) > 2.0 * holdout_rms(&base),
+                "seed {seed}: least squares is not spoilt"
+            );
+        }
+    }
+    eprintln!(
+        "worst held-out ratio {worst_ratio:.3}; largest clean standardised residual {max_clean_z:.2} \
+         over {clean_rows} clean rows"
+    );
+}
+
+/// `--exclude-outliers`: the refit without the flagged poses is the clean set's least-squares
+/// fit minus those poses; the flags are the first fit's.
+#[test]
+fn excluding_outliers_refits_without_them() {
+    let dirty = sim(5, Some(GROSS)).sample(200, 0).unwrap();
+    let holdout = sim(5, None).sample(100, 1).unwrap().data;
+    let options = CalibrationOptions {
+        exclude_outliers: true,
+        ..CalibrationOptions::default()
+    };
+    let c = run(&dirty.data, &holdout, &options);
+    assert!(c.outliers.excluded);
+    assert_eq!(c.outliers.identification.len(), 10);
+    assert_eq!(c.identification.diagnostics.poses, 190);
+    let keep: Vec<usize> = (0..200).filter(|i| !dirty.outliers.contains(i)).collect();
+    let direct = run(
+        &dirty.data.subset(&keep),
+        &holdout,
+        &CalibrationOptions::default(),
+    );
+    for (a, b) in c
+        .identification
+        .estimate
+        .iter()
+        .zip(&direct.identification.estimate)
+    {
+        assert_eq!(a, b);
+    }
+}
+
+/// Clean data: the default (Huber) fit is the least-squares fit, bit for bit.
+#[test]
+fn clean_data_gives_the_least_squares_fit() {
+    let s = sim(1, None);
+    let data = s.sample(200, 0).unwrap().data;
+    let holdout = s.sample(100, 1).unwrap().data;
+    let robust = run(&data, &holdout, &CalibrationOptions::default());
+    let l2 = run(
+        &data,
+        &holdout,
+        &CalibrationOptions {
+            identify: IdentifyOptions {
+                robust: RobustLoss::None,
+                ..IdentifyOptions::pose()
+            },
+            ..CalibrationOptions::default()
+        },
+    );
+    assert_eq!(robust.identification.estimate, l2.identification.estimate);
+    assert_eq!(robust.identification.sigma, l2.identification.sigma);
+    assert!(robust.identification.pose_weights.iter().all(|&w| w == 1.0));
+    assert!(!robust.identification.history.iter().any(|h| h.robust));
+}
