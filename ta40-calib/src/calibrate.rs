@@ -20,12 +20,13 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
-use crate::data::MeasurementSet;
-use crate::identify::{identify_with_progress, Identification, IdentifyOptions, IterationRecord};
+use crate::data::{MeasurementSet, Samples, Transformed};
+use crate::identify::{Identification, IdentifyOptions, IterationRecord};
 use crate::model_io::CalibratedModel;
-use crate::register::{register, Registration};
+use crate::register::{register_source, Registration};
+use crate::residual::Residual;
 use crate::robust::RobustLoss;
-use crate::validate::{compare, Comparison, ErrorStats};
+use crate::validate::{compare_source, Comparison, ErrorStats};
 use crate::Error;
 use std::fmt::Write;
 use ta40_model::ErrorModel;
@@ -127,74 +128,130 @@ pub fn calibrate<R: ErrorModel>(
     options: &CalibrationOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
+    calibrate_source(
+        data,
+        holdout.map(|h| h as &dyn Samples<R>),
+        options,
+        true,
+        progress,
+    )
+}
+
+/// The samples of a source without some of them (sorted indices), renumbered.
+struct Without<'a, R: ErrorModel> {
+    inner: &'a dyn Samples<R>,
+    skip: &'a [usize],
+}
+
+impl<R: ErrorModel> Samples<R> for Without<'_, R> {
+    fn kind(&self) -> ta40_model::Measurement {
+        self.inner.kind()
+    }
+    fn len(&self) -> usize {
+        self.inner.len() - self.skip.len()
+    }
+    fn for_each(
+        &self,
+        f: &mut dyn FnMut(usize, Option<u64>, &crate::data::Sample<R>) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        let mut k = 0;
+        self.inner.for_each(&mut |i, line, s| {
+            if self.skip.binary_search(&i).is_ok() {
+                return Ok(());
+            }
+            k += 1;
+            f(k - 1, line, s)
+        })
+    }
+}
+
+/// [`calibrate`] over any [`Samples`] (e.g. a [`crate::data::CsvSource`], read once per pass):
+/// with `per_pose` false the comparisons keep only their statistics (no per-pose residual
+/// tables), so memory does not grow with the data beyond the identification's 32 bytes per pose
+/// (and 48 more while registering).
+pub fn calibrate_source<R: ErrorModel>(
+    data: &dyn Samples<R>,
+    holdout: Option<&dyn Samples<R>>,
+    options: &CalibrationOptions,
+    per_pose: bool,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Calibration<R>, Error> {
     if options.plausibility {
         crate::plausibility::check_before_registration(data, &options.lines)?;
     }
-    let registration = options.register.then(|| register(data)).transpose()?;
-    let world = |s: &MeasurementSet<R>| match &registration {
-        Some(r) => r.to_world(s),
-        None => s.clone(),
-    };
-    let train = world(data);
+    let registration = options
+        .register
+        .then(|| register_source(data))
+        .transpose()?;
+    let train = world(data, registration.as_ref());
+    let train = train.as_ref();
     let kind = options.identify.kind;
     if options.plausibility {
-        crate::plausibility::check_misfit(&train, kind, options.register)?;
+        crate::plausibility::check_misfit(train, kind, options.register)?;
     }
-    let first = identify_with_progress(&train, &options.identify, progress)?;
-    let flagged_first = first.outliers.clone();
+    let first = identify_source_with_progress(train, &options.identify, progress)?;
     let (identification, excluded) = if options.exclude_outliers && !first.outliers.is_empty() {
-        let keep: Vec<usize> = (0..train.len())
-            .filter(|i| first.outliers.binary_search(i).is_err())
-            .collect();
-        let refit = identify_with_progress(&train.subset(&keep), &options.identify, progress)?;
+        let rest = Without {
+            inner: train,
+            skip: &first.outliers,
+        };
+        let refit = identify_source_with_progress(&rest, &options.identify, progress)?;
         (refit, true)
     } else {
         (first.clone(), false)
     };
     let eps = identification.errors()?;
-    let training = compare(&train, kind, &eps)?;
-    let holdout_world = holdout.map(world);
+    let training = compare_source(train, kind, &eps, per_pose)?;
+    let holdout_world = holdout.map(|h| world(h, registration.as_ref()));
     let holdout = holdout_world
-        .as_ref()
-        .map(|h| compare(h, kind, &eps))
+        .as_deref()
+        .map(|h| compare_source(h, kind, &eps, per_pose))
         .transpose()?;
-    let line = |lines: &[u64], i: usize| lines.get(i).copied();
-    let identification_flags = flagged_first
-        .iter()
-        .map(|&i| {
-            let r = &training.after.residuals[i];
-            Flagged {
-                index: i,
-                line: line(&options.lines, i),
-                standardised: first.standardised[i],
-                weight: first.pose_weights[i],
-                position: r.position_error(),
-                orientation: r.orientation_error(),
-            }
-        })
-        .collect();
     let scale = first.robust_scale;
     let threshold = options.identify.outlier_threshold;
-    let holdout_flags = match (&holdout_world, &holdout) {
-        (Some(h), Some(cmp)) => {
-            crate::identify::standardised(h, kind, &eps, &options.identify.weights, scale)?
-                .into_iter()
-                .enumerate()
-                .filter(|(_, z)| !(*z <= threshold))
-                .map(|(i, z)| {
-                    let r = &cmp.after.residuals[i];
-                    Flagged {
-                        index: i,
-                        line: line(&options.holdout_lines, i),
-                        standardised: z,
-                        weight: 1.0,
-                        position: r.position_error(),
-                        orientation: r.orientation_error(),
-                    }
-                })
-                .collect()
+    // The flagged poses' residuals at the calibrated model (one more pass).
+    let flags = |set: &dyn Samples<R>,
+                 lines: &[u64],
+                 z: &dyn Fn(usize) -> Option<(f64, f64)>|
+     -> Result<Vec<Flagged>, Error> {
+        let mut out = Vec::new();
+        set.for_each(&mut |i, line, s| {
+            if let Some((standardised, weight)) = z(i) {
+                let r = Residual::of(s, kind, &R::fk_with_errors(&s.q, &eps));
+                out.push(Flagged {
+                    index: i,
+                    line: line.or_else(|| lines.get(i).copied()),
+                    standardised,
+                    weight,
+                    position: r.position_error(),
+                    orientation: r.orientation_error(),
+                });
+            }
+            Ok(())
+        })?;
+        Ok(out)
+    };
+    let identification_flags = flags(train, &options.lines, &|i| {
+        first
+            .outliers
+            .binary_search(&i)
+            .is_ok()
+            .then(|| (first.standardised[i], first.pose_weights[i]))
+    })?;
+    let holdout_flags = match &holdout_world {
+        Some(h) => {
+            let z = crate::identify::standardised_source(
+                h.as_ref(),
+                kind,
+                &eps,
+                &options.identify.weights,
+                scale,
+            )?;
+            flags(h.as_ref(), &options.holdout_lines, &|i| {
+                z.get(i).filter(|z| !(**z <= threshold)).map(|&z| (z, 1.0))
+            })?
         }
-        _ => Vec::new(),
+        None => Vec::new(),
     };
     Ok(Calibration {
         registration,
@@ -211,6 +268,50 @@ pub fn calibrate<R: ErrorModel>(
             excluded,
         },
     })
+}
+
+/// `set` in the world frame (with the registration's inverse, if any).
+fn world<'a, R: ErrorModel>(
+    set: &'a dyn Samples<R>,
+    registration: Option<&Registration>,
+) -> Box<dyn Samples<R> + 'a> {
+    match registration {
+        Some(r) => Box::new(Transformed {
+            inner: set,
+            transform: r.tracker_from_world.inverse(),
+        }),
+        None => Box::new(Borrowed(set)),
+    }
+}
+
+/// A borrowed source as a boxed one.
+struct Borrowed<'a, R: ErrorModel>(&'a dyn Samples<R>);
+
+impl<R: ErrorModel> Samples<R> for Borrowed<'_, R> {
+    fn kind(&self) -> ta40_model::Measurement {
+        self.0.kind()
+    }
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    fn for_each(
+        &self,
+        f: &mut dyn FnMut(usize, Option<u64>, &crate::data::Sample<R>) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        self.0.for_each(f)
+    }
+}
+
+/// [`crate::identify::identify_with_progress`] over a source.
+fn identify_source_with_progress<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
+    let params = crate::param::Geometric {
+        observation: options.kind,
+    };
+    crate::identify::identify_source(set, &options.kind, &params, options, progress)
 }
 
 /// `huber (k = 3)`, `cauchy (c = 2.385)`, `l2`.

@@ -24,7 +24,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
-use crate::data::MeasurementSet;
+use crate::data::{MeasurementSet, Samples};
 use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
 use crate::measure::{MeasurementKind, MAX_ROWS};
 use crate::param::{Geometric, Parametrisation};
@@ -339,18 +339,11 @@ pub(crate) fn check_kind<R: ErrorModel>(
 
 /// RMS of position and orientation errors of an assembled set.
 fn rms(a: &Assembled) -> (f64, Option<f64>) {
-    let n = a.residuals.len().max(1) as f64;
-    let p = a
-        .residuals
-        .iter()
-        .map(|r| r.position.norm_squared())
-        .sum::<f64>();
-    let o = a
-        .residuals
-        .iter()
-        .map(|r| r.orientation.map(|o| o.norm_squared()))
-        .sum::<Option<f64>>();
-    ((p / n).sqrt(), o.map(|o| (o / n).sqrt()))
+    let n = a.poses.max(1) as f64;
+    (
+        (a.sum_position2 / n).sqrt(),
+        a.sum_orientation2.map(|o| (o / n).sqrt()),
+    )
 }
 
 /// Each pose's RMS standardised residual `u_i/scale` against the arm with errors `eps`
@@ -363,20 +356,31 @@ pub fn standardised<R: ErrorModel>(
     weights: &Weights,
     scale: f64,
 ) -> Result<Vec<f64>, Error> {
-    check_kind(set, kind)?;
+    standardised_source(set, kind, eps, weights, scale)
+}
+
+/// [`standardised`] over any [`Samples`].
+pub fn standardised_source<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+    weights: &Weights,
+    scale: f64,
+) -> Result<Vec<f64>, Error> {
+    check_kind(&MeasurementSet::<R>::empty(set.kind()), kind)?;
     weights.check()?;
-    Ok(set
-        .iter()
-        .map(|s| {
-            let model = R::fk_with_errors(&s.q, eps);
-            let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, weights);
-            let n = sr.rows.clamp(1, MAX_ROWS);
-            let ss: f64 = (0..n)
-                .map(|r| (sr.residual[r] * sr.weight[r]).powi(2))
-                .sum();
-            (ss / n as f64).sqrt() / scale
-        })
-        .collect())
+    let mut out = Vec::with_capacity(set.len());
+    set.for_each(&mut |_, _, s| {
+        let model = R::fk_with_errors(&s.q, eps);
+        let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, weights);
+        let n = sr.rows.clamp(1, MAX_ROWS);
+        let ss: f64 = (0..n)
+            .map(|r| (sr.residual[r] * sr.weight[r]).powi(2))
+            .sum();
+        out.push((ss / n as f64).sqrt() / scale);
+        Ok(())
+    })?;
+    Ok(out)
 }
 
 /// Identifies `ε*` from `set` (see the module documentation).
@@ -434,6 +438,21 @@ pub fn identify_with<R: ErrorModel>(
     options: &IdentifyOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Identification<R>, Error> {
+    measurement.accepts(set)?;
+    identify_source(set, measurement, params, options, progress)
+}
+
+/// [`identify_with`] over any [`Samples`]: a set in memory or a CSV file read once per
+/// linearisation ([`crate::data::CsvSource`]). Memory: the incremental QR's `p × p` factor
+/// and 16 bytes per pose (its whitened residual and robust weight, for the robust scale and
+/// the reweighting), plus the result's 16 bytes per pose (standardised residual, weight).
+pub fn identify_source<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    measurement: &dyn MeasurementKind<R>,
+    params: &dyn Parametrisation<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
     let kind = measurement.observation();
     params.check(kind)?;
     let p = params.len();
@@ -449,7 +468,9 @@ pub fn identify_with<R: ErrorModel>(
             ),
         ));
     }
-    measurement.accepts(set)?;
+    // The kind's check reads the set's kind only (an empty set of that kind stands in for a
+    // source that is not in memory).
+    measurement.accepts(&MeasurementSet::empty(set.kind()))?;
     let eval = |est: &[f64], robust: RobustLoss, scale: f64| -> Result<Assembled, Error> {
         assemble(
             set,

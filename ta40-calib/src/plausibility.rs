@@ -7,7 +7,9 @@
 //!    revolute joint more than [`FAR_BEYOND_LIMITS`] rad outside its limits (or beyond ±2π for a
 //!    joint without limits), the joints look like degrees if converting them puts nearly every
 //!    row inside (`--angle-unit deg`), otherwise they are wrong in another way. Fewer such rows
-//!    are left to the robust identification, which flags them as outliers.
+//!    are left to the robust identification, which flags them as outliers. A set of at least
+//!    [`MIN_ROWS_FOR_SPAN`] rows whose revolute joints all stay within ±2π° (0.11 rad) is an
+//!    error too (radians read as degrees, or no motion to calibrate from).
 //! 2. **length scale** ([`check_scale`], frame-independent, so before a registration): the
 //!    spread of the measured positions about their centroid against that of the nominal model's.
 //!    Small geometric errors change it by well under 1 %; a ratio near 1000, 100 or 39.4 means
@@ -20,7 +22,7 @@
 //!
 //! The medians make one corrupted row (the robust fit's business) no reason to refuse a set.
 
-use crate::data::MeasurementSet;
+use crate::data::{Sample, Samples};
 use crate::Error;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use ta40_model::{JointKind, Measurement, Robot};
@@ -30,6 +32,8 @@ pub const FAR_BEYOND_LIMITS: f64 = 0.5;
 /// Rows with a joint far outside its limits, as a fraction of all rows, that make the set
 /// implausible (fewer are outliers for the robust fit).
 pub const FAR_ROWS_FRACTION: f64 = 0.1;
+/// Sets with at least this many rows must move some revolute joint by more than 2π/180 rad.
+pub const MIN_ROWS_FOR_SPAN: usize = 10;
 /// Largest accepted ratio of measured to nominal position spread (or its inverse).
 pub const MAX_SPREAD_RATIO: f64 = 1.2;
 /// Largest accepted median position misfit of the nominal model (m).
@@ -42,14 +46,6 @@ pub const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("in", 0
 
 fn implausible(message: String) -> Error {
     Error::Implausible(message)
-}
-
-/// `line 7` (from `lines`) or `sample 5`.
-fn place(lines: &[u64], i: usize) -> String {
-    match lines.get(i) {
-        Some(l) => format!("line {l}"),
-        None => format!("sample {i}"),
-    }
 }
 
 /// How far `q` is outside the joint's range (0 inside); ±2π for a joint without limits.
@@ -70,32 +66,54 @@ fn far_joint<R: Robot>(q: &[f64], scale: f64) -> Option<(usize, f64)> {
         .map(|(k, (_, &v))| (k, v))
 }
 
-/// Check 1 (see the module documentation). `lines`: the CSV line of each sample (may be empty).
-pub fn check_joints<R: Robot>(set: &MeasurementSet<R>, lines: &[u64]) -> Result<(), Error> {
-    let far: Vec<(usize, usize, f64)> = set
-        .iter()
-        .enumerate()
-        .filter_map(|(i, s)| far_joint::<R>(s.q.as_ref(), 1.0).map(|(k, v)| (i, k, v)))
-        .collect();
+/// Check 1 (see the module documentation). `lines`: the CSV line of each sample when the
+/// source does not give it (may be empty).
+pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(), Error> {
     let n = set.len();
-    if far.is_empty() || (far.len() as f64) < FAR_ROWS_FRACTION * n as f64 {
+    let (mut far_rows, mut first, mut as_degrees, mut largest) = (0usize, None, 0usize, 0.0f64);
+    set.for_each(&mut |i, line, s| {
+        if let Some((k, v)) = far_joint::<R>(s.q.as_ref(), 1.0) {
+            far_rows += 1;
+            if first.is_none() {
+                first = Some((line.or_else(|| lines.get(i).copied()), i, k, v));
+            }
+        }
+        if far_joint::<R>(s.q.as_ref(), std::f64::consts::PI / 180.0).is_none() {
+            as_degrees += 1;
+        }
+        for (j, v) in R::joints().iter().zip(s.q.as_ref()) {
+            if j.kind == JointKind::Revolute {
+                largest = largest.max(v.abs());
+            }
+        }
+        Ok(())
+    })?;
+    // Every revolute joint within ±2π° (0.11 rad) of zero: radians read as degrees (or no motion).
+    let tiny = std::f64::consts::TAU.to_radians();
+    if n >= MIN_ROWS_FOR_SPAN && largest > 0.0 && largest < tiny {
+        return Err(implausible(format!(
+            "every revolute joint value of the {n} rows is within ±{largest:.4} rad: a \
+             calibration needs configurations spread over the workspace; if the file is in \
+             radians, do not pass --angle-unit deg"
+        )));
+    }
+    let Some((line, i, k, v)) = first else {
+        return Ok(());
+    };
+    if (far_rows as f64) < FAR_ROWS_FRACTION * n as f64 {
         return Ok(());
     }
-    let (i, k, v) = far[0];
     let joint = &R::joints()[k];
     let limits = joint
         .limits
         .map(|(lo, hi)| format!("limits [{lo:.3}, {hi:.3}] rad"))
         .unwrap_or_else(|| "no limits".into());
-    let as_degrees = set
-        .iter()
-        .filter(|s| far_joint::<R>(s.q.as_ref(), std::f64::consts::PI / 180.0).is_none())
-        .count();
+    let place = line
+        .map(|l| format!("line {l}"))
+        .unwrap_or_else(|| format!("sample {i}"));
     let example = format!(
-        "{} of {n} rows have a revolute joint more than {FAR_BEYOND_LIMITS} rad outside its \
-         limits (first: {}: q{} = {v} rad, {limits})",
-        far.len(),
-        place(lines, i),
+        "{far_rows} of {n} rows have a revolute joint more than {FAR_BEYOND_LIMITS} rad outside \
+         its limits (first: {place}: q{} = {v} rad, {limits})",
         k + 1,
     );
     if as_degrees as f64 >= 0.95 * n as f64 {
@@ -115,25 +133,31 @@ pub fn check_joints<R: Robot>(set: &MeasurementSet<R>, lines: &[u64]) -> Result<
 /// Check 2: the spread of the measured positions about their centroid over the nominal
 /// model's (rigid-invariant: no registration needed). `None` with fewer than two distinct
 /// positions.
-pub fn spread_ratio<R: Robot>(set: &MeasurementSet<R>) -> Option<f64> {
-    let n = set.len();
+pub fn spread_ratio<R: Robot>(set: &dyn Samples<R>) -> Result<Option<f64>, Error> {
+    // Two passes: the centroids, then the spreads about them (no cancellation).
+    let (mut cm, mut cn, mut n) = (Vector3::zeros(), Vector3::zeros(), 0usize);
+    set.for_each(&mut |_, _, s| {
+        cm += s.position;
+        cn += R::fk(&s.q).translation.vector;
+        n += 1;
+        Ok(())
+    })?;
     if n < 2 {
-        return None;
+        return Ok(None);
     }
-    let nominal: Vec<Vector3<f64>> = set.iter().map(|s| R::fk(&s.q).translation.vector).collect();
-    let spread = |pts: &mut dyn Iterator<Item = Vector3<f64>>, c: Vector3<f64>| {
-        pts.map(|p| (p - c).norm_squared()).sum::<f64>()
-    };
-    let cm = set.iter().map(|s| s.position).sum::<Vector3<f64>>() / n as f64;
-    let cn = nominal.iter().sum::<Vector3<f64>>() / n as f64;
-    let sm = spread(&mut set.iter().map(|s| s.position), cm);
-    let sn = spread(&mut nominal.iter().copied(), cn);
-    (sn > 0.0 && sm.is_finite()).then(|| (sm / sn).sqrt())
+    let (cm, cn) = (cm / n as f64, cn / n as f64);
+    let (mut sm, mut sn) = (0.0, 0.0);
+    set.for_each(&mut |_, _, s| {
+        sm += (s.position - cm).norm_squared();
+        sn += (R::fk(&s.q).translation.vector - cn).norm_squared();
+        Ok(())
+    })?;
+    Ok((sn > 0.0 && sm.is_finite()).then(|| (sm / sn).sqrt()))
 }
 
 /// Check 2 (see the module documentation).
-pub fn check_scale<R: Robot>(set: &MeasurementSet<R>) -> Result<(), Error> {
-    let Some(ratio) = spread_ratio(set) else {
+pub fn check_scale<R: Robot>(set: &dyn Samples<R>) -> Result<(), Error> {
+    let Some(ratio) = spread_ratio(set)? else {
         return Ok(());
     };
     if (1.0 / MAX_SPREAD_RATIO..=MAX_SPREAD_RATIO).contains(&ratio) {
@@ -173,17 +197,27 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Check 3 on data in the world frame (registered when `registered`).
 pub fn check_misfit<R: Robot>(
-    set: &MeasurementSet<R>,
+    set: &dyn Samples<R>,
     kind: Measurement,
     registered: bool,
 ) -> Result<(), Error> {
-    let poses: Vec<_> = set.iter().map(|s| (s, R::fk(&s.q))).collect();
-    let misfit = median(
-        poses
-            .iter()
-            .map(|(s, m)| (s.position - m.translation.vector).norm())
-            .collect(),
-    );
+    // Per pose: the position misfit, the orientation misfit as read and with x, y, z, w order
+    // (24 bytes per pose, for the medians).
+    let (mut position, mut measured, mut swapped) = (Vec::new(), Vec::new(), Vec::new());
+    let angle = |q: Quaternion<f64>, m: &UnitQuaternion<f64>| {
+        UnitQuaternion::from_quaternion(q).angle_to(m)
+    };
+    set.for_each(&mut |_, _, s: &Sample<R>| {
+        let m = R::fk(&s.q);
+        position.push((s.position - m.translation.vector).norm());
+        if let Some(q) = s.orientation {
+            measured.push(angle(q, &m.rotation));
+            // Written x, y, z, w under the names w, x, y, z: the stored (w, x, y, z) is (x, y, z, w).
+            swapped.push(angle(Quaternion::new(q.k, q.w, q.i, q.j), &m.rotation));
+        }
+        Ok(())
+    })?;
+    let misfit = median(position);
     if misfit > MAX_MEDIAN_MISFIT {
         return Err(implausible(if registered {
             format!(
@@ -202,24 +236,14 @@ pub fn check_misfit<R: Robot>(
     if kind != Measurement::Pose {
         return Ok(());
     }
-    let angle = |q: Quaternion<f64>, m: &UnitQuaternion<f64>| {
-        UnitQuaternion::from_quaternion(q).angle_to(m)
-    };
-    let measured: Vec<_> = poses
-        .iter()
-        .filter_map(|(s, m)| s.orientation.map(|q| (q, m.rotation)))
-        .collect();
-    let misfit = median(measured.iter().map(|(q, m)| angle(*q, m)).collect());
+    if measured.is_empty() {
+        return Ok(());
+    }
+    let misfit = median(measured);
     if misfit <= MAX_MEDIAN_ANGLE {
         return Ok(());
     }
-    // Written x, y, z, w under the names w, x, y, z: the stored (w, x, y, z) is (x, y, z, w).
-    let swapped = median(
-        measured
-            .iter()
-            .map(|(q, m)| angle(Quaternion::new(q.k, q.w, q.i, q.j), m))
-            .collect(),
-    );
+    let swapped = median(swapped);
     let hint = if swapped <= MAX_MEDIAN_ANGLE {
         format!(
             "the quaternions look written in x, y, z, w order (read that way, the median misfit \
@@ -236,7 +260,7 @@ pub fn check_misfit<R: Robot>(
 
 /// Checks 1 and 2 (before any registration).
 pub fn check_before_registration<R: Robot>(
-    set: &MeasurementSet<R>,
+    set: &dyn Samples<R>,
     lines: &[u64],
 ) -> Result<(), Error> {
     check_joints(set, lines)?;

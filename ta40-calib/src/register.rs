@@ -129,6 +129,21 @@ pub fn register<R: Robot>(set: &MeasurementSet<R>) -> Result<Registration, Error
     })
 }
 
+/// [`register`] over any [`crate::data::Samples`] (the points are held: 48 bytes per pose).
+pub fn register_source<R: Robot>(set: &dyn crate::data::Samples<R>) -> Result<Registration, Error> {
+    let (mut nominal, mut measured) = (Vec::new(), Vec::new());
+    set.for_each(&mut |_, _, s| {
+        nominal.push(R::fk(&s.q).translation.vector);
+        measured.push(s.position);
+        Ok(())
+    })?;
+    let fit = fit_rigid(&nominal, &measured)?;
+    Ok(Registration {
+        tracker_from_world: fit.transform,
+        fit,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

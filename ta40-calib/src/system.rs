@@ -10,7 +10,7 @@
 //! the singular values for the diagnostics and `(GᵀG)⁻¹ = D⁻¹·V·S⁻²·Vᵀ·D⁻¹` — never an explicit
 //! inverse of the normal matrix.
 
-use crate::data::{MeasurementSet, Sample};
+use crate::data::{Sample, Samples};
 use crate::measure::{MeasurementKind, SampleRows, MAX_ROWS};
 use crate::param::Parametrisation;
 use crate::qr::{IncrementalQr, Triangular};
@@ -78,7 +78,12 @@ pub enum ColumnScaling {
 /// A set evaluated at one estimate: residuals, costs and (optionally) the factor.
 pub(crate) struct Assembled {
     pub tri: Option<Triangular>,
-    pub residuals: Vec<Residual>,
+    /// Poses evaluated.
+    pub poses: usize,
+    /// `Σ‖Δp‖²` over the poses (m²).
+    pub sum_position2: f64,
+    /// `Σ‖δφ‖²` (rad²) when every pose has an orientation residual.
+    pub sum_orientation2: Option<f64>,
     /// Robust weight of each pose (all 1 without a robust loss).
     pub pose_weights: Vec<f64>,
     /// Whitened RMS residual `u_i = sqrt(‖W·ΔX_i‖²/rows)` of each pose (before the scale).
@@ -99,7 +104,7 @@ pub(crate) struct Assembled {
 /// (`scale`: the robust σ in units of the declared σ, see [`crate::robust::robust_scale`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble<R: ErrorModel>(
-    set: &MeasurementSet<R>,
+    set: &dyn Samples<R>,
     kind: &dyn MeasurementKind<R>,
     params: &dyn Parametrisation<R>,
     theta: &[f64],
@@ -146,11 +151,11 @@ pub(crate) fn assemble<R: ErrorModel>(
         Some(expand(&red)?)
     };
     let mut qr = jacobian.then(|| IncrementalQr::new(m));
-    let mut residuals = Vec::with_capacity(set.len());
+    let (mut poses, mut sum_position2, mut sum_orientation2) = (0, 0.0, Some(0.0));
     let mut pose_weights = Vec::with_capacity(set.len());
     let mut us = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
-    for s in set.iter() {
+    set.for_each(&mut |_, _, s| {
         let eps = match &fixed_eps {
             Some(e) => *e,
             None => {
@@ -196,10 +201,17 @@ pub(crate) fn assemble<R: ErrorModel>(
                 ),
             }
         }
-        residuals.push(kind.residual(s, &model));
+        let res: Residual = kind.residual(s, &model);
+        poses += 1;
+        sum_position2 += res.position.norm_squared();
+        sum_orientation2 = match (sum_orientation2, res.orientation) {
+            (Some(t), Some(o)) => Some(t + o.norm_squared()),
+            _ => None,
+        };
         pose_weights.push(w);
         us.push(u);
-    }
+        Ok(())
+    })?;
     for prior in params.priors() {
         let r = (prior.value - theta[prior.index]) / prior.sigma;
         cost += r * r;
@@ -212,7 +224,9 @@ pub(crate) fn assemble<R: ErrorModel>(
     }
     Ok(Assembled {
         tri: qr.map(IncrementalQr::finish),
-        residuals,
+        poses,
+        sum_position2,
+        sum_orientation2: sum_orientation2.filter(|_| poses > 0),
         pose_weights,
         u: us,
         rows_per_sample: kind.rows(),

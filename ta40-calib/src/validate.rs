@@ -4,7 +4,7 @@
 //! Evaluate on poses that were not used for identification: the identification set's own
 //! residuals shrink with every added parameter, held-out residuals do not.
 
-use crate::data::MeasurementSet;
+use crate::data::{MeasurementSet, Samples};
 use crate::identify::{check_kind, identify, IdentifyOptions};
 use crate::output::{self, Overwrite};
 use crate::residual::Residual;
@@ -104,6 +104,77 @@ pub fn compare<R: ErrorModel>(
         kind,
         before: evaluate(set, kind, &R::Errors::zeros())?,
         after: evaluate(set, kind, eps)?,
+    })
+}
+
+/// Running RMS / mean / max of non-negative values.
+#[derive(Default, Clone, Copy)]
+struct Accumulator {
+    n: usize,
+    sum: f64,
+    sum2: f64,
+    max: f64,
+}
+
+impl Accumulator {
+    fn add(&mut self, v: f64) {
+        self.n += 1;
+        self.sum += v;
+        self.sum2 += v * v;
+        self.max = self.max.max(v);
+    }
+    fn stat(&self) -> Stat {
+        let d = self.n.max(1) as f64;
+        Stat {
+            rms: (self.sum2 / d).sqrt(),
+            mean: self.sum / d,
+            max: self.max,
+        }
+    }
+}
+
+/// [`compare`] over any [`Samples`] in one pass; with `per_pose` false the residual tables stay
+/// empty (only the statistics: memory independent of the number of poses).
+pub fn compare_source<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: Measurement,
+    eps: &R::Errors,
+    per_pose: bool,
+) -> Result<Comparison, Error> {
+    check_kind(&MeasurementSet::<R>::empty(set.kind()), kind)?;
+    let zero = R::Errors::zeros();
+    let mut acc = [[Accumulator::default(); 2]; 2];
+    let mut has_o = [true; 2];
+    let mut tables = [Vec::new(), Vec::new()];
+    let mut n = 0;
+    set.for_each(&mut |_, _, s| {
+        n += 1;
+        for (k, e) in [&zero, eps].into_iter().enumerate() {
+            let r = Residual::of(s, kind, &R::fk_with_errors(&s.q, e));
+            acc[k][0].add(r.position_error());
+            match r.orientation_error() {
+                Some(o) => acc[k][1].add(o),
+                None => has_o[k] = false,
+            }
+            if per_pose {
+                tables[k].push(r);
+            }
+        }
+        Ok(())
+    })?;
+    let [before, after] = tables;
+    let eval = |k: usize, residuals: Vec<Residual>| Evaluation {
+        residuals,
+        stats: ErrorStats {
+            poses: n,
+            position: acc[k][0].stat(),
+            orientation: (has_o[k] && n > 0).then(|| acc[k][1].stat()),
+        },
+    };
+    Ok(Comparison {
+        kind,
+        before: eval(0, before),
+        after: eval(1, after),
     })
 }
 

@@ -197,9 +197,10 @@ fn a_closed_stdout_or_stderr_never_panics_nor_loses_files() {
     let scripts = [
         ("\"$B\" calibrate --data m.csv --out a | true", "a"),
         ("\"$B\" calibrate --data m.csv --out b | head -1", "b"),
-        // The frame warning goes to a closed stderr, the table to a closed stdout.
+        // The frame warning (tracker data without --register, checks off) goes to a closed
+        // stderr, the table to a closed stdout.
         (
-            "(\"$B\" calibrate --data t.csv --out c 2>&1; echo $? > c.status) | true",
+            "(\"$B\" calibrate --data t.csv --out c --no-plausibility 2>&1; echo $? > c.status) | true",
             "c",
         ),
         ("\"$B\" demo --poses 40 --holdout 10 --out d | true", "d"),

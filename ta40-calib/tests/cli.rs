@@ -279,9 +279,24 @@ fn tracker_frame_data_is_registered() {
         ],
         cwd,
     );
-    // Without --register: calibrated all the same (E_0 absorbs the tracker transform), with a
+    // Without --register: the nominal model misses the data by metres, an error that names the
+    // fix (issue 11: plausibility before identification); nothing is written.
+    let err = fails(&["calibrate", "--data", "t.csv", "--out", "raw"], cwd, 1);
+    assert!(err.contains("pass --register"), "{err}");
+    assert!(!cwd.join("raw").exists());
+    // --no-plausibility calibrates all the same (E_0 absorbs the tracker transform), with a
     // warning.
-    let (code, _, err) = run(&["calibrate", "--data", "t.csv", "--out", "raw"], cwd);
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "t.csv",
+            "--out",
+            "raw",
+            "--no-plausibility",
+        ],
+        cwd,
+    );
     assert_eq!(code, 0);
     assert!(err.contains("--register"), "{err}");
     let out = ok(

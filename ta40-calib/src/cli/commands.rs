@@ -228,10 +228,13 @@ pub(super) fn write_outputs<R: ErrorModel>(
     let p = name("calibrated.urdf");
     write_urdf::<R>(&model, dir.join(&p), never)?;
     files.push(p);
-    let p = name("residuals_identification.csv");
-    c.training.write_csv(dir.join(&p), never)?;
-    files.push(p);
-    if let Some(h) = &c.holdout {
+    // Streamed data keeps no per-pose tables: no residual CSVs.
+    if !c.training.after.residuals.is_empty() {
+        let p = name("residuals_identification.csv");
+        c.training.write_csv(dir.join(&p), never)?;
+        files.push(p);
+    }
+    if let Some(h) = c.holdout.as_ref().filter(|h| !h.after.residuals.is_empty()) {
         let p = name("residuals_holdout.csv");
         h.write_csv(dir.join(&p), never)?;
         files.push(p);
@@ -354,11 +357,119 @@ pub(super) fn simulate<R: ErrorModel>(
     Ok(())
 }
 
+/// Whether `calibrate` streams its data (see [`CalibrateArgs::stream`]).
+fn streams(a: &CalibrateArgs) -> bool {
+    a.stream
+        || std::fs::metadata(&a.data)
+            .map(|m| m.len() > a.stream_above.saturating_mul(1 << 20))
+            .unwrap_or(false)
+}
+
+/// Opens a CSV for streaming (warnings on stderr); no data rows is an error.
+fn open_source<R: ErrorModel>(
+    path: &Path,
+    units: &UnitArgs,
+) -> Result<crate::data::CsvSource<R>, CliError> {
+    let (m, r) = units.factors();
+    let src = crate::data::CsvSource::<R>::open(path, m, r)?;
+    if crate::data::Samples::is_empty(&src) {
+        return Err(CliError::Usage(format!(
+            "{}: no measurements: the file has no data rows after its header",
+            path.display()
+        )));
+    }
+    warn_limits(path, &src.warnings);
+    if src.warning_count > src.warnings.len() {
+        tell!(
+            "warning: {}: {} more joint values outside their limits",
+            path.display(),
+            src.warning_count - src.warnings.len()
+        );
+    }
+    Ok(src)
+}
+
+/// `calibrate` on streamed files.
+fn calibrate_streamed<R: ErrorModel>(
+    a: &CalibrateArgs,
+    identify: IdentifyOptions,
+    progress: Progress,
+) -> Result<(), CliError> {
+    use crate::data::Samples;
+    let data = open_source::<R>(&a.data, &a.units)?;
+    let holdout = a
+        .holdout
+        .as_deref()
+        .map(|h| open_source::<R>(h, &a.units))
+        .transpose()?;
+    let kind = if a.position_only {
+        Measurement::Position
+    } else {
+        data.kind()
+    };
+    let truth = a
+        .truth
+        .as_deref()
+        .map(|p| GroundTruth::read_yaml(p).map_err(CliError::from))
+        .transpose()?
+        .map(|t| truth_for::<R>(&t, kind))
+        .transpose()?;
+    if !a.no_plausibility {
+        if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
+            crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
+        }
+    }
+    let options = CalibrationOptions {
+        identify: IdentifyOptions { kind, ..identify },
+        register: a.register,
+        exclude_outliers: a.solver.exclude_outliers,
+        plausibility: !a.no_plausibility,
+        ..CalibrationOptions::default()
+    };
+    let pb = progress.iterations(options.identify.max_iterations);
+    let c = crate::calibrate::calibrate_source(
+        &data,
+        holdout.as_ref().map(|h| h as &dyn Samples<R>),
+        &options,
+        false,
+        &mut |r| show_iteration(&pb, r),
+    );
+    pb.finish_and_clear();
+    let c = c.map_err(|e| in_file(&a.data, e))?;
+    let mut facts = vec![(
+        "data".to_string(),
+        format!("{} (streamed, {} poses)", a.data.display(), data.len()),
+    )];
+    if let Some(h) = &a.holdout {
+        facts.push(("held-out data".into(), h.display().to_string()));
+    }
+    let ctx = ReportContext {
+        title: None,
+        facts,
+        truth,
+    };
+    let staging = StagingDir::new(&a.out)?;
+    let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
+    let dir = staging.commit()?;
+    super::console::out(format_args!("{}", c.summary_table()));
+    say!(
+        "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
+        a.data.display(),
+        data.passes()
+    );
+    print_files(&dir, &files);
+    Ok(())
+}
+
 pub(super) fn calibrate<R: ErrorModel>(
     a: &CalibrateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
     check_out_dir(&a.out)?;
+    if streams(a) {
+        let identify = identify_options(Measurement::Pose, &a.solver)?;
+        return calibrate_streamed::<R>(a, identify, progress);
+    }
     let identify = identify_options(Measurement::Pose, &a.solver)?;
     let (data, lines) = read_set_lines::<R>(&a.data, &a.units)?;
     let (holdout, holdout_lines) = match a.holdout.as_deref() {
@@ -420,7 +531,7 @@ pub(super) fn calibrate<R: ErrorModel>(
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
     let before = c.training.before.stats.position.rms;
-    if !a.register && before > SUSPECT_FRAME_RMS {
+    if a.no_plausibility && !a.register && before > SUSPECT_FRAME_RMS {
         tell!(
             "warning: the nominal model misses the data by {before:.3} m RMS: if it is in a \
              tracker's frame, calibrate with --register (without it the base error E_0 holds \

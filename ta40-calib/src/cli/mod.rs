@@ -360,6 +360,14 @@ pub struct CalibrateArgs {
     /// small geometric error explains)
     #[arg(long)]
     pub no_plausibility: bool,
+    /// Stream the CSV files (read again for every pass) instead of loading them: memory
+    /// independent of the number of poses; no per-pose residual CSVs or charts. Automatic for a
+    /// data file larger than --stream-above
+    #[arg(long)]
+    pub stream: bool,
+    /// Data files larger than this (MiB) are streamed
+    #[arg(long, default_value_t = 64, value_name = "MIB")]
+    pub stream_above: u64,
 }
 
 /// `validate`.

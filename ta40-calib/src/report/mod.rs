@@ -276,41 +276,45 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         );
     }
 
-    // Per-pose errors and histograms.
-    h.push_str("<h2>Per-pose errors</h2>\n");
-    for (name, cmp) in &sets {
-        let [(pb, pa), (ob, oa)] = per_pose_values(cmp);
-        h.push_str(&plots::per_pose(
-            &format!("{name}: position error per pose, before (red) and after (blue)"),
+    // Per-pose errors and histograms (not for data streamed from a file).
+    if c.training.after.residuals.is_empty() {
+        h.push_str("<p class=\"note\">The data was streamed from its file: no per-pose charts (the statistics above cover every pose).</p>\n");
+    } else {
+        h.push_str("<h2>Per-pose errors</h2>\n");
+        for (name, cmp) in &sets {
+            let [(pb, pa), (ob, oa)] = per_pose_values(cmp);
+            h.push_str(&plots::per_pose(
+                &format!("{name}: position error per pose, before (red) and after (blue)"),
+                "µm",
+                &pb,
+                &pa,
+            ));
+            if !ob.is_empty() && !oa.is_empty() {
+                h.push_str(&plots::per_pose(
+                    &format!("{name}: orientation error per pose, before (red) and after (blue)"),
+                    "µrad",
+                    &ob,
+                    &oa,
+                ));
+            }
+        }
+        h.push_str("<h2>Error histograms</h2>\n");
+        let (hname, hcmp) = sets.last().expect("the identification set is always there");
+        let [(pb, pa), (ob, oa)] = per_pose_values(hcmp);
+        h.push_str(&plots::histograms(
+            &format!("{hname}, position"),
             "µm",
             &pb,
             &pa,
         ));
         if !ob.is_empty() && !oa.is_empty() {
-            h.push_str(&plots::per_pose(
-                &format!("{name}: orientation error per pose, before (red) and after (blue)"),
+            h.push_str(&plots::histograms(
+                &format!("{hname}, orientation"),
                 "µrad",
                 &ob,
                 &oa,
             ));
         }
-    }
-    h.push_str("<h2>Error histograms</h2>\n");
-    let (hname, hcmp) = sets.last().expect("the identification set is always there");
-    let [(pb, pa), (ob, oa)] = per_pose_values(hcmp);
-    h.push_str(&plots::histograms(
-        &format!("{hname}, position"),
-        "µm",
-        &pb,
-        &pa,
-    ));
-    if !ob.is_empty() && !oa.is_empty() {
-        h.push_str(&plots::histograms(
-            &format!("{hname}, orientation"),
-            "µrad",
-            &ob,
-            &oa,
-        ));
     }
 
     // Parameters.

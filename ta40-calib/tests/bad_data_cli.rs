@@ -1,0 +1,314 @@
+//! Issue 11 on the command line: bad campaign data never gives a silently wrong calibration.
+//! One corrupted row is flagged by its line and leaves the held-out result within 1.2× the
+//! clean one; data in millimetres or joints in degrees are errors naming the unit, and the unit
+//! flags convert them to the clean result. The binary is spawned as a user runs it.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Exit status, stdout, stderr (never a panic).
+fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs");
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
+    (o.status.code().unwrap_or(-1), out, err)
+}
+
+#[track_caller]
+fn ok(args: &[&str], cwd: &Path) -> String {
+    let (code, out, err) = run(args, cwd);
+    assert_eq!(code, 0, "{args:?}:\n{out}\n{err}");
+    out
+}
+
+/// An identification set (200 poses) and a clean held-out set (100) of one simulated arm.
+fn campaign(cwd: &Path) {
+    ok(&["simulate", "--poses", "200", "--out", "t.csv"], cwd);
+    ok(
+        &[
+            "simulate", "--poses", "100", "--stream", "1", "--out", "h.csv",
+        ],
+        cwd,
+    );
+}
+
+/// The held-out RMS position error after calibration (µm) from the summary table.
+fn holdout_after(out: &str) -> f64 {
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("held-out after"))
+        .unwrap_or_else(|| panic!("no held-out row in\n{out}"));
+    line.split_whitespace().nth(3).unwrap().parse().unwrap()
+}
+
+fn calibrate(cwd: &Path, data: &str, out: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
+        "calibrate",
+        "--data",
+        data,
+        "--holdout",
+        "h.csv",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    run(&args, cwd)
+}
+
+/// `t.csv` with one field of data line `row` (0-based after the header) replaced.
+fn corrupt(cwd: &Path, name: &str, row: usize, column: &str, f: impl Fn(f64) -> f64) -> u64 {
+    let text = std::fs::read_to_string(cwd.join("t.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let col = lines[0].split(',').position(|c| c == column).unwrap();
+    let mut fields: Vec<String> = lines[row + 1].split(',').map(str::to_string).collect();
+    fields[col] = format!("{:?}", f(fields[col].parse().unwrap()));
+    lines[row + 1] = fields.join(",");
+    std::fs::write(cwd.join(name), lines.join("\n") + "\n").unwrap();
+    row as u64 + 2
+}
+
+/// Every numeric field of the named columns transformed.
+fn rewrite(cwd: &Path, name: &str, columns: &[&str], f: impl Fn(f64) -> f64) {
+    let text = std::fs::read_to_string(cwd.join("t.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let cols: Vec<usize> = header
+        .split(',')
+        .enumerate()
+        .filter(|(_, c)| columns.contains(c))
+        .map(|(i, _)| i)
+        .collect();
+    let mut out = vec![header.to_string()];
+    for l in lines {
+        let fields: Vec<String> = l
+            .split(',')
+            .enumerate()
+            .map(|(i, v)| {
+                if cols.contains(&i) {
+                    format!("{:?}", f(v.parse().unwrap()))
+                } else {
+                    v.to_string()
+                }
+            })
+            .collect();
+        out.push(fields.join(","));
+    }
+    std::fs::write(cwd.join(name), out.join("\n") + "\n").unwrap();
+}
+
+#[test]
+fn one_corrupted_row_is_flagged_by_line_and_does_not_spoil_the_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let (code, out, err) = calibrate(cwd, "t.csv", "clean", &[]);
+    assert_eq!(code, 0, "{err}");
+    let clean = holdout_after(&out);
+    assert!(out.contains("outliers: 0 of 200"), "{out}");
+
+    for (name, column, f) in [
+        (
+            "y.csv",
+            "y",
+            Box::new(|v: f64| v + 0.1) as Box<dyn Fn(f64) -> f64>,
+        ),
+        ("q2.csv", "q2", Box::new(|_| 100.0)),
+    ] {
+        let line = corrupt(cwd, name, 57, column, f);
+        let dir = format!("out_{column}");
+        let (code, out, err) = calibrate(cwd, name, &dir, &[]);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert!(
+            out.contains(&format!("outliers: 1 of 200 identification poses flagged"))
+                && out.contains(&format!(": line {line} (")),
+            "{name}: {out}"
+        );
+        let after = holdout_after(&out);
+        assert!(
+            after <= 1.2 * clean,
+            "{name}: held-out {after} µm, clean {clean} µm"
+        );
+        // The CSV names the same line, and the report lists it.
+        let csv = std::fs::read_to_string(cwd.join(&dir).join("outliers.csv")).unwrap();
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), 2, "{csv}");
+        assert!(
+            rows[1].starts_with(&format!("identification,{line},57,")),
+            "{csv}"
+        );
+        let html = std::fs::read_to_string(cwd.join(&dir).join("report.html")).unwrap();
+        assert!(html.contains(&format!(">line {line}</td>")), "{name}");
+        // Least squares, asked for, is spoilt by the same row (the issue's finding).
+        let (code, out, _) = calibrate(cwd, name, &format!("l2_{column}"), &["--loss", "l2"]);
+        assert_eq!(code, 0);
+        assert!(holdout_after(&out) > 10.0 * clean, "{name}: {out}");
+        // The flag does not depend on the loss.
+        assert!(out.contains(&format!(": line {line} (")), "{name}: {out}");
+    }
+}
+
+#[test]
+fn exclude_outliers_and_thresholds_on_the_command_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let line = corrupt(cwd, "y.csv", 10, "y", |v| v + 0.1);
+    let (code, out, err) = calibrate(
+        cwd,
+        "y.csv",
+        "ex",
+        &["--exclude-outliers", "--loss", "cauchy"],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("from 199 poses"), "{out}");
+    assert!(
+        out.contains(&format!("line {line} (")) && out.contains("excluded"),
+        "{out}"
+    );
+    for bad in ["0", "-1", "nan", "inf"] {
+        let arg = format!("--outlier-threshold={bad}");
+        let (code, _, err) = calibrate(cwd, "y.csv", "bad", &[&arg]);
+        assert_ne!(code, 0, "{bad}");
+        assert!(err.contains("outlier"), "{bad}: {err}");
+        assert!(!cwd.join("bad").exists());
+    }
+    let (code, _, err) = calibrate(cwd, "y.csv", "bad", &["--loss", "tukey"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn millimetres_are_an_error_naming_mm_and_convert_to_the_clean_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let (_, out, _) = calibrate(cwd, "t.csv", "clean", &[]);
+    let clean = holdout_after(&out);
+    rewrite(cwd, "mm.csv", &["x", "y", "z", "sigma_p"], |v| v * 1000.0);
+    // The held-out set in metres, the identification set in mm: one file at a time.
+    let (code, out, err) = run(&["calibrate", "--data", "mm.csv", "--out", "o"], cwd);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        err.contains("millimetres") && err.contains("--length-unit mm"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!cwd.join("o").exists());
+    // Converted on load: the clean result (the same numbers up to rounding of ×1000/1000).
+    rewrite_file(cwd, "h.csv", "hmm.csv", &["x", "y", "z", "sigma_p"], |v| {
+        v * 1000.0
+    });
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "mm.csv",
+            "--holdout",
+            "hmm.csv",
+            "--out",
+            "mm",
+            "--length-unit",
+            "mm",
+        ],
+        cwd,
+    );
+    let after = holdout_after(&out);
+    assert!((after - clean).abs() <= 0.1, "{after} vs {clean}");
+    // Metres declared as millimetres: an error too.
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "t.csv",
+            "--out",
+            "o",
+            "--length-unit",
+            "mm",
+        ],
+        cwd,
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("converted twice"), "{err}");
+}
+
+#[test]
+fn degrees_are_a_clear_error_and_convert_with_angle_unit_deg() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let (_, out, _) = calibrate(cwd, "t.csv", "clean", &[]);
+    let clean = holdout_after(&out);
+    let q = ["q1", "q2", "q3", "q4", "q5", "q6"];
+    rewrite(cwd, "deg.csv", &q, f64::to_degrees);
+    let (code, out, err) = run(&["calibrate", "--data", "deg.csv", "--out", "o"], cwd);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        err.contains("look like degrees") && err.contains("--angle-unit deg"),
+        "{err}"
+    );
+    assert_eq!(
+        err.lines().count(),
+        1,
+        "no joint-limit warnings on top: {err}"
+    );
+    rewrite_file(cwd, "h.csv", "hdeg.csv", &q, f64::to_degrees);
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "deg.csv",
+            "--holdout",
+            "hdeg.csv",
+            "--out",
+            "deg",
+            "--angle-unit",
+            "deg",
+        ],
+        cwd,
+    );
+    assert!((holdout_after(&out) - clean).abs() <= 0.1, "{out}");
+    // Radians declared as degrees: every joint within ±6.3°, an error.
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "t.csv",
+            "--out",
+            "o",
+            "--angle-unit",
+            "deg",
+        ],
+        cwd,
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("--angle-unit deg"), "{err}");
+    // validate converts too.
+    let out = ok(
+        &[
+            "validate",
+            "--model",
+            "clean/calibrated.yaml",
+            "--data",
+            "hdeg.csv",
+            "--angle-unit",
+            "deg",
+        ],
+        cwd,
+    );
+    assert!(out.contains("after"), "{out}");
+}
+
+/// Like [`rewrite`] for another source file.
+fn rewrite_file(cwd: &Path, from: &str, to: &str, columns: &[&str], f: impl Fn(f64) -> f64) {
+    let tmp = cwd.join(".t.csv.orig");
+    std::fs::rename(cwd.join("t.csv"), &tmp).unwrap();
+    std::fs::copy(cwd.join(from), cwd.join("t.csv")).unwrap();
+    rewrite(cwd, to, columns, f);
+    std::fs::rename(&tmp, cwd.join("t.csv")).unwrap();
+}
