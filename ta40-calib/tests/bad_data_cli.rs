@@ -312,3 +312,66 @@ fn rewrite_file(cwd: &Path, from: &str, to: &str, columns: &[&str], f: impl Fn(f
     rewrite(cwd, to, columns, f);
     std::fs::rename(&tmp, cwd.join("t.csv")).unwrap();
 }
+
+/// `--stream` (read the file again per pass, memory independent of its length): the same
+/// model as in memory, outliers flagged by line, no per-pose residual CSVs; a bad line is an
+/// error naming it before any identification; `--stream-above 0` streams automatically.
+#[test]
+fn streamed_calibration_equals_the_in_memory_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let line = corrupt(cwd, "y.csv", 120, "y", |v| v + 0.1);
+    let (code, mem, err) = calibrate(cwd, "y.csv", "mem", &[]);
+    assert_eq!(code, 0, "{err}");
+    for (dir, flags) in [
+        ("st", &["--stream"][..]),
+        ("auto", &["--stream-above", "0"][..]),
+    ] {
+        let (code, out, err) = calibrate(cwd, "y.csv", dir, flags);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("passes over the file"), "{out}");
+        assert!(out.contains(&format!(": line {line} (")), "{out}");
+        assert_eq!(holdout_after(&out), holdout_after(&mem));
+        let read = |d: &str, f: &str| std::fs::read_to_string(cwd.join(d).join(f)).unwrap();
+        assert_eq!(read("mem", "calibrated.yaml"), read(dir, "calibrated.yaml"));
+        assert_eq!(read("mem", "outliers.csv"), read(dir, "outliers.csv"));
+        assert!(!cwd.join(dir).join("residuals_identification.csv").exists());
+        assert!(cwd
+            .join("mem")
+            .join("residuals_identification.csv")
+            .exists());
+    }
+    // A malformed line deep in a streamed file: its line, nothing written.
+    let text = std::fs::read_to_string(cwd.join("t.csv")).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines[150] = "1,2,3";
+    std::fs::write(cwd.join("bad.csv"), lines.join("\n") + "\n").unwrap();
+    let (code, _, err) = calibrate(cwd, "bad.csv", "bad", &["--stream"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("bad.csv: line 151: 3 fields"), "{err}");
+    assert!(!cwd.join("bad").exists());
+    // Units and plausibility apply to streamed files as well.
+    rewrite(cwd, "mm.csv", &["x", "y", "z", "sigma_p"], |v| v * 1000.0);
+    let (code, _, err) = run(
+        &["calibrate", "--data", "mm.csv", "--out", "o", "--stream"],
+        cwd,
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("--length-unit mm"), "{err}");
+    let (code, out, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "mm.csv",
+            "--out",
+            "o",
+            "--stream",
+            "--length-unit",
+            "mm",
+        ],
+        cwd,
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("outliers: 0 of 200"), "{out}");
+}
