@@ -150,10 +150,7 @@ impl<R: ErrorModel> Samples<R> for Without<'_, R> {
     fn len(&self) -> usize {
         self.inner.len() - self.skip.len()
     }
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &crate::data::Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error> {
+    fn for_each(&self, f: &mut crate::data::Visitor<'_, R>) -> Result<(), Error> {
         let mut k = 0;
         self.inner.for_each(&mut |i, line, s| {
             if self.skip.binary_search(&i).is_ok() {
@@ -248,7 +245,9 @@ pub fn calibrate_source<R: ErrorModel>(
                 scale,
             )?;
             flags(h.as_ref(), &options.holdout_lines, &|i| {
-                z.get(i).filter(|z| !(**z <= threshold)).map(|&z| (z, 1.0))
+                z.get(i)
+                    .filter(|z| z.is_nan() || **z > threshold)
+                    .map(|&z| (z, 1.0))
             })?
         }
         None => Vec::new(),
@@ -294,10 +293,7 @@ impl<R: ErrorModel> Samples<R> for Borrowed<'_, R> {
     fn len(&self) -> usize {
         self.0.len()
     }
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &crate::data::Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error> {
+    fn for_each(&self, f: &mut crate::data::Visitor<'_, R>) -> Result<(), Error> {
         self.0.for_each(f)
     }
 }

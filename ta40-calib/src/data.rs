@@ -804,6 +804,9 @@ fn parse_number(field: &[u8], column: &str) -> Result<f64, DataErrorKind> {
     Ok(v)
 }
 
+/// What [`Samples::for_each`] calls: `(index, line, sample)`.
+pub type Visitor<'f, R> = dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error> + 'f;
+
 /// Samples read in passes: a set in memory ([`MeasurementSet`]) or a CSV file read again per
 /// pass ([`CsvSource`]), so that the identification's memory does not grow with the file.
 pub trait Samples<R: Robot> {
@@ -817,10 +820,7 @@ pub trait Samples<R: Robot> {
     }
     /// Calls `f(index, line, sample)` for every sample in order (`line`: its CSV line, when
     /// known); stops at the first error.
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error>;
+    fn for_each(&self, f: &mut Visitor<'_, R>) -> Result<(), Error>;
 }
 
 impl<R: Robot> Samples<R> for MeasurementSet<R> {
@@ -830,10 +830,7 @@ impl<R: Robot> Samples<R> for MeasurementSet<R> {
     fn len(&self) -> usize {
         self.samples.len()
     }
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error> {
+    fn for_each(&self, f: &mut Visitor<'_, R>) -> Result<(), Error> {
         for (i, s) in self.samples.iter().enumerate() {
             f(i, None, s)?;
         }
@@ -854,10 +851,7 @@ impl<R: Robot> Samples<R> for Transformed<'_, R> {
     fn len(&self) -> usize {
         self.inner.len()
     }
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error> {
+    fn for_each(&self, f: &mut Visitor<'_, R>) -> Result<(), Error> {
         let t = self.transform;
         self.inner.for_each(&mut |i, line, s| {
             let moved = Sample {
@@ -919,11 +913,7 @@ impl<R: Robot> CsvSource<R> {
     }
 
     /// One pass; with `first`, also the kind, the count and the warnings.
-    fn pass(
-        &mut self,
-        f: &mut dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error>,
-        first: bool,
-    ) -> Result<(Measurement, usize), Error> {
+    fn pass(&mut self, f: &mut Visitor<'_, R>, first: bool) -> Result<(Measurement, usize), Error> {
         let mut warnings = Vec::new();
         let mut count = 0;
         let out = self.read(&mut |i, line, s| {
@@ -944,6 +934,7 @@ impl<R: Robot> CsvSource<R> {
         Ok(out)
     }
 
+    #[allow(clippy::type_complexity)]
     fn read(
         &self,
         f: &mut dyn FnMut(usize, u64, &Sample<R>) -> Result<(), Error>,
@@ -1018,10 +1009,7 @@ impl<R: Robot> Samples<R> for CsvSource<R> {
     fn len(&self) -> usize {
         self.len
     }
-    fn for_each(
-        &self,
-        f: &mut dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<(), Error>,
-    ) -> Result<(), Error> {
+    fn for_each(&self, f: &mut Visitor<'_, R>) -> Result<(), Error> {
         self.read(&mut |i, line, s| f(i, Some(line), s)).map(|_| ())
     }
 }

@@ -667,7 +667,7 @@ pub fn identify_source<R: ErrorModel>(
     let outliers: Vec<usize> = standardised
         .iter()
         .enumerate()
-        .filter(|(_, z)| !(**z <= options.outlier_threshold))
+        .filter(|(_, z)| z.is_nan() || **z > options.outlier_threshold)
         .map(|(i, _)| i)
         .collect();
     // σ̂ from the poses within the threshold, unweighted (the least-squares σ̂ when none is

@@ -126,7 +126,7 @@ fn one_corrupted_row_is_flagged_by_line_and_does_not_spoil_the_result() {
         let (code, out, err) = calibrate(cwd, name, &dir, &[]);
         assert_eq!(code, 0, "{name}: {err}");
         assert!(
-            out.contains(&format!("outliers: 1 of 200 identification poses flagged"))
+            out.contains("outliers: 1 of 200 identification poses flagged")
                 && out.contains(&format!(": line {line} (")),
             "{name}: {out}"
         );

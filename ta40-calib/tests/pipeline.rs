@@ -243,8 +243,9 @@ fn calibrate_end_to_end_with_registration() {
     assert!(h.after.stats.position.rms <= 1.5 * 3f64.sqrt() * NOISE);
     let table = c.summary_table();
     eprintln!("{table}");
-    assert_eq!(table.lines().count(), 6);
+    assert_eq!(table.lines().count(), 7);
     assert!(table.contains("held-out after"));
+    assert!(table.contains("outliers: 0 of 120 identification poses flagged"));
     let model = c.model().unwrap();
     assert!(model.registration.is_some());
     model.check::<Ta40>().unwrap();

@@ -142,7 +142,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     let truth = ground_truth(&sim, &train, progress)?;
 
     let options = CalibrationOptions {
-        identify: identify,
+        identify,
         register: registered,
         exclude_outliers: a.solver.exclude_outliers,
         // identification.csv: a header, then one line per pose.
