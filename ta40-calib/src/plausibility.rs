@@ -18,7 +18,8 @@
 //! 3. **misfit** ([`check_misfit`], after the registration when one is asked for): the median
 //!    position misfit of the nominal model above [`MAX_MEDIAN_MISFIT`] (a tracker frame without
 //!    `--register`, or the wrong description), the median orientation misfit above
-//!    [`MAX_MEDIAN_ANGLE`] (e.g. quaternions written x, y, z, w under w, x, y, z names).
+//!    [`MAX_MEDIAN_ANGLE`] (e.g. quaternions written x, y, z, w under w, x, y, z names); the
+//!    medians are taken over at most [`MISFIT_SAMPLE`] poses (every k-th of a larger set).
 //!
 //! The medians make one corrupted row (the robust fit's business) no reason to refuse a set.
 
@@ -40,6 +41,9 @@ pub const MAX_SPREAD_RATIO: f64 = 1.2;
 pub const MAX_MEDIAN_MISFIT: f64 = 0.05;
 /// Largest accepted median orientation misfit of the nominal model (rad, ≈ 5.7°).
 pub const MAX_MEDIAN_ANGLE: f64 = 0.1;
+
+/// The misfit medians use at most this many poses (every k-th of a larger set).
+pub const MISFIT_SAMPLE: usize = 100_000;
 
 /// Length units the command line converts (`--length-unit`), metres per unit.
 pub const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("in", 0.0254)];
@@ -201,13 +205,17 @@ pub fn check_misfit<R: Robot>(
     kind: Measurement,
     registered: bool,
 ) -> Result<(), Error> {
-    // Per pose: the position misfit, the orientation misfit as read and with x, y, z, w order
-    // (24 bytes per pose, for the medians).
+    // Per pose: the position misfit, the orientation misfit as read and with x, y, z, w order,
+    // for the medians — of at most MISFIT_SAMPLE poses evenly spread over the set.
+    let stride = set.len().div_ceil(MISFIT_SAMPLE).max(1);
     let (mut position, mut measured, mut swapped) = (Vec::new(), Vec::new(), Vec::new());
     let angle = |q: Quaternion<f64>, m: &UnitQuaternion<f64>| {
         UnitQuaternion::from_quaternion(q).angle_to(m)
     };
-    set.for_each(&mut |_, _, s: &Sample<R>| {
+    set.for_each(&mut |i, _, s: &Sample<R>| {
+        if i % stride != 0 {
+            return Ok(());
+        }
         let m = R::fk(&s.q);
         position.push((s.position - m.translation.vector).norm());
         if let Some(q) = s.orientation {

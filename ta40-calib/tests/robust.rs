@@ -158,3 +158,42 @@ fn clean_data_gives_the_least_squares_fit() {
     assert!(robust.identification.pose_weights.iter().all(|&w| w == 1.0));
     assert!(!robust.identification.history.iter().any(|h| h.robust));
 }
+
+/// Position-only data (3 rows per pose, the larger false-positive rate, `P(χ²_3 > 27)` ≈ 6e-6):
+/// on 10 seeds, 3 mm outliers all flagged, no clean pose flagged, held-out within 1.2×.
+#[test]
+fn position_only_outliers_on_10_seeds() {
+    let mut max_clean_z = 0.0f64;
+    for seed in 101..=110 {
+        let cfg = |outliers| SimConfig {
+            seed,
+            outliers,
+            kind: ta40_model::Measurement::Position,
+            ..SimConfig::default()
+        };
+        let clean_sim = Simulator::<Ta40>::new(cfg(None)).unwrap();
+        let clean = clean_sim.sample(200, 0).unwrap().data;
+        let holdout = clean_sim.sample(100, 1).unwrap().data;
+        let dirty = Simulator::<Ta40>::new(cfg(Some(GROSS)))
+            .unwrap()
+            .sample(200, 0)
+            .unwrap();
+        let options = CalibrationOptions {
+            identify: IdentifyOptions::position(),
+            ..CalibrationOptions::default()
+        };
+        let base = run(&clean, &holdout, &options);
+        assert!(base.outliers.identification.is_empty(), "seed {seed}");
+        let c = run(&dirty.data, &holdout, &options);
+        let flagged: Vec<usize> = c.outliers.identification.iter().map(|f| f.index).collect();
+        assert_eq!(flagged, dirty.outliers, "seed {seed}");
+        let ratio = holdout_rms(&c) / holdout_rms(&base);
+        assert!(ratio <= 1.2, "seed {seed}: {ratio}");
+        max_clean_z = base
+            .identification
+            .standardised
+            .iter()
+            .fold(max_clean_z, |m, z| m.max(*z));
+    }
+    eprintln!("position only: largest clean standardised residual {max_clean_z:.2}");
+}
