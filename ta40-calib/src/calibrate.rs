@@ -187,16 +187,19 @@ pub fn calibrate_source<R: ErrorModel>(
         crate::plausibility::check_misfit(train, kind, options.register)?;
     }
     let first = identify_source_with_progress(train, &options.identify, progress)?;
-    let (identification, excluded) = if options.exclude_outliers && !first.outliers.is_empty() {
+    // `first` stays the screening fit (its flags, standardised residuals and weights).
+    let (identification, screened) = if options.exclude_outliers && !first.outliers.is_empty() {
         let rest = Without {
             inner: train,
             skip: &first.outliers,
         };
         let refit = identify_source_with_progress(&rest, &options.identify, progress)?;
-        (refit, true)
+        (refit, Some(first))
     } else {
-        (first.clone(), false)
+        (first, None)
     };
+    let excluded = screened.is_some();
+    let first = screened.as_ref().unwrap_or(&identification);
     let eps = identification.errors()?;
     let training = compare_source(train, kind, &eps, per_pose)?;
     let holdout_world = holdout.map(|h| world(h, registration.as_ref()));

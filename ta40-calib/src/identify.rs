@@ -675,7 +675,12 @@ pub fn identify_source<R: ErrorModel>(
     let n = sys.rows_per_sample as f64;
     let mut ss = sys.weighted_ss;
     let mut kept_rows = sys.rows;
-    for (i, (&u, &w)) in sys.u.iter().zip(&sys.pose_weights).enumerate() {
+    let pose_weights: Vec<f64> = sys
+        .u
+        .iter()
+        .map(|u| sys.loss.weight(u / sys.scale))
+        .collect();
+    for (i, (&u, &w)) in sys.u.iter().zip(&pose_weights).enumerate() {
         ss -= w * n * u * u;
         if outliers.binary_search(&i).is_err() {
             ss += n * u * u;
@@ -725,7 +730,7 @@ pub fn identify_source<R: ErrorModel>(
         termination,
         history,
         diagnostics: diag,
-        pose_weights: sys.pose_weights,
+        pose_weights,
         loss,
         robust_scale: scale,
         outlier_threshold: options.outlier_threshold,

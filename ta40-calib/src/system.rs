@@ -84,8 +84,9 @@ pub(crate) struct Assembled {
     pub sum_position2: f64,
     /// `Σ‖δφ‖²` (rad²) when every pose has an orientation residual.
     pub sum_orientation2: Option<f64>,
-    /// Robust weight of each pose (all 1 without a robust loss).
-    pub pose_weights: Vec<f64>,
+    /// The loss and scale the weights `loss.weight(u_i/scale)` were computed with.
+    pub loss: RobustLoss,
+    pub scale: f64,
     /// Whitened RMS residual `u_i = sqrt(‖W·ΔX_i‖²/rows)` of each pose (before the scale).
     pub u: Vec<f64>,
     /// Rows of each sample (the kind's).
@@ -152,7 +153,6 @@ pub(crate) fn assemble<R: ErrorModel>(
     };
     let mut qr = jacobian.then(|| IncrementalQr::new(m));
     let (mut poses, mut sum_position2, mut sum_orientation2) = (0, 0.0, Some(0.0));
-    let mut pose_weights = Vec::with_capacity(set.len());
     let mut us = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
     set.for_each(&mut |_, _, s| {
@@ -208,7 +208,6 @@ pub(crate) fn assemble<R: ErrorModel>(
             (Some(t), Some(o)) => Some(t + o.norm_squared()),
             _ => None,
         };
-        pose_weights.push(w);
         us.push(u);
         Ok(())
     })?;
@@ -227,7 +226,8 @@ pub(crate) fn assemble<R: ErrorModel>(
         poses,
         sum_position2,
         sum_orientation2: sum_orientation2.filter(|_| poses > 0),
-        pose_weights,
+        loss: robust,
+        scale,
         u: us,
         rows_per_sample: kind.rows(),
         cost,
