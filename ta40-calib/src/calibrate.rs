@@ -164,8 +164,8 @@ impl<R: ErrorModel> Samples<R> for Without<'_, R> {
 
 /// [`calibrate`] over any [`Samples`] (e.g. a [`crate::data::CsvSource`], read once per pass):
 /// with `per_pose` false the comparisons keep only their statistics (no per-pose residual
-/// tables), so memory does not grow with the data beyond the identification's 32 bytes per pose
-/// (and 48 more while registering).
+/// tables), so memory does not grow with the data beyond the identification's ≈ 24 bytes per
+/// pose (and 48 more while registering).
 pub fn calibrate_source<R: ErrorModel>(
     data: &dyn Samples<R>,
     holdout: Option<&dyn Samples<R>>,

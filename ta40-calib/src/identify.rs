@@ -444,8 +444,9 @@ pub fn identify_with<R: ErrorModel>(
 
 /// [`identify_with`] over any [`Samples`]: a set in memory or a CSV file read once per
 /// linearisation ([`crate::data::CsvSource`]). Memory: the incremental QR's `p × p` factor
-/// and 16 bytes per pose (its whitened residual and robust weight, for the robust scale and
-/// the reweighting), plus the result's 16 bytes per pose (standardised residual, weight).
+/// and 8 bytes per pose per linearisation (its whitened residual, for the robust scale and the
+/// reweighting; two linearisations at a time), plus the result's 16 bytes per pose
+/// (standardised residual, weight).
 pub fn identify_source<R: ErrorModel>(
     set: &dyn Samples<R>,
     measurement: &dyn MeasurementKind<R>,

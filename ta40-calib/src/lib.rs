@@ -5,12 +5,13 @@
 //!
 //! | step | module | main items |
 //! |---|---|---|
-//! | measurements (CSV) | [`data`] | [`MeasurementSet`], [`data::Sample`], [`data::Loaded`] |
+//! | measurements (CSV) | [`data`] | [`MeasurementSet`], [`data::Sample`], [`data::Loaded`], [`data::CsvSource`] (streamed) |
 //! | simulated campaigns | [`simulate`] | [`Simulator`], [`SimConfig`], [`simulate::GroundTruth`] |
 //! | tracker → world | [`register`] | [`register::register`], [`register::fit_rigid`] |
 //! | measurement kinds (the seam) | [`measure`] | [`measure::MeasurementKind`], [`measure::SampleRows`] |
 //! | unknowns and how they enter ε* (the seam) | [`param`] | [`param::Parametrisation`], [`param::Geometric`], [`param::Linear`] |
-//! | identification | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
+//! | units, frame and joint values against the nominal model | [`plausibility`] | [`plausibility::check_joints`], [`plausibility::check_scale`], [`plausibility::check_misfit`] |
+//! | identification (robust by default, outlier flags) | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
 //! | calibrated model (YAML) | [`model_io`] | [`CalibratedModel`] |
