@@ -20,23 +20,94 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
-use crate::data::MeasurementSet;
-use crate::identify::{identify_with_progress, Identification, IdentifyOptions, IterationRecord};
+use crate::data::{MeasurementSet, Samples, Transformed};
+use crate::identify::{Identification, IdentifyOptions, IterationRecord};
 use crate::model_io::CalibratedModel;
-use crate::register::{register, Registration};
-use crate::validate::{compare, Comparison, ErrorStats};
+use crate::register::{register_source, Registration};
+use crate::residual::Residual;
+use crate::robust::RobustLoss;
+use crate::validate::{compare_source, Comparison, ErrorStats};
 use crate::Error;
 use std::fmt::Write;
 use ta40_model::ErrorModel;
 
 /// Options of [`calibrate`].
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CalibrationOptions {
     /// How to identify (kind, method, weights, robust loss, …).
     pub identify: IdentifyOptions,
     /// The data is in an unknown tracker frame: register it to the nominal model first (the
     /// held-out set is assumed to be in the same tracker frame).
     pub register: bool,
+    /// Identify again without the flagged poses (the result is that second fit; the flags are
+    /// the first fit's).
+    pub exclude_outliers: bool,
+    /// Check the data against the nominal model before identifying ([`crate::plausibility`]):
+    /// units, degrees, a misfit no small geometric error explains. Default on.
+    pub plausibility: bool,
+    /// The CSV line of each identification sample ([`crate::data::Loaded::lines`]), for the
+    /// outlier list; empty: samples are named by their 0-based index.
+    pub lines: Vec<u64>,
+    /// The same for the held-out set.
+    pub holdout_lines: Vec<u64>,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        CalibrationOptions {
+            identify: IdentifyOptions::default(),
+            register: false,
+            exclude_outliers: false,
+            plausibility: true,
+            lines: Vec::new(),
+            holdout_lines: Vec::new(),
+        }
+    }
+}
+
+/// A pose whose RMS standardised residual exceeds the outlier threshold.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Flagged {
+    /// 0-based row of its set.
+    pub index: usize,
+    /// Its CSV line, when known.
+    pub line: Option<u64>,
+    /// RMS standardised residual `u/ŝ` (in robust σ).
+    pub standardised: f64,
+    /// Its robust weight in the fit (1 for held-out poses, which are not fitted).
+    pub weight: f64,
+    /// `‖Δp‖` at the calibrated model (m).
+    pub position: f64,
+    /// `‖δφ‖` at the calibrated model (rad), full-pose data.
+    pub orientation: Option<f64>,
+}
+
+impl Flagged {
+    /// `line 12` or `pose 10`.
+    pub fn place(&self) -> String {
+        match self.line {
+            Some(l) => format!("line {l}"),
+            None => format!("pose {}", self.index),
+        }
+    }
+}
+
+/// The outlier screening of a calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutlierReport {
+    pub loss: RobustLoss,
+    /// Poses beyond this many robust σ are flagged.
+    pub threshold: f64,
+    /// The robust σ `ŝ` in units of the declared σ.
+    pub scale: f64,
+    /// Flagged identification poses (of the first fit when they were excluded).
+    pub identification: Vec<Flagged>,
+    /// Poses of the identification set.
+    pub identification_poses: usize,
+    /// Flagged held-out poses (the calibrated model's residual against the same `ŝ`).
+    pub holdout: Vec<Flagged>,
+    /// Whether the flagged identification poses were left out of the final fit.
+    pub excluded: bool,
 }
 
 /// The result of [`calibrate`]. The comparisons are in the world frame (after registration).
@@ -49,6 +120,8 @@ pub struct Calibration<R: ErrorModel> {
     pub training: Comparison,
     /// The held-out set before and after.
     pub holdout: Option<Comparison>,
+    /// Flagged poses, the robust σ and the threshold.
+    pub outliers: OutlierReport,
 }
 
 /// Registers (optionally), identifies and validates.
@@ -58,25 +131,274 @@ pub fn calibrate<R: ErrorModel>(
     options: &CalibrationOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
-    let registration = options.register.then(|| register(data)).transpose()?;
-    let world = |s: &MeasurementSet<R>| match &registration {
-        Some(r) => r.to_world(s),
-        None => s.clone(),
-    };
-    let train = world(data);
-    let identification = identify_with_progress(&train, &options.identify, progress)?;
-    let eps = identification.errors()?;
-    let kind = options.identify.kind;
-    let training = compare(&train, kind, &eps)?;
-    let holdout = holdout
-        .map(|h| compare(&world(h), kind, &eps))
+    calibrate_source(
+        data,
+        holdout.map(|h| h as &dyn Samples<R>),
+        options,
+        true,
+        progress,
+    )
+}
+
+/// The samples of a source without some of them (sorted indices), renumbered.
+struct Without<'a, R: ErrorModel> {
+    inner: &'a dyn Samples<R>,
+    skip: &'a [usize],
+}
+
+impl<R: ErrorModel> Samples<R> for Without<'_, R> {
+    fn kind(&self) -> ta40_model::Measurement {
+        self.inner.kind()
+    }
+    fn len(&self) -> usize {
+        self.inner.len() - self.skip.len()
+    }
+    fn for_each(&self, f: &mut crate::data::Visitor<'_, R>) -> Result<(), Error> {
+        let mut k = 0;
+        self.inner.for_each(&mut |i, line, s| {
+            if self.skip.binary_search(&i).is_ok() {
+                return Ok(());
+            }
+            k += 1;
+            f(k - 1, line, s)
+        })
+    }
+}
+
+/// [`calibrate`] over any [`Samples`] (e.g. a [`crate::data::CsvSource`], read once per pass):
+/// with `per_pose` false the comparisons keep only their statistics (no per-pose residual
+/// tables), so memory does not grow with the data beyond the identification's ≈ 24 bytes per
+/// pose (and 48 more while registering).
+pub fn calibrate_source<R: ErrorModel>(
+    data: &dyn Samples<R>,
+    holdout: Option<&dyn Samples<R>>,
+    options: &CalibrationOptions,
+    per_pose: bool,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Calibration<R>, Error> {
+    if options.plausibility {
+        crate::plausibility::check_before_registration(data, &options.lines)?;
+    }
+    let registration = options
+        .register
+        .then(|| register_source(data))
         .transpose()?;
+    let train = world(data, registration.as_ref());
+    let train = train.as_ref();
+    let kind = options.identify.kind;
+    if options.plausibility {
+        crate::plausibility::check_misfit(train, kind, options.register)?;
+    }
+    let first = identify_source_with_progress(train, &options.identify, progress)?;
+    // `first` stays the screening fit (its flags, standardised residuals and weights).
+    let (identification, screened) = if options.exclude_outliers && !first.outliers.is_empty() {
+        let rest = Without {
+            inner: train,
+            skip: &first.outliers,
+        };
+        let refit = identify_source_with_progress(&rest, &options.identify, progress)?;
+        (refit, Some(first))
+    } else {
+        (first, None)
+    };
+    let excluded = screened.is_some();
+    let first = screened.as_ref().unwrap_or(&identification);
+    let eps = identification.errors()?;
+    let training = compare_source(train, kind, &eps, per_pose)?;
+    let holdout_world = holdout.map(|h| world(h, registration.as_ref()));
+    let holdout = holdout_world
+        .as_deref()
+        .map(|h| compare_source(h, kind, &eps, per_pose))
+        .transpose()?;
+    let scale = first.robust_scale;
+    let threshold = options.identify.outlier_threshold;
+    // The flagged poses' residuals at the calibrated model (one more pass).
+    let flags = |set: &dyn Samples<R>,
+                 lines: &[u64],
+                 z: &dyn Fn(usize) -> Option<(f64, f64)>|
+     -> Result<Vec<Flagged>, Error> {
+        let mut out = Vec::new();
+        set.for_each(&mut |i, line, s| {
+            if let Some((standardised, weight)) = z(i) {
+                let r = Residual::of(s, kind, &R::fk_with_errors(&s.q, &eps));
+                out.push(Flagged {
+                    index: i,
+                    line: line.or_else(|| lines.get(i).copied()),
+                    standardised,
+                    weight,
+                    position: r.position_error(),
+                    orientation: r.orientation_error(),
+                });
+            }
+            Ok(())
+        })?;
+        Ok(out)
+    };
+    let identification_flags = flags(train, &options.lines, &|i| {
+        first
+            .outliers
+            .binary_search(&i)
+            .is_ok()
+            .then(|| (first.standardised[i], first.pose_weights[i]))
+    })?;
+    let holdout_flags = match &holdout_world {
+        Some(h) => {
+            let z = crate::identify::standardised_source(
+                h.as_ref(),
+                kind,
+                &eps,
+                &options.identify.weights,
+                scale,
+            )?;
+            flags(h.as_ref(), &options.holdout_lines, &|i| {
+                z.get(i)
+                    .filter(|z| z.is_nan() || **z > threshold)
+                    .map(|&z| (z, 1.0))
+            })?
+        }
+        None => Vec::new(),
+    };
     Ok(Calibration {
         registration,
         identification,
         training,
         holdout,
+        outliers: OutlierReport {
+            loss: options.identify.robust,
+            threshold,
+            scale,
+            identification: identification_flags,
+            identification_poses: train.len(),
+            holdout: holdout_flags,
+            excluded,
+        },
     })
+}
+
+/// `set` in the world frame (with the registration's inverse, if any).
+fn world<'a, R: ErrorModel>(
+    set: &'a dyn Samples<R>,
+    registration: Option<&Registration>,
+) -> Box<dyn Samples<R> + 'a> {
+    match registration {
+        Some(r) => Box::new(Transformed {
+            inner: set,
+            transform: r.tracker_from_world.inverse(),
+        }),
+        None => Box::new(Borrowed(set)),
+    }
+}
+
+/// A borrowed source as a boxed one.
+struct Borrowed<'a, R: ErrorModel>(&'a dyn Samples<R>);
+
+impl<R: ErrorModel> Samples<R> for Borrowed<'_, R> {
+    fn kind(&self) -> ta40_model::Measurement {
+        self.0.kind()
+    }
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    fn for_each(&self, f: &mut crate::data::Visitor<'_, R>) -> Result<(), Error> {
+        self.0.for_each(f)
+    }
+}
+
+/// [`crate::identify::identify_with_progress`] over a source.
+fn identify_source_with_progress<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    options: &IdentifyOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Identification<R>, Error> {
+    let params = crate::param::Geometric {
+        observation: options.kind,
+    };
+    crate::identify::identify_source(set, &options.kind, &params, options, progress)
+}
+
+/// `huber (k = 3)`, `cauchy (c = 2.385)`, `l2`.
+pub fn loss_name(loss: RobustLoss) -> String {
+    match loss {
+        RobustLoss::None => "l2 (least squares)".into(),
+        RobustLoss::Huber { k } => format!("huber (k = {k} robust σ)"),
+        RobustLoss::Cauchy { c } => format!("cauchy (c = {c} robust σ)"),
+    }
+}
+
+/// At most this many flagged poses are listed in the summary (all are in `outliers.csv`).
+const LISTED: usize = 10;
+
+impl OutlierReport {
+    /// The summary lines: how many poses were flagged, which (the first [`LISTED`]) and how far.
+    pub fn summary(&self) -> String {
+        let mut t = String::new();
+        let list = |flags: &[Flagged]| {
+            let mut s: Vec<String> = flags
+                .iter()
+                .take(LISTED)
+                .map(|f| format!("{} ({:.1} σ)", f.place(), f.standardised))
+                .collect();
+            if flags.len() > LISTED {
+                s.push(format!("… {} more", flags.len() - LISTED));
+            }
+            s.join(", ")
+        };
+        let _ = write!(
+            t,
+            "outliers: {} of {} identification poses flagged (RMS standardised residual > {} robust σ; \
+             robust σ = {:.3} × the declared σ; loss {})",
+            self.identification.len(),
+            self.identification_poses,
+            self.threshold,
+            self.scale,
+            loss_name(self.loss)
+        );
+        if !self.identification.is_empty() {
+            let _ = write!(t, ": {}", list(&self.identification));
+            if self.excluded {
+                t.push_str("; excluded from the fit (--exclude-outliers)");
+            }
+        }
+        t.push('\n');
+        if !self.holdout.is_empty() {
+            let _ = writeln!(
+                t,
+                "held-out poses beyond {} robust σ: {}: {}",
+                self.threshold,
+                self.holdout.len(),
+                list(&self.holdout)
+            );
+        }
+        t
+    }
+
+    /// All flagged poses as CSV: `set,line,pose,standardised,weight,position_m,orientation_rad`
+    /// (a header only when none was flagged).
+    pub fn write_to(&self, mut w: impl std::io::Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "set,line,pose,standardised,weight,position_m,orientation_rad,excluded"
+        )?;
+        for (set, flags, excluded) in [
+            ("identification", &self.identification, self.excluded),
+            ("holdout", &self.holdout, false),
+        ] {
+            for f in flags.iter() {
+                writeln!(
+                    w,
+                    "{set},{},{},{:?},{:?},{:?},{},{}",
+                    f.line.map(|l| l.to_string()).unwrap_or_default(),
+                    f.index,
+                    f.standardised,
+                    f.weight,
+                    f.position,
+                    f.orientation.map(|o| format!("{o:?}")).unwrap_or_default(),
+                    excluded
+                )?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl<R: ErrorModel> Calibration<R> {
@@ -139,6 +461,7 @@ impl<R: ErrorModel> Calibration<R> {
             row("held-out bef.", &h.before.stats);
             row("held-out after", &h.after.stats);
         }
+        t.push_str(&self.outliers.summary());
         t
     }
 }

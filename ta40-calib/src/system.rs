@@ -10,7 +10,7 @@
 //! the singular values for the diagnostics and `(GᵀG)⁻¹ = D⁻¹·V·S⁻²·Vᵀ·D⁻¹` — never an explicit
 //! inverse of the normal matrix.
 
-use crate::data::{MeasurementSet, Sample};
+use crate::data::{Sample, Samples};
 use crate::measure::{MeasurementKind, SampleRows, MAX_ROWS};
 use crate::param::Parametrisation;
 use crate::qr::{IncrementalQr, Triangular};
@@ -78,10 +78,20 @@ pub enum ColumnScaling {
 /// A set evaluated at one estimate: residuals, costs and (optionally) the factor.
 pub(crate) struct Assembled {
     pub tri: Option<Triangular>,
-    pub residuals: Vec<Residual>,
-    /// Robust weight of each pose (all 1 without a robust loss).
-    pub pose_weights: Vec<f64>,
-    /// `Σ 2·rows·ρ(u_i)`: the weighted sum of squares without a robust loss.
+    /// Poses evaluated.
+    pub poses: usize,
+    /// `Σ‖Δp‖²` over the poses (m²).
+    pub sum_position2: f64,
+    /// `Σ‖δφ‖²` (rad²) when every pose has an orientation residual.
+    pub sum_orientation2: Option<f64>,
+    /// The loss and scale the weights `loss.weight(u_i/scale)` were computed with.
+    pub loss: RobustLoss,
+    pub scale: f64,
+    /// Whitened RMS residual `u_i = sqrt(‖W·ΔX_i‖²/rows)` of each pose (before the scale).
+    pub u: Vec<f64>,
+    /// Rows of each sample (the kind's).
+    pub rows_per_sample: usize,
+    /// `Σ 2·rows·s²·ρ(u_i/s)`: the weighted sum of squares without a robust loss.
     pub cost: f64,
     /// `Σ w_i·‖W·ΔX_i‖²`, the reweighted sum of squares.
     pub weighted_ss: f64,
@@ -91,14 +101,17 @@ pub(crate) struct Assembled {
 /// Evaluates `set` at the unknowns `theta` of `params`; with `jacobian`, also factors the
 /// system. The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]), the columns
 /// the unknowns' (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`]); the
-/// priors of `params` follow as one weighted row each.
+/// priors of `params` follow as one weighted row each. The robust loss is applied to `u_i/scale`
+/// (`scale`: the robust σ in units of the declared σ, see [`crate::robust::robust_scale`]).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble<R: ErrorModel>(
-    set: &MeasurementSet<R>,
+    set: &dyn Samples<R>,
     kind: &dyn MeasurementKind<R>,
     params: &dyn Parametrisation<R>,
     theta: &[f64],
     weights: &Weights,
     robust: RobustLoss,
+    scale: f64,
     jacobian: bool,
 ) -> Result<Assembled, Error> {
     let obs = kind.observation();
@@ -139,10 +152,10 @@ pub(crate) fn assemble<R: ErrorModel>(
         Some(expand(&red)?)
     };
     let mut qr = jacobian.then(|| IncrementalQr::new(m));
-    let mut residuals = Vec::with_capacity(set.len());
-    let mut pose_weights = Vec::with_capacity(set.len());
+    let (mut poses, mut sum_position2, mut sum_orientation2) = (0, 0.0, Some(0.0));
+    let mut us = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
-    for s in set.iter() {
+    set.for_each(&mut |_, _, s| {
         let eps = match &fixed_eps {
             Some(e) => *e,
             None => {
@@ -159,8 +172,8 @@ pub(crate) fn assemble<R: ErrorModel>(
         }
         let ss: f64 = rhs[..n].iter().map(|v| v * v).sum();
         let u = (ss / n.max(1) as f64).sqrt();
-        let w = robust.weight(u);
-        cost += 2.0 * n as f64 * robust.rho(u);
+        let w = robust.weight(u / scale);
+        cost += 2.0 * n as f64 * scale * scale * robust.rho(u / scale);
         weighted_ss += w * ss;
         rows += n;
         if let Some(qr) = qr.as_mut() {
@@ -188,9 +201,16 @@ pub(crate) fn assemble<R: ErrorModel>(
                 ),
             }
         }
-        residuals.push(kind.residual(s, &model));
-        pose_weights.push(w);
-    }
+        let res: Residual = kind.residual(s, &model);
+        poses += 1;
+        sum_position2 += res.position.norm_squared();
+        sum_orientation2 = match (sum_orientation2, res.orientation) {
+            (Some(t), Some(o)) => Some(t + o.norm_squared()),
+            _ => None,
+        };
+        us.push(u);
+        Ok(())
+    })?;
     for prior in params.priors() {
         let r = (prior.value - theta[prior.index]) / prior.sigma;
         cost += r * r;
@@ -203,8 +223,13 @@ pub(crate) fn assemble<R: ErrorModel>(
     }
     Ok(Assembled {
         tri: qr.map(IncrementalQr::finish),
-        residuals,
-        pose_weights,
+        poses,
+        sum_position2,
+        sum_orientation2: sum_orientation2.filter(|_| poses > 0),
+        loss: robust,
+        scale,
+        u: us,
+        rows_per_sample: kind.rows(),
         cost,
         weighted_ss,
         rows,

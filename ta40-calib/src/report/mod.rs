@@ -222,41 +222,99 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
     }
     let _ = writeln!(h, "<pre>{}</pre>", escape(&c.summary_table()));
 
-    // Per-pose errors and histograms.
-    h.push_str("<h2>Per-pose errors</h2>\n");
-    for (name, cmp) in &sets {
-        let [(pb, pa), (ob, oa)] = per_pose_values(cmp);
-        h.push_str(&plots::per_pose(
-            &format!("{name}: position error per pose, before (red) and after (blue)"),
+    // Outliers.
+    let o = &c.outliers;
+    h.push_str("<h2>Outliers</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p>{} of {} identification poses flagged: RMS standardised residual above {} robust σ \
+         (robust σ = {:.3} × the declared σ, from the median per-pose residual); loss {}{}. \
+         All flagged poses are in outliers.csv.</p>",
+        o.identification.len(),
+        o.identification_poses,
+        o.threshold,
+        o.scale,
+        escape(&crate::calibrate::loss_name(o.loss)),
+        if o.excluded {
+            "; the flagged poses were excluded and the parameters identified again"
+        } else {
+            ""
+        }
+    );
+    let rows: Vec<Vec<String>> = [
+        ("identification", &o.identification),
+        ("held-out", &o.holdout),
+    ]
+    .iter()
+    .flat_map(|(set, flags)| {
+        flags.iter().take(200).map(move |f| {
+            vec![
+                (*set).to_string(),
+                f.place(),
+                format!("{:.1}", f.standardised),
+                format!("{:.3}", f.weight),
+                format!("{:.1}", f.position * 1e6),
+                f.orientation
+                    .map(|v| format!("{:.1}", v * 1e6))
+                    .unwrap_or_else(|| "–".into()),
+            ]
+        })
+    })
+    .collect();
+    if !rows.is_empty() {
+        table(
+            &mut h,
+            &[
+                "set",
+                "where",
+                "residual / robust σ",
+                "weight",
+                "position error µm",
+                "orientation error µrad",
+            ],
+            &rows,
+        );
+    }
+
+    // Per-pose errors and histograms (not for data streamed from a file).
+    if c.training.after.residuals.is_empty() {
+        h.push_str("<p class=\"note\">The data was streamed from its file: no per-pose charts (the statistics above cover every pose).</p>\n");
+    } else {
+        h.push_str("<h2>Per-pose errors</h2>\n");
+        for (name, cmp) in &sets {
+            let [(pb, pa), (ob, oa)] = per_pose_values(cmp);
+            h.push_str(&plots::per_pose(
+                &format!("{name}: position error per pose, before (red) and after (blue)"),
+                "µm",
+                &pb,
+                &pa,
+            ));
+            if !ob.is_empty() && !oa.is_empty() {
+                h.push_str(&plots::per_pose(
+                    &format!("{name}: orientation error per pose, before (red) and after (blue)"),
+                    "µrad",
+                    &ob,
+                    &oa,
+                ));
+            }
+        }
+        h.push_str("<h2>Error histograms</h2>\n");
+        let (hname, hcmp) = sets.last().expect("the identification set is always there");
+        let [(pb, pa), (ob, oa)] = per_pose_values(hcmp);
+        h.push_str(&plots::histograms(
+            &format!("{hname}, position"),
             "µm",
             &pb,
             &pa,
         ));
         if !ob.is_empty() && !oa.is_empty() {
-            h.push_str(&plots::per_pose(
-                &format!("{name}: orientation error per pose, before (red) and after (blue)"),
+            h.push_str(&plots::histograms(
+                &format!("{hname}, orientation"),
                 "µrad",
                 &ob,
                 &oa,
             ));
         }
-    }
-    h.push_str("<h2>Error histograms</h2>\n");
-    let (hname, hcmp) = sets.last().expect("the identification set is always there");
-    let [(pb, pa), (ob, oa)] = per_pose_values(hcmp);
-    h.push_str(&plots::histograms(
-        &format!("{hname}, position"),
-        "µm",
-        &pb,
-        &pa,
-    ));
-    if !ob.is_empty() && !oa.is_empty() {
-        h.push_str(&plots::histograms(
-            &format!("{hname}, orientation"),
-            "µrad",
-            &ob,
-            &oa,
-        ));
     }
 
     // Parameters.
