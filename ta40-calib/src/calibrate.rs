@@ -95,6 +95,7 @@ impl Flagged {
 /// The outlier screening of a calibration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutlierReport {
+    /// The loss used.
     pub loss: RobustLoss,
     /// Poses beyond this many robust σ are flagged.
     pub threshold: f64,

@@ -146,51 +146,108 @@ impl fmt::Display for Location {
 /// What is wrong with a row or the header.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DataErrorKind {
+    /// The input has no header line.
     #[error("empty input: no header line")]
     NoHeader,
     #[error("unknown column `{0}` (expected q1..qN, x, y, z, optionally qw, qx, qy, qz, sigma_p, sigma_r)")]
+    /// A header names a column the format does not have.
     UnknownColumn(String),
     #[error("duplicate column `{0}`")]
+    /// A column named twice.
     DuplicateColumn(String),
     #[error("missing column `{0}`")]
+    /// A required column is absent.
     MissingColumn(String),
     #[error("{found} joint columns (highest q{highest}), but {robot} has {expected} joints")]
+    /// The joint columns do not match the robot's joints.
     WrongJointCount {
+        /// The robot's name.
         robot: &'static str,
+        /// Its number of joints.
         expected: usize,
+        /// Joint columns in the header.
         found: usize,
+        /// The highest `q` index in the header.
         highest: usize,
     },
     #[error("the orientation needs all of qw, qx, qy, qz")]
+    /// Some but not all of qw, qx, qy, qz.
     IncompleteQuaternion,
     #[error("`sigma_r` needs the orientation columns qw, qx, qy, qz")]
+    /// `sigma_r` without an orientation.
     SigmaWithoutOrientation,
     #[error("{found} fields, but the header has {expected}")]
-    WrongFieldCount { expected: usize, found: usize },
+    /// A row with another number of fields than the header.
+    WrongFieldCount {
+        /// Fields in the header.
+        expected: usize,
+        /// Fields in the row.
+        found: usize,
+    },
     #[error("column `{column}`: `{text}` is not a number")]
-    NotANumber { column: String, text: String },
-    #[error("column `{column}`: `{text}` is not finite")]
-    NonFinite { column: String, text: String },
-    #[error("quaternion norm {norm} is not 1 (tolerance 1e-6)")]
-    NotUnitQuaternion { norm: f64 },
-    #[error("{column} = {value} must be positive")]
-    NonPositiveSigma { column: &'static str, value: f64 },
-    #[error("column `{column}`: {value:e} is outside ±{limit:e} (m or rad): not a measurement of an arm, and its square would overflow")]
-    OutOfRange {
+    /// A cell that is not a number.
+    NotANumber {
+        /// The column.
         column: String,
+        /// The cell (capped and escaped).
+        text: String,
+    },
+    #[error("column `{column}`: `{text}` is not finite")]
+    /// A cell that is NaN or infinite.
+    NonFinite {
+        /// The column.
+        column: String,
+        /// The cell.
+        text: String,
+    },
+    #[error("quaternion norm {norm} is not 1 (tolerance 1e-6)")]
+    /// A quaternion whose norm is not 1 within 1e-6.
+    NotUnitQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    #[error("{column} = {value} must be positive")]
+    /// A σ that is not positive.
+    NonPositiveSigma {
+        /// `sigma_p` or `sigma_r`.
+        column: &'static str,
+        /// The value.
         value: f64,
+    },
+    #[error("column `{column}`: {value:e} is outside ±{limit:e} (m or rad): not a measurement of an arm, and its square would overflow")]
+    /// A value beyond what any arm measures (its square would overflow).
+    OutOfRange {
+        /// The column.
+        column: String,
+        /// The value.
+        value: f64,
+        /// The accepted magnitude.
         limit: f64,
     },
     #[error("{column} = {value:e} is below the smallest accepted σ 1e-12 (its weight 1/σ would overflow)")]
-    SigmaTooSmall { column: &'static str, value: f64 },
+    /// A σ so small that its weight would overflow.
+    SigmaTooSmall {
+        /// `sigma_p` or `sigma_r`.
+        column: &'static str,
+        /// The value.
+        value: f64,
+    },
     #[error("{what} is not finite")]
-    NonFiniteValue { what: &'static str },
+    /// A non-finite value in a sample given to the library.
+    NonFiniteValue {
+        /// Which value.
+        what: &'static str,
+    },
     #[error("the sample {has} an orientation, but the set is a {kind} set")]
+    /// A sample with (or without) an orientation in a set of the other kind.
     KindMismatch {
+        /// `has` or `has no`.
         has: &'static str,
+        /// The set's kind.
         kind: &'static str,
     },
     #[error("the input could not be read: {0}")]
+    /// The input could not be read.
     Read(String),
 }
 
@@ -198,7 +255,9 @@ pub enum DataErrorKind {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{location}: {kind}")]
 pub struct DataError {
+    /// Where.
     pub location: Location,
+    /// What.
     pub kind: DataErrorKind,
 }
 
@@ -211,7 +270,9 @@ pub struct LimitWarning {
     pub sample: usize,
     /// Joint name from the description.
     pub joint: &'static str,
+    /// The joint value (rad or m).
     pub value: f64,
+    /// The joint's limits.
     pub limits: (f64, f64),
 }
 
@@ -232,7 +293,9 @@ impl fmt::Display for LimitWarning {
 /// A set loaded from CSV, with the warnings the loader collected.
 #[derive(Debug, Clone)]
 pub struct Loaded<R: Robot> {
+    /// The measurements.
     pub set: MeasurementSet<R>,
+    /// Joints outside their limits.
     pub warnings: Vec<LimitWarning>,
     /// The 1-based line of each sample in the input.
     pub lines: Vec<u64>,
@@ -414,18 +477,22 @@ impl<R: Robot> MeasurementSet<R> {
         self.kind
     }
 
+    /// The samples, in order.
     pub fn samples(&self) -> &[Sample<R>] {
         &self.samples
     }
 
+    /// An iterator over the samples.
     pub fn iter(&self) -> std::slice::Iter<'_, Sample<R>> {
         self.samples.iter()
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.samples.len()
     }
 
+    /// Whether there are no samples.
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
     }
@@ -840,7 +907,9 @@ impl<R: Robot> Samples<R> for MeasurementSet<R> {
 
 /// Samples of another source in another frame (`p' = T·p`, `R' = R_T·R`).
 pub struct Transformed<'a, R: Robot> {
+    /// The source.
     pub inner: &'a dyn Samples<R>,
+    /// `T`.
     pub transform: Isometry3<f64>,
 }
 

@@ -55,6 +55,7 @@ pub enum Method {
 pub struct IdentifyOptions {
     /// Which rows to use (a full-pose set can be identified position-only).
     pub kind: Measurement,
+    /// The solver.
     pub method: Method,
     /// Declared σ of the measurements (row weights `1/σ`).
     pub weights: Weights,
@@ -64,6 +65,7 @@ pub struct IdentifyOptions {
     /// Poses whose RMS standardised residual `u_i/ŝ` exceeds this are listed in
     /// [`Identification::outliers`] (default [`crate::robust::DEFAULT_THRESHOLD`] = 3).
     pub outlier_threshold: f64,
+    /// Column scaling before the SVD.
     pub scaling: ColumnScaling,
     /// Maximum number of steps (per phase: least squares, then robust refinement).
     pub max_iterations: usize,
@@ -156,6 +158,7 @@ impl Default for IdentifyOptions {
 /// One identified parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parameter {
+    /// Which error.
     pub id: ErrorId,
     /// Estimate (m or rad).
     pub value: f64,
@@ -177,6 +180,7 @@ pub struct Unknown {
 /// The state after one step (entry 0: the starting estimate).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct IterationRecord {
+    /// Accepted steps so far.
     pub iteration: usize,
     /// `Σ 2·rows·ρ(u)`: the weighted sum of squares (without a robust loss).
     pub cost: f64,
@@ -208,7 +212,9 @@ pub enum Termination {
 
 /// The result of [`identify`].
 pub struct Identification<R: ErrorModel> {
+    /// The observation whose independent errors [`Self::estimate`] holds.
     pub kind: Measurement,
+    /// The solver used.
     pub method: Method,
     /// `ε̂*`, in the order of [`ErrorModel::kept`] for `kind`.
     pub estimate: Vec<f64>,
@@ -224,9 +230,11 @@ pub struct Identification<R: ErrorModel> {
     pub iterations: usize,
     /// Evaluations of the stacked system (steps tried, including rejected ones).
     pub evaluations: usize,
+    /// Why the iteration stopped.
     pub termination: Termination,
     /// `true` unless the iteration limit was hit.
     pub converged: bool,
+    /// Every accepted state, from the start.
     pub history: Vec<IterationRecord>,
     /// Conditioning at the last linearisation.
     pub diagnostics: Diagnostics,

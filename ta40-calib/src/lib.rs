@@ -49,6 +49,8 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod calibrate;
 pub mod cli;

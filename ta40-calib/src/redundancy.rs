@@ -35,9 +35,13 @@ pub fn recommended_poses(kind: Measurement, parameters: usize) -> usize {
 /// A data set without redundancy: rows ≤ parameters.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TooFewRows {
+    /// The observation identified.
     pub kind: Measurement,
+    /// Measured configurations.
     pub poses: usize,
+    /// Rows they give.
     pub rows: usize,
+    /// Unknowns.
     pub parameters: usize,
 }
 

@@ -14,9 +14,15 @@ pub enum RobustLoss {
     #[default]
     None,
     /// Huber: quadratic up to `k`, linear beyond (`k` in units of σ; 2 is a good default).
-    Huber { k: f64 },
+    Huber {
+        /// The threshold, in units of σ.
+        k: f64,
+    },
     /// Cauchy (Lorentzian): `ρ = c²/2·ln(1 + (u/c)²)`; strongly discounts gross outliers.
-    Cauchy { c: f64 },
+    Cauchy {
+        /// The scale, in units of σ.
+        c: f64,
+    },
 }
 
 impl RobustLoss {
@@ -50,6 +56,7 @@ impl RobustLoss {
         }
     }
 
+    /// Whether this is least squares.
     pub fn is_none(&self) -> bool {
         matches!(self, RobustLoss::None)
     }

@@ -56,7 +56,7 @@ pub(super) fn read_set_lines<R: ErrorModel>(
 ) -> Result<(MeasurementSet<R>, Vec<u64>), CliError> {
     let loaded = MeasurementSet::<R>::read_csv(path)?;
     if loaded.set.is_empty() {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Input(format!(
             "{}: no measurements: the file has no data rows after its header",
             path.display()
         )));
@@ -80,7 +80,7 @@ pub(super) fn read_set_lines<R: ErrorModel>(
 /// A plausibility error names the file.
 fn in_file(path: &Path, e: Error) -> CliError {
     match e {
-        Error::Implausible(m) => CliError::Usage(format!(
+        Error::Implausible(m) => CliError::Input(format!(
             "{}: implausible data: {m} (--no-plausibility identifies anyway)",
             path.display()
         )),
@@ -109,7 +109,7 @@ pub(super) fn read_model<R: ErrorModel>(
                 }
             ) =>
         {
-            Err(CliError::Usage(format!(
+            Err(CliError::Input(format!(
                 "{e}; --force uses the model anyway"
             )))
         }
@@ -373,7 +373,7 @@ fn open_source<R: ErrorModel>(
     let (m, r) = units.factors();
     let src = crate::data::CsvSource::<R>::open(path, m, r)?;
     if crate::data::Samples::is_empty(&src) {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Input(format!(
             "{}: no measurements: the file has no data rows after its header",
             path.display()
         )));

@@ -34,11 +34,11 @@ const COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
 
 /// Reads the targets; errors name the line.
 pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
-    let bad = |line: u64, msg: String| CliError::Usage(format!("{}:{line}: {msg}", path.display()));
+    let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));
     let mut r = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
-        .map_err(|e| CliError::Usage(format!("{}: {}", path.display(), echo(&e.to_string()))))?;
+        .map_err(|e| CliError::Input(format!("{}: {}", path.display(), echo(&e.to_string()))))?;
     let header = r
         .headers()
         .map_err(|e| bad(1, echo(&e.to_string())))?
@@ -112,7 +112,7 @@ pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
         ));
     }
     if out.is_empty() {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Input(format!(
             "{}: no targets: the file has no data rows after its header",
             path.display()
         )));
@@ -128,7 +128,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     let eps = model.full_errors::<R>()?;
     let targets = read_targets(&a.targets)?;
     let ik = CalibratedIk::<R>::new(&eps)
-        .map_err(|e: IkError<R::Joints>| CliError::Usage(format!("compensate: {e}")))?;
+        .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
     // The whole table first, then one atomic write: never a file cut mid-row.
     let mut table = String::new();
     let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
@@ -149,7 +149,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
                 position_residual,
                 orientation_residual,
             }) => (best, position_residual, orientation_residual, "unreachable"),
-            Err(e) => return Err(CliError::Usage(format!("target {}: {e}", k + 1))),
+            Err(e) => return Err(CliError::Failed(format!("target {}: {e}", k + 1))),
         };
         let vals: Vec<String> = q.as_ref().iter().map(|v| format!("{v:?}")).collect();
         let _ = writeln!(table, "{},{},{p:?},{o:?},{status}", k + 1, vals.join(","));

@@ -60,6 +60,7 @@ pub struct Cli {
     /// No progress bars (results, warnings and errors are still printed).
     #[arg(long, short, global = true)]
     pub quiet: bool,
+    /// The command to run.
     #[command(subcommand)]
     pub command: Command,
 }
@@ -306,8 +307,10 @@ pub struct DemoArgs {
     /// Poses of the held-out validation set
     #[arg(long, default_value_t = 100, value_name = "N")]
     pub holdout: usize,
+    /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Identification options.
     #[command(flatten)]
     pub solver: SolverArgs,
 }
@@ -327,6 +330,7 @@ pub struct SimulateArgs {
     /// The ground truth YAML to write (default: the CSV's name with .truth.yaml)
     #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,
+    /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
 }
@@ -352,8 +356,10 @@ pub struct CalibrateArgs {
     /// Output folder (created; must be new or empty)
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Identification options.
     #[command(flatten)]
     pub solver: SolverArgs,
+    /// Units of the data.
     #[command(flatten)]
     pub units: UnitArgs,
     /// Identify even when the data fails the plausibility checks (units, degrees, a misfit no
@@ -385,6 +391,7 @@ pub struct ValidateArgs {
     /// Write the per-pose residuals to this new CSV
     #[arg(long, value_name = "FILE")]
     pub residuals: Option<PathBuf>,
+    /// Units of the data.
     #[command(flatten)]
     pub units: UnitArgs,
     /// Use a model calibrated for another version of the arm's description (warn, not refuse)
@@ -409,10 +416,19 @@ pub struct ExportArgs {
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
+    /// A failure of the calibration library (data, files, identification).
     #[error(transparent)]
     Calib(#[from] crate::Error),
+    /// Options that do not make sense (or not together), e.g. `--poses 0`.
     #[error("{0}")]
     Usage(String),
+    /// A file given on the command line that cannot be used as it is: empty, implausible,
+    /// malformed targets, a model of another description.
+    #[error("{0}")]
+    Input(String),
+    /// Valid input the command could not complete on, e.g. a target pose the IK cannot reach.
+    #[error("{0}")]
+    Failed(String),
 }
 
 /// The clap command with the robot's name in its description.
