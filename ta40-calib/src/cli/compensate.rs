@@ -4,6 +4,7 @@
 
 use super::console::{say, tell};
 use super::CliError;
+use crate::data::tokenizer::{csv_lines, parse_number};
 use crate::message::echo;
 use crate::output::{self, Overwrite};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
@@ -32,28 +33,36 @@ pub struct CompensateArgs {
 
 const COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
 
-/// Reads the targets; errors name the line.
+/// Reads the targets with the measurements' tokenizer ([`crate::data::tokenizer`]): 1-based
+/// lines counting every line, `#` comments and blank lines skipped; errors name the line.
 pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
     let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
+    let bytes = std::fs::read(path)
         .map_err(|e| CliError::Input(format!("{}: {}", path.display(), echo(&e.to_string()))))?;
-    let header = r
-        .headers()
-        .map_err(|e| bad(1, echo(&e.to_string())))?
-        .clone();
+    let mut lines = csv_lines(&bytes);
+    let Some((header_line, header)) = lines.next() else {
+        return Err(CliError::Input(format!(
+            "{}: empty input: no header line",
+            path.display()
+        )));
+    };
     let mut index = [usize::MAX; 7];
     for (i, h) in header.iter().enumerate() {
-        match COLUMNS.iter().position(|c| c.eq_ignore_ascii_case(h)) {
+        let h = String::from_utf8_lossy(h);
+        match COLUMNS.iter().position(|c| c.eq_ignore_ascii_case(&h)) {
             Some(k) if index[k] == usize::MAX => index[k] = i,
-            Some(_) => return Err(bad(1, format!("column `{}` appears twice", echo(h)))),
+            Some(_) => {
+                return Err(bad(
+                    header_line,
+                    format!("column `{}` appears twice", echo(&h)),
+                ))
+            }
             None => {
                 return Err(bad(
-                    1,
+                    header_line,
                     format!(
                         "unknown column `{}`; expected {}",
-                        echo(h),
+                        echo(&h),
                         COLUMNS.join(",")
                     ),
                 ))
@@ -61,32 +70,19 @@ pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
         }
     }
     if let Some(k) = index.iter().position(|&i| i == usize::MAX) {
-        return Err(bad(1, format!("missing column `{}`", COLUMNS[k])));
+        return Err(bad(header_line, format!("missing column `{}`", COLUMNS[k])));
     }
     let mut out = Vec::new();
-    for rec in r.records() {
-        let rec = rec.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            bad(line, echo(&e.to_string()))
-        })?;
-        let line = rec.position().map_or(0, |p| p.line());
+    for (line, rec) in lines {
+        if rec.len() != header.len() {
+            return Err(bad(
+                line,
+                format!("{} fields, but the header has {}", rec.len(), header.len()),
+            ));
+        }
         let mut v = [0.0; 7];
         for (k, &i) in index.iter().enumerate() {
-            let cell = rec.get(i).unwrap_or("");
-            v[k] = cell
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    bad(
-                        line,
-                        format!(
-                            "column `{}`: `{}` is not a finite number",
-                            COLUMNS[k],
-                            echo(cell)
-                        ),
-                    )
-                })?;
+            v[k] = parse_number(rec[i], COLUMNS[k]).map_err(|e| bad(line, e.to_string()))?;
         }
         let q: Quaternion<f64> = Quaternion::new(v[3], v[4], v[5], v[6]);
         if (q.norm() - 1.0).abs() > 1e-6 {
@@ -172,4 +168,35 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> Result<Vec<Isometry3<f64>>, CliError> {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.csv");
+        std::fs::write(&p, text).unwrap();
+        read_targets(&p)
+    }
+
+    #[test]
+    fn targets_share_the_measurements_tokenizer_comments_blank_lines_and_lines() {
+        let ok = "# targets in the world frame\n\nx,y,z,qw,qx,qy,qz\n# first\n0.9,0,1,1,0,0,0\n\n1.0,0.1,0.9,1,0,0,0\n";
+        let t = read(ok).unwrap();
+        assert_eq!(t.len(), 2);
+        assert_eq!(t[1].translation.vector.y, 0.1);
+        // A bad cell after comments and blank lines is reported at its own line (7).
+        let bad = "# c\n\nx,y,z,qw,qx,qy,qz\n0.9,0,1,1,0,0,0\n# c\n\n1.0,zero,0.9,1,0,0,0\n";
+        let e = read(bad).unwrap_err().to_string();
+        assert!(e.ends_with(":7: column `y`: `zero` is not a number"), "{e}");
+        // The header's line is the one named for header errors.
+        let e = read("# c\nx,y,z,qw,qx,qy\n").unwrap_err().to_string();
+        assert!(e.ends_with(":2: missing column `qz`"), "{e}");
+        let e = read("x,y,z,qw,qx,qy,qz\n1,2,3,1,0,0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.ends_with(":2: 6 fields, but the header has 7"), "{e}");
+    }
 }

@@ -1,0 +1,148 @@
+//! The measurement CSV's columns: the header's mapping and one row as a [`Sample`].
+
+use super::tokenizer::parse_number;
+use super::{DataErrorKind, Sample};
+use crate::message::{echo, echo_bytes};
+use nalgebra::{Quaternion, Vector3};
+use ta40_model::{FixedVector, Measurement, Robot};
+
+/// What a CSV column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Column {
+    Joint(usize),
+    Pos(usize),
+    Quat(usize),
+    SigmaP,
+    SigmaR,
+}
+
+impl Column {
+    fn parse(name: &str) -> Option<Column> {
+        Some(match name {
+            "x" => Column::Pos(0),
+            "y" => Column::Pos(1),
+            "z" => Column::Pos(2),
+            "qw" => Column::Quat(0),
+            "qx" => Column::Quat(1),
+            "qy" => Column::Quat(2),
+            "qz" => Column::Quat(3),
+            "sigma_p" => Column::SigmaP,
+            "sigma_r" => Column::SigmaR,
+            _ => {
+                let k: usize = name.strip_prefix('q')?.parse().ok()?;
+                // Only the canonical spelling `q7`, not `q07` or `q+7`.
+                if k == 0 || name != format!("q{k}") {
+                    return None;
+                }
+                Column::Joint(k - 1)
+            }
+        })
+    }
+}
+
+/// The parsed header: one column kind per field and the field names for messages.
+pub(super) struct Header {
+    columns: Vec<Column>,
+    names: Vec<String>,
+    has_quat: bool,
+}
+
+impl Header {
+    pub(super) fn parse<R: Robot>(rec: &[&[u8]]) -> Result<Header, DataErrorKind> {
+        let mut columns = Vec::with_capacity(rec.len());
+        let mut names = Vec::with_capacity(rec.len());
+        for field in rec {
+            let col = std::str::from_utf8(field)
+                .ok()
+                .and_then(|n| Column::parse(&n.to_lowercase()))
+                .ok_or_else(|| DataErrorKind::UnknownColumn(echo_bytes(field)))?;
+            let name = String::from_utf8_lossy(field).to_lowercase();
+            if columns.contains(&col) {
+                return Err(DataErrorKind::DuplicateColumn(echo(&name)));
+            }
+            columns.push(col);
+            names.push(name);
+        }
+        let joints: Vec<usize> = columns
+            .iter()
+            .filter_map(|c| match c {
+                Column::Joint(k) => Some(*k),
+                _ => None,
+            })
+            .collect();
+        let highest = joints.iter().map(|k| k + 1).max().unwrap_or(0);
+        if joints.len() != R::DOF || highest > R::DOF {
+            return Err(DataErrorKind::WrongJointCount {
+                robot: R::NAME,
+                expected: R::DOF,
+                found: joints.len(),
+                highest,
+            });
+        }
+        for (k, n) in ["x", "y", "z"].iter().enumerate() {
+            if !columns.contains(&Column::Pos(k)) {
+                return Err(DataErrorKind::MissingColumn((*n).into()));
+            }
+        }
+        let quats = columns
+            .iter()
+            .filter(|c| matches!(c, Column::Quat(_)))
+            .count();
+        if quats != 0 && quats != 4 {
+            return Err(DataErrorKind::IncompleteQuaternion);
+        }
+        let has_quat = quats == 4;
+        if columns.contains(&Column::SigmaR) && !has_quat {
+            return Err(DataErrorKind::SigmaWithoutOrientation);
+        }
+        Ok(Header {
+            columns,
+            names,
+            has_quat,
+        })
+    }
+
+    pub(super) fn kind(&self) -> Measurement {
+        if self.has_quat {
+            Measurement::Pose
+        } else {
+            Measurement::Position
+        }
+    }
+
+    pub(super) fn row<R: Robot>(&self, rec: &[&[u8]]) -> Result<Sample<R>, DataErrorKind> {
+        if rec.len() != self.columns.len() {
+            return Err(DataErrorKind::WrongFieldCount {
+                expected: self.columns.len(),
+                found: rec.len(),
+            });
+        }
+        let mut q = R::Joints::zeros();
+        let mut p = [0.0; 3];
+        let mut quat = [0.0; 4];
+        let (mut sp, mut sr) = (None, None);
+        for ((field, col), name) in rec.iter().zip(&self.columns).zip(&self.names) {
+            let optional = matches!(col, Column::SigmaP | Column::SigmaR);
+            if optional && field.is_empty() {
+                continue;
+            }
+            let v = parse_number(field, name)?;
+            match *col {
+                Column::Joint(k) => q.as_mut()[k] = v,
+                Column::Pos(k) => p[k] = v,
+                Column::Quat(k) => quat[k] = v,
+                Column::SigmaP => sp = Some(v),
+                Column::SigmaR => sr = Some(v),
+            }
+        }
+        Ok(Sample {
+            q,
+            position: Vector3::from(p),
+            orientation: self
+                .has_quat
+                .then(|| Quaternion::new(quat[0], quat[1], quat[2], quat[3])),
+            sigma_position: sp,
+            sigma_orientation: sr,
+        })
+    }
+}
