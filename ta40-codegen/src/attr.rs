@@ -5,6 +5,7 @@ use syn::{spanned::Spanned, DeriveInput, LitStr};
 /// What the attribute asks for.
 #[derive(Debug, Clone)]
 pub struct RobotAttr {
+    /// The description to compile.
     pub source: Source,
     /// `relative_to_base`: calibrate relative to the arm's own base (drop E_0; 6n errors).
     pub relative_to_base: bool,
@@ -12,19 +13,27 @@ pub struct RobotAttr {
     pub span: proc_macro2::Span,
 }
 
+/// Where the description is.
 #[derive(Debug, Clone)]
 pub enum Source {
+    /// A URDF and the chain selected in it.
     Urdf {
+        /// Path relative to the crate's `Cargo.toml`.
         path: String,
+        /// The base link (default: the root).
         base: Option<String>,
+        /// The tip link (default: the unique leaf).
         tip: Option<String>,
     },
+    /// A DH table in YAML.
     Dh {
+        /// Path relative to the crate's `Cargo.toml`.
         path: String,
     },
 }
 
 impl Source {
+    /// The path as the attribute writes it.
     pub fn path(&self) -> &str {
         match self {
             Source::Urdf { path, .. } | Source::Dh { path } => path,

@@ -9,19 +9,24 @@ use nalgebra::{Isometry3, Unit, Vector3};
 /// One moving joint of the chain.
 #[derive(Debug, Clone)]
 pub struct ChainJoint {
+    /// The joint's name in the URDF.
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointKind,
     /// Pose of the joint frame in the previous moving joint's child frame (fixed joints merged).
     pub origin: Isometry3<f64>,
     /// Unit axis in the joint frame.
     pub axis: Unit<Vector3<f64>>,
+    /// Limits (rad or m); `None` for a continuous joint.
     pub limits: Option<(f64, f64)>,
 }
 
 /// A serial chain from a base link to a tip link.
 #[derive(Debug, Clone)]
 pub struct Chain {
+    /// The robot's name.
     pub name: String,
+    /// The moving joints, base to tip.
     pub joints: Vec<ChainJoint>,
     /// Tip pose in the last moving joint's child frame (fixed joints merged).
     pub tip: Isometry3<f64>,
@@ -33,7 +38,9 @@ pub struct Chain {
 /// A joint axis as a line in the base frame at q = 0.
 #[derive(Debug, Clone, Copy)]
 pub struct AxisLine {
+    /// A point on the axis.
     pub point: Vector3<f64>,
+    /// The axis direction (the joint's positive motion).
     pub dir: Unit<Vector3<f64>>,
 }
 

@@ -75,11 +75,13 @@ pub struct SnappedPair {
 /// The converted model and what the conversion had to put outside the standard DH table.
 #[derive(Debug, Clone)]
 pub struct Conversion {
+    /// The standard DH model.
     pub model: DhModel,
     /// Full error vector (6(n+1), frame-major, DESIGN §3 order) of the nominal frame errors that
     /// make the model exact: zero except in the frames of [`Conversion::snapped`].
     /// `analysis::fk_with_errors(model, q, residual)` equals the URDF chain to [`CHECK_RTOL`].
     pub residual: Vec<f64>,
+    /// Pairs of axes taken as parallel.
     pub snapped: Vec<SnappedPair>,
     /// Largest difference (m, rad) between the nominal table and the URDF over the check's
     /// configurations: rounding (≲ 1e-15·L) unless a pair was snapped.

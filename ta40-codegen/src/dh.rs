@@ -8,11 +8,17 @@ use ta40_core::SplitMix64;
 /// with `θ_i = q_i + theta` (revolute) or `d_i = q_i + d` (prismatic).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhJoint {
+    /// The joint's name.
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointKind,
+    /// θ⁰ (rad).
     pub theta: f64,
+    /// d⁰ (m).
     pub d: f64,
+    /// a (m).
     pub a: f64,
+    /// α (rad).
     pub alpha: f64,
     /// `[lower, upper]` in radians or metres; `None` = unlimited (continuous revolute).
     pub limits: Option<(f64, f64)>,
@@ -21,9 +27,13 @@ pub struct DhJoint {
 /// `T(q) = B · A_1(q_1) ⋯ A_n(q_n) · T_tool`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhModel {
+    /// The robot's name.
     pub name: String,
+    /// The joints, base to tip.
     pub joints: Vec<DhJoint>,
+    /// `B`: world → DH frame 0.
     pub base: Isometry3<f64>,
+    /// `T_tool`: DH frame n → tool.
     pub tool: Isometry3<f64>,
 }
 
@@ -49,6 +59,7 @@ pub fn dh_transform(theta: f64, d: f64, a: f64, alpha: f64) -> Isometry3<f64> {
 }
 
 impl DhModel {
+    /// Number of joints n.
     pub fn dof(&self) -> usize {
         self.joints.len()
     }

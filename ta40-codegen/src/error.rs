@@ -9,6 +9,7 @@ pub struct DescError {
     pub file: String,
     /// 1-based line in the file, when known.
     pub line: Option<usize>,
+    /// What is wrong and what was expected.
     pub message: String,
 }
 
@@ -33,6 +34,7 @@ impl DescError {
         }
     }
 
+    /// The same error at 1-based line `line` (when known).
     pub fn at_line(mut self, line: Option<usize>) -> Self {
         self.line = line;
         self

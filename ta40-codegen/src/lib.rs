@@ -5,6 +5,8 @@
 //!
 //! `ta40-macros` is a thin proc-macro wrapper around [`derive_robot`].
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod attr;
 pub mod chain;

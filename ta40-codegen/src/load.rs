@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 /// A parsed, converted description.
 #[derive(Debug, Clone)]
 pub struct Loaded {
+    /// The DH model.
     pub model: DhModel,
     /// The URDF chain the model came from (None for a DH table).
     pub chain: Option<Chain>,

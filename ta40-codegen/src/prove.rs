@@ -14,7 +14,9 @@ pub const PROOF_CONFIGS: usize = crate::analysis::MIN_PROOF_CONFIGS;
 /// The two reductions, proven.
 #[derive(Debug, Clone)]
 pub struct Proven {
+    /// Full-pose reduction.
     pub pose: Reduction,
+    /// Position-only reduction.
     pub position: Reduction,
 }
 

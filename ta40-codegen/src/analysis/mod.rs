@@ -36,11 +36,14 @@ pub use ta40_core::{ErrorComponent, ErrorId, Measurement};
 /// parameters (the full vector keeps 6(n+1) slots; the caller maps).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ErrorSpace {
+    /// Number of joints.
     pub n: usize,
+    /// Whether `E_0` is left out (the attribute option `relative_to_base`).
     pub relative_to_base: bool,
 }
 
 impl ErrorSpace {
+    /// The error space of `model`.
     pub fn of(model: &DhModel, relative_to_base: bool) -> ErrorSpace {
         ErrorSpace {
             n: model.dof(),
@@ -72,6 +75,7 @@ impl ErrorSpace {
 /// The result of the analytic elimination for one measurement kind.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reduction {
+    /// The observation it is for.
     pub kind: Measurement,
     /// Kept (independent) full-vector indices, ascending (frame-major order preserved).
     pub kept: Vec<usize>,

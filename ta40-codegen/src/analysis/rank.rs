@@ -56,6 +56,7 @@ const IDENTITY_TOL: f64 = 1e-9;
 /// Outcome of [`check_identifiability`] for one measurement kind.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RankCheck {
+    /// The observation checked.
     pub kind: Measurement,
     /// Number of independent errors the analytic rules keep (`reduction.kept.len()`).
     pub analytic: usize,

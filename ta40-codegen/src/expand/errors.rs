@@ -10,14 +10,18 @@ use quote::quote;
 /// The errors that exist: frames `first..=n` (first = 0 with `E_0`, 1 without).
 #[derive(Debug, Clone, Copy)]
 pub struct ErrorLayout {
+    /// Number of joints.
     pub n: usize,
+    /// Whether `E_0` is modelled.
     pub base_errors: bool,
 }
 
 impl ErrorLayout {
+    /// The first frame with errors: 0, or 1 without base errors.
     pub fn first_frame(&self) -> usize {
         usize::from(!self.base_errors)
     }
+    /// Length of the generated error vector: 6(n+1), or 6n.
     pub fn n_errors(&self) -> usize {
         6 * (self.n + 1 - self.first_frame())
     }
@@ -190,10 +194,13 @@ fn rotation_column(jf: &JacFrames, lay: &ErrorLayout, full: usize, w: &[Lin; 3])
 
 /// Generated items of the error model for one robot.
 pub struct ErrorItems {
+    /// Items of the inherent impl.
     pub inherent: TokenStream,
+    /// The `ErrorModel` impl.
     pub trait_impl: TokenStream,
 }
 
+/// The error-model items of one robot.
 pub fn error_items(
     ident_ty: &syn::Ident,
     m: &DhModel,

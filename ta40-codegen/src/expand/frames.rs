@@ -9,7 +9,9 @@ use quote::quote;
 /// A frame's world pose as symbolic values: rotation columns x, y, z and origin p.
 #[derive(Debug, Clone)]
 pub struct SymFrame {
+    /// Rotation columns x, y, z.
     pub cols: [[Lin; 3]; 3],
+    /// Origin.
     pub p: [Lin; 3],
 }
 
@@ -30,6 +32,7 @@ pub fn exact_cos_sin(angle: f64) -> (f64, f64) {
 }
 
 impl SymFrame {
+    /// A constant frame.
     pub fn constant(t: &Isometry3<f64>) -> SymFrame {
         let m = t.rotation.to_rotation_matrix();
         let m = m.matrix();
@@ -149,14 +152,18 @@ impl SymFrame {
     }
 }
 
+/// An identifier at the call site.
 pub fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
 
 /// The whole chain: statements plus the symbolic world pose of every DH frame 0…n and the tool.
 pub struct ChainCode {
+    /// The statements computed along the way.
     pub emitter: Emitter,
+    /// World frames 0…n (when asked for).
     pub frames: Vec<SymFrame>,
+    /// The tool frame.
     pub tool: SymFrame,
 }
 

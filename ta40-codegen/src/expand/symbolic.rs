@@ -7,30 +7,37 @@ use quote::quote;
 /// `c + Σ coef · Π factors`, factors being names of `f64` locals in the generated code.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lin {
+    /// Constant term.
     pub c: f64,
+    /// Terms: coefficient times a product of variables.
     pub terms: Vec<(f64, Vec<String>)>,
 }
 
 impl Lin {
+    /// A constant.
     pub fn constant(c: f64) -> Lin {
         Lin {
             c,
             terms: Vec::new(),
         }
     }
+    /// A variable.
     pub fn var(name: &str) -> Lin {
         Lin {
             c: 0.0,
             terms: vec![(1.0, vec![name.to_owned()])],
         }
     }
+    /// The value when constant.
     pub fn as_const(&self) -> Option<f64> {
         self.terms.is_empty().then_some(self.c)
     }
+    /// Whether identically zero.
     pub fn is_zero(&self) -> bool {
         self.as_const() == Some(0.0)
     }
 
+    /// Sum.
     pub fn add(&self, o: &Lin) -> Lin {
         let mut r = self.clone();
         r.c += o.c;
@@ -39,9 +46,11 @@ impl Lin {
         }
         r
     }
+    /// Difference.
     pub fn sub(&self, o: &Lin) -> Lin {
         self.add(&o.scale(-1.0))
     }
+    /// Times a constant.
     pub fn scale(&self, k: f64) -> Lin {
         if k == 0.0 {
             return Lin::constant(0.0);
@@ -51,6 +60,7 @@ impl Lin {
             terms: self.terms.iter().map(|(c, f)| (c * k, f.clone())).collect(),
         }
     }
+    /// Product.
     pub fn mul(&self, o: &Lin) -> Lin {
         let mut r = Lin::constant(self.c * o.c);
         if self.c != 0.0 {
@@ -95,6 +105,7 @@ impl Lin {
                 && self.terms[0].0.abs() == 1.0)
     }
 
+    /// The expression as tokens (constants folded).
     pub fn to_tokens(&self) -> TokenStream {
         let mut parts: Vec<(bool, TokenStream)> = Vec::new();
         for (k, f) in &self.terms {
@@ -139,12 +150,14 @@ pub fn lit(v: f64) -> proc_macro2::Literal {
 /// Collects `let` statements and names the locals.
 #[derive(Debug, Default)]
 pub struct Emitter {
+    /// The statements emitted so far.
     pub stmts: Vec<TokenStream>,
     counter: usize,
     prefix: String,
 }
 
 impl Emitter {
+    /// An emitter whose temporaries start with `prefix`.
     pub fn new(prefix: &str) -> Self {
         Emitter {
             stmts: Vec::new(),
