@@ -211,6 +211,27 @@ pub(super) fn truth_for<R: ErrorModel>(
     Ok(values_for::<R>("ground truth", R::kept(kind), named)?)
 }
 
+/// The kind `calibrate` identifies (`--position-only` or the data's) and the true `ε*` of
+/// `--truth` for it, when given.
+fn kind_and_truth<R: ErrorModel>(
+    a: &CalibrateArgs,
+    data_kind: Measurement,
+) -> Result<(Measurement, Option<Vec<f64>>), CliError> {
+    let kind = if a.position_only {
+        Measurement::Position
+    } else {
+        data_kind
+    };
+    let truth = a
+        .truth
+        .as_deref()
+        .map(|p| GroundTruth::read_yaml(p).map_err(CliError::from))
+        .transpose()?
+        .map(|t| truth_for::<R>(&t, kind))
+        .transpose()?;
+    Ok((kind, truth))
+}
+
 /// Writes the outputs of a calibration into `dir` (a staging folder) and returns the names
 /// written, in order.
 pub(super) fn write_outputs<R: ErrorModel>(
@@ -402,18 +423,7 @@ fn calibrate_streamed<R: ErrorModel>(
         .as_deref()
         .map(|h| open_source::<R>(h, &a.units))
         .transpose()?;
-    let kind = if a.position_only {
-        Measurement::Position
-    } else {
-        data.kind()
-    };
-    let truth = a
-        .truth
-        .as_deref()
-        .map(|p| GroundTruth::read_yaml(p).map_err(CliError::from))
-        .transpose()?
-        .map(|t| truth_for::<R>(&t, kind))
-        .transpose()?;
+    let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
     if !a.no_plausibility {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
@@ -479,18 +489,7 @@ pub(super) fn calibrate<R: ErrorModel>(
         }
         None => (None, Vec::new()),
     };
-    let kind = if a.position_only {
-        Measurement::Position
-    } else {
-        data.kind()
-    };
-    let truth = a
-        .truth
-        .as_deref()
-        .map(|p| GroundTruth::read_yaml(p).map_err(CliError::from))
-        .transpose()?
-        .map(|t| truth_for::<R>(&t, kind))
-        .transpose()?;
+    let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
     check_out_dir(&a.out)?;
     if !a.no_plausibility {
         // The held-out set is checked here (the calibration checks the identification set).

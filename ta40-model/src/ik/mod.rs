@@ -31,6 +31,7 @@
 
 mod calibrated;
 mod jacobian;
+mod kernels;
 mod numerical;
 pub(crate) mod pieper;
 pub mod poly;

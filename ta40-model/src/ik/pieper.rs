@@ -26,6 +26,7 @@
 // Matrix and polynomial code indexes rows and columns explicitly.
 #![allow(clippy::needless_range_loop)]
 
+use super::kernels::{angle, mul3, rzrx, unit};
 use super::solutions::{wrap_into_limits, Solutions};
 use crate::JointSpec;
 use nalgebra::Isometry3;
@@ -39,36 +40,6 @@ const TINY2: f64 = 1e-26;
 const DUPLICATE: f64 = 1e-6;
 /// Squared distance (m²) of the wrist centre from axis 1 below which θ1 is also tried as free.
 const NEAR_AXIS2: f64 = 1e-18;
-
-/// `(x, y)/‖(x, y)‖` scaled first, so that tiny (near-singular but non-zero) pairs keep their
-/// direction; `(1, 0)` for an exact zero.
-#[inline(always)]
-fn unit(x: f64, y: f64) -> (f64, f64) {
-    let m = x.abs().max(y.abs());
-    if m == 0.0 || !m.is_finite() {
-        return (1.0, 0.0);
-    }
-    let (x, y) = (x / m, y / m);
-    let inv = 1.0 / (x * x + y * y).sqrt();
-    (x * inv, y * inv)
-}
-
-/// `[[c, −s·cα, s·sα], [s, c·cα, −c·sα], [0, sα, cα]]`: Rz(θ)·Rx(α).
-#[inline(always)]
-fn rzrx(c: f64, s: f64, ca: f64, sa: f64) -> [[f64; 3]; 3] {
-    [[c, -s * ca, s * sa], [s, c * ca, -c * sa], [0.0, sa, ca]]
-}
-
-#[inline(always)]
-fn mul3(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
-        }
-    }
-    r
-}
 
 /// Linear trigonometric form `k0 + kc·cos θ3 + ks·sin θ3`.
 type Lin3 = [f64; 3];
@@ -112,12 +83,6 @@ fn g_coefficients(k: &PieperParams) -> ([Lin3; 3], Lin3) {
         2.0 * dot(0, 2),
     ];
     (g, f)
-}
-
-/// One joint angle by atan2 from an (unnormalised) cosine/sine pair.
-#[inline(always)]
-fn angle(c: f64, s: f64) -> f64 {
-    libm::atan2(s, c)
 }
 
 /// All solutions of the arm for `target` (world tool pose); see the module docs.

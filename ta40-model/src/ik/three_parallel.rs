@@ -33,6 +33,7 @@
 // Matrix code indexes rows and columns explicitly.
 #![allow(clippy::needless_range_loop)]
 
+use super::kernels::{angle, mul3, rzrx, unit};
 use super::solutions::{wrap_into_limits, Solutions};
 use crate::JointSpec;
 use nalgebra::Isometry3;
@@ -45,42 +46,6 @@ const DUPLICATE: f64 = 1e-6;
 const WRIST_SINGULAR2: f64 = 1e-24;
 /// Slack of `|cos θ5| ≤ 1` (rounding of a unit vector's entries).
 const COS_SLACK: f64 = 1e-12;
-
-type M3 = [[f64; 3]; 3];
-
-/// `(x, y)/‖(x, y)‖`, `(1, 0)` for an exact zero.
-#[inline(always)]
-fn unit(x: f64, y: f64) -> (f64, f64) {
-    let m = x.abs().max(y.abs());
-    if m == 0.0 || !m.is_finite() {
-        return (1.0, 0.0);
-    }
-    let (x, y) = (x / m, y / m);
-    let inv = 1.0 / (x * x + y * y).sqrt();
-    (x * inv, y * inv)
-}
-
-/// `Rz(θ)·Rx(α)` from cosines and sines.
-#[inline(always)]
-fn rzrx(c: f64, s: f64, ca: f64, sa: f64) -> M3 {
-    [[c, -s * ca, s * sa], [s, c * ca, -c * sa], [0.0, sa, ca]]
-}
-
-#[inline(always)]
-fn mul3(a: &M3, b: &M3) -> M3 {
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
-        }
-    }
-    r
-}
-
-#[inline(always)]
-fn angle(c: f64, s: f64) -> f64 {
-    libm::atan2(s, c)
-}
 
 /// `(cos, sin)` of `a − b` from the pairs of `a` and `b`.
 #[inline(always)]
