@@ -223,6 +223,11 @@ pub struct Identification<R: ErrorModel> {
     /// The unknowns actually identified ([`crate::param`]): `ε*` itself for the geometric
     /// parametrisation, else e.g. joint offsets or the free subset.
     pub unknowns: Vec<Unknown>,
+    /// The measurement kind's setup unknowns as identified (target offsets, a pivot, a plane:
+    /// [`MeasurementKind::setup_names`]); empty for the built-in kinds.
+    pub setup: Vec<Unknown>,
+    /// Covariance of [`Self::setup`] (m², rad²), `None` without setup unknowns.
+    pub setup_covariance: Option<nalgebra::DMatrix<f64>>,
     /// A-posteriori standard deviation of unit weight `σ̂ = sqrt(Σ‖W·ΔX_i‖²/(rows − parameters))`
     /// over the poses not flagged as outliers: ≈ 1 when the declared σ's are right.
     pub sigma0: f64,
@@ -263,6 +268,8 @@ impl<R: ErrorModel> Clone for Identification<R> {
             estimate: self.estimate.clone(),
             sigma: self.sigma.clone(),
             unknowns: self.unknowns.clone(),
+            setup: self.setup.clone(),
+            setup_covariance: self.setup_covariance.clone(),
             sigma0: self.sigma0,
             iterations: self.iterations,
             evaluations: self.evaluations,
@@ -380,7 +387,7 @@ pub fn standardised_source<R: ErrorModel>(
     let mut out = Vec::with_capacity(set.len());
     set.for_each(&mut |_, _, s| {
         let model = R::fk_with_errors(&s.q, eps);
-        let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, weights);
+        let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, &[], weights);
         let n = sr.rows.clamp(1, MAX_ROWS);
         let ss: f64 = (0..n)
             .map(|r| (sr.residual[r] * sr.weight[r]).powi(2))
@@ -464,8 +471,14 @@ pub fn identify_source<R: ErrorModel>(
 ) -> Result<Identification<R>, Error> {
     let kind = measurement.observation();
     params.check(kind)?;
-    let p = params.len();
-    let names: Vec<String> = (0..p).map(|j| params.name(j)).collect();
+    // The unknowns: the parametrisation's `θ` (`m`), then the kind's setup unknowns.
+    let m = params.len();
+    let setup_names = measurement.setup_names();
+    let p = m + setup_names.len();
+    let names: Vec<String> = (0..m)
+        .map(|j| params.name(j))
+        .chain(setup_names.iter().cloned())
+        .collect();
     options.check(p)?;
     if measurement.rows() > MAX_ROWS {
         return Err(Error::invalid(
@@ -477,9 +490,7 @@ pub fn identify_source<R: ErrorModel>(
             ),
         ));
     }
-    // The kind's check reads the set's kind only (an empty set of that kind stands in for a
-    // source that is not in memory).
-    measurement.accepts(&MeasurementSet::empty(set.kind()))?;
+    measurement.accepts(set)?;
     let eval = |est: &[f64], robust: RobustLoss, scale: f64| -> Result<Assembled, Error> {
         assemble(
             set,
@@ -520,7 +531,11 @@ pub fn identify_source<R: ErrorModel>(
         }
     };
 
-    let est = options.initial.clone().unwrap_or_else(|| params.initial());
+    let est = options.initial.clone().unwrap_or_else(|| {
+        let mut x = params.initial();
+        x.extend(measurement.setup_initial());
+        x
+    });
     // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
     let sys = eval(&est, RobustLoss::None, 1.0)?;
     crate::redundancy::check(kind, set.len(), sys.rows, p)?;
@@ -704,23 +719,33 @@ pub fn identify_source<R: ErrorModel>(
         f64::NAN
     };
     let theta_sigma: Vec<f64> = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
-    let unknowns = names
+    let mut unknowns: Vec<Unknown> = names
         .into_iter()
         .zip(&est)
         .zip(&theta_sigma)
         .map(|((name, &value), &sigma)| Unknown { name, value, sigma })
         .collect();
+    let setup = unknowns.split_off(m);
+    let mut est = est;
+    let mut theta_sigma = theta_sigma;
+    let setup_covariance = (!setup.is_empty()).then(|| {
+        fac.covariance()
+            .view((m, m), (p - m, p - m))
+            .map(|v| v * sigma0 * sigma0)
+    });
+    est.truncate(m);
+    theta_sigma.truncate(m);
     // ε* = T·θ + c with Cov(ε*) = T·Cov(θ)·Tᵀ (the identity for the geometric unknowns).
     let (estimate, sigma) = if params.is_identity() {
         (est, theta_sigma)
     } else {
         let pk = R::independent_count(kind);
         let mut red = vec![0.0; pk];
-        let mut t = vec![0.0; pk * p];
+        let mut t = vec![0.0; pk * m];
         params.reduced(&est, None, &mut red);
         params.derivative(&est, None, &mut t);
-        let t = nalgebra::DMatrix::from_column_slice(pk, p, &t);
-        let cov = &t * fac.covariance() * t.transpose();
+        let t = nalgebra::DMatrix::from_column_slice(pk, m, &t);
+        let cov = &t * fac.covariance().view((0, 0), (m, m)) * t.transpose();
         let sigma = (0..pk)
             .map(|k| cov[(k, k)].max(0.0).sqrt() * sigma0)
             .collect();
@@ -732,6 +757,8 @@ pub fn identify_source<R: ErrorModel>(
         estimate,
         sigma,
         unknowns,
+        setup,
+        setup_covariance,
         sigma0,
         iterations,
         evaluations,

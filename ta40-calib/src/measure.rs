@@ -15,7 +15,7 @@
 //! implements the trait in one place. Cost for the built-in kinds: one dynamic call per sample
 //! and no row map (the identity path is the one the system took before the seam).
 
-use crate::data::{MeasurementSet, Sample};
+use crate::data::{Sample, Samples};
 use crate::residual::Residual;
 use crate::system::Weights;
 use crate::Error;
@@ -24,6 +24,13 @@ use ta40_model::{ErrorModel, Measurement};
 
 /// Most rows one sample may give (a full pose).
 pub const MAX_ROWS: usize = 6;
+
+/// Most setup unknowns a kind may have (e.g. four targets' offsets, or a pivot and a length).
+pub const MAX_SETUP: usize = 16;
+
+/// `∂rows/∂s` of one sample for the setup unknowns `s` ([`MeasurementKind::setup_names`]): row
+/// r, unknown j (unweighted, in the rows' units per the unknown's).
+pub type SetupRows = [[f64; MAX_SETUP]; MAX_ROWS];
 
 /// One sample's rows: residuals (measured − model), their weights `1/σ`, and their dependence
 /// on the observation.
@@ -58,19 +65,47 @@ pub trait MeasurementKind<R: ErrorModel> {
     fn observation(&self) -> Measurement;
     /// Rows per sample, ≤ [`MAX_ROWS`].
     fn rows(&self) -> usize;
-    /// Whether `set` holds what this kind reads (e.g. orientations for a full pose).
-    fn accepts(&self, set: &MeasurementSet<R>) -> Result<(), Error>;
+    /// Whether `set` holds what this kind reads (e.g. orientations for a full pose, distances
+    /// for a ballbar): a check of [`Samples::reading`] and the set's size, without a pass over
+    /// the samples.
+    fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error>;
+    /// Names of the kind's *setup unknowns*: quantities of the measurement setup identified
+    /// with the arm (a target's offset on the flange, a ballbar pivot, a plane). None by
+    /// default; at most [`MAX_SETUP`].
+    fn setup_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Whether this kind can use `sample` (e.g. its target number exists); the message says
+    /// what is wrong, the caller adds the place.
+    fn check(&self, _sample: &Sample<R>) -> Result<(), String> {
+        Ok(())
+    }
+    /// The setup unknowns' starting values (zeros by default: the nominal setup).
+    fn setup_initial(&self) -> Vec<f64> {
+        vec![0.0; self.setup_names().len()]
+    }
     /// The rows of `sample` against the model pose `model` (= `fk_with_errors` at the current
-    /// estimate), with `weights` as the σ of rows that do not carry their own.
+    /// estimate) and the setup unknowns `setup`, with `weights` as the σ of rows that do not
+    /// carry their own.
     fn sample_rows(
         &self,
         sample: &Sample<R>,
         model: &Isometry3<f64>,
+        setup: &[f64],
         weights: &Weights,
     ) -> SampleRows;
+    /// `∂rows/∂setup` of `sample` (only called for a kind with setup unknowns).
+    fn setup_rows(
+        &self,
+        _sample: &Sample<R>,
+        _model: &Isometry3<f64>,
+        _setup: &[f64],
+        _out: &mut SetupRows,
+    ) {
+    }
     /// The position (and orientation) error of the sample, for the RMS figures of the
     /// iteration history and the residual tables.
-    fn residual(&self, sample: &Sample<R>, model: &Isometry3<f64>) -> Residual {
+    fn residual(&self, sample: &Sample<R>, model: &Isometry3<f64>, _setup: &[f64]) -> Residual {
         Residual::of(sample, self.observation(), model)
     }
 }
@@ -90,11 +125,16 @@ impl<R: ErrorModel> MeasurementKind<R> for Measurement {
         Measurement::rows(*self)
     }
 
-    fn accepts(&self, set: &MeasurementSet<R>) -> Result<(), Error> {
-        if self.has_orientation() && !set.kind().has_orientation() {
+    fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
+        let reading = set.reading();
+        if !reading.has_position() || (self.has_orientation() && !set.kind().has_orientation()) {
             return Err(Error::KindMismatch {
                 requested: Measurement::name(*self),
-                available: set.kind().name(),
+                available: if reading.has_position() {
+                    set.kind().name()
+                } else {
+                    reading.name()
+                },
             });
         }
         Ok(())
@@ -105,6 +145,7 @@ impl<R: ErrorModel> MeasurementKind<R> for Measurement {
         &self,
         sample: &Sample<R>,
         model: &Isometry3<f64>,
+        _setup: &[f64],
         weights: &Weights,
     ) -> SampleRows {
         let res = Residual::of(sample, *self, model);

@@ -146,6 +146,31 @@ pub fn register_source<R: Robot>(set: &dyn crate::data::Samples<R>) -> Result<Re
     })
 }
 
+/// [`register_source`] for measured targets at run-time offsets ([`crate::setup::TargetSet`]):
+/// the nominal points are `fk(q)·r_t` of each sample's target.
+pub fn register_targets<R: Robot>(
+    set: &dyn crate::data::Samples<R>,
+    targets: &crate::setup::TargetSet,
+) -> Result<Registration, Error> {
+    let (mut nominal, mut measured) = (Vec::new(), Vec::new());
+    set.for_each(&mut |i, _, s| {
+        if usize::from(s.target) >= targets.len() {
+            return Err(Error::invalid(
+                "measurements",
+                format!("sample {i}: target {} does not exist", s.target + 1),
+            ));
+        }
+        nominal.push(targets.point(s, &R::fk(&s.q), &[]).position);
+        measured.push(s.position);
+        Ok(())
+    })?;
+    let fit = fit_rigid(&nominal, &measured)?;
+    Ok(Registration {
+        tracker_from_world: fit.transform,
+        fit,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@
 //! inverse of the normal matrix.
 
 use crate::data::{Sample, Samples};
-use crate::measure::{MeasurementKind, SampleRows, MAX_ROWS};
+use crate::measure::{MeasurementKind, SampleRows, SetupRows, MAX_ROWS, MAX_SETUP};
 use crate::param::Parametrisation;
 use crate::qr::{IncrementalQr, Triangular};
 use crate::residual::Residual;
@@ -98,9 +98,10 @@ pub(crate) struct Assembled {
     pub rows: usize,
 }
 
-/// Evaluates `set` at the unknowns `theta` of `params`; with `jacobian`, also factors the
-/// system. The rows of each sample are `kind`'s ([`MeasurementKind::sample_rows`]), the columns
-/// the unknowns' (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`]); the
+/// Evaluates `set` at the unknowns `x = [θ; s]` — `θ` of `params`, then `kind`'s setup unknowns
+/// `s` ([`MeasurementKind::setup_names`]); with `jacobian`, also factors the system. The rows of
+/// each sample are `kind`'s ([`MeasurementKind::sample_rows`]), the columns the unknowns'
+/// (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`], then `∂rows/∂s`); the
 /// priors of `params` follow as one weighted row each. The robust loss is applied to `u_i/scale`
 /// (`scale`: the robust σ in units of the declared σ, see [`crate::robust::robust_scale`]).
 #[allow(clippy::too_many_arguments)]
@@ -117,6 +118,18 @@ pub(crate) fn assemble<R: ErrorModel>(
     let obs = kind.observation();
     let pk = R::independent_count(obs);
     let m = params.len();
+    let e = kind.setup_names().len();
+    if theta.len() != m + e || e > MAX_SETUP {
+        return Err(Error::invalid(
+            "unknowns",
+            format!(
+                "{} values for {m} parameters and {e} setup unknowns (at most {MAX_SETUP})",
+                theta.len()
+            ),
+        ));
+    }
+    let (theta, setup) = theta.split_at(m);
+    let mut setup_rows: SetupRows = [[0.0; MAX_SETUP]; MAX_ROWS];
     let obs_rows = obs.rows();
     let identity = params.is_identity();
     let per_sample = params.depends_on_sample();
@@ -151,11 +164,18 @@ pub(crate) fn assemble<R: ErrorModel>(
         evaluate_map(None, &mut red, &mut deriv);
         Some(expand(&red)?)
     };
-    let mut qr = jacobian.then(|| IncrementalQr::new(m));
+    let mut qr = jacobian.then(|| IncrementalQr::new(m + e));
     let (mut poses, mut sum_position2, mut sum_orientation2) = (0, 0.0, Some(0.0));
     let mut us = Vec::with_capacity(set.len());
     let (mut cost, mut weighted_ss, mut rows) = (0.0, 0.0, 0);
-    set.for_each(&mut |_, _, s| {
+    set.for_each(&mut |i, line, s| {
+        kind.check(s).map_err(|m| {
+            let place = match line {
+                Some(l) => format!("line {l}"),
+                None => format!("sample {i}"),
+            };
+            Error::invalid("measurements", format!("{place}: {m}"))
+        })?;
         let eps = match &fixed_eps {
             Some(e) => *e,
             None => {
@@ -164,7 +184,10 @@ pub(crate) fn assemble<R: ErrorModel>(
             }
         };
         let model = R::fk_with_errors(&s.q, &eps);
-        let sr = kind.sample_rows(s, &model, weights);
+        let sr = kind.sample_rows(s, &model, setup, weights);
+        if e > 0 && jacobian {
+            kind.setup_rows(s, &model, setup, &mut setup_rows);
+        }
         let n = sr.rows.min(MAX_ROWS);
         let mut rhs = [0.0; MAX_ROWS];
         for ((r, v), w) in rhs.iter_mut().zip(&sr.residual).zip(&sr.weight).take(n) {
@@ -182,6 +205,8 @@ pub(crate) fn assemble<R: ErrorModel>(
                     sample: &sr,
                     rhs: &rhs[..n],
                     sw: w.sqrt(),
+                    setup: &setup_rows,
+                    setup_len: e,
                 };
                 if identity {
                     push_rows(qr, g, obs_rows, m, &rows)
@@ -201,7 +226,7 @@ pub(crate) fn assemble<R: ErrorModel>(
                 ),
             }
         }
-        let res: Residual = kind.residual(s, &model);
+        let res: Residual = kind.residual(s, &model, setup);
         poses += 1;
         sum_position2 += res.position.norm_squared();
         sum_orientation2 = match (sum_orientation2, res.orientation) {
@@ -218,7 +243,10 @@ pub(crate) fn assemble<R: ErrorModel>(
         rows += 1;
         if let Some(qr) = qr.as_mut() {
             let w = 1.0 / prior.sigma;
-            qr.push_row((0..m).map(|c| if c == prior.index { w } else { 0.0 }), r);
+            qr.push_row(
+                (0..m + e).map(|c| if c == prior.index { w } else { 0.0 }),
+                r,
+            );
         }
     }
     Ok(Assembled {
@@ -257,24 +285,33 @@ struct Rows<'a> {
     sample: &'a SampleRows,
     rhs: &'a [f64],
     sw: f64,
+    /// `∂rows/∂s` and the number of setup unknowns (columns after the `p` of `g`).
+    setup: &'a SetupRows,
+    setup_len: usize,
 }
 
 /// Folds one sample's weighted rows into the factor: `g` is the `obs_rows × p` Jacobian of the
-/// observation (column-major) for the unknowns.
+/// observation (column-major) for the unknowns; the setup unknowns' columns follow.
 #[inline]
 fn push_rows(qr: &mut IncrementalQr, g: &[f64], obs_rows: usize, p: usize, rows: &Rows<'_>) {
     let (sr, sw) = (rows.sample, rows.sw);
     for (row, b) in rows.rhs.iter().enumerate() {
         let rw = sw * sr.weight[row];
+        let setup = rows.setup[row][..rows.setup_len].iter().map(|v| v * rw);
         match &sr.map {
-            None => qr.push_row((0..p).map(|c| g[c * obs_rows + row] * rw), b * sw),
+            None => qr.push_row(
+                (0..p).map(|c| g[c * obs_rows + row] * rw).chain(setup),
+                b * sw,
+            ),
             Some(l) => {
                 let l = &l[row][..obs_rows];
                 qr.push_row(
-                    (0..p).map(|c| {
-                        let col = &g[c * obs_rows..(c + 1) * obs_rows];
-                        col.iter().zip(l).map(|(g, l)| g * l).sum::<f64>() * rw
-                    }),
+                    (0..p)
+                        .map(|c| {
+                            let col = &g[c * obs_rows..(c + 1) * obs_rows];
+                            col.iter().zip(l).map(|(g, l)| g * l).sum::<f64>() * rw
+                        })
+                        .chain(setup),
                     b * sw,
                 )
             }

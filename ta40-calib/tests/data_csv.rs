@@ -202,11 +202,10 @@ fn sample_strategy() -> impl Strategy<Value = Sample<Ta40>> {
             let qt = Quaternion::new(c[0], c[1], c[2], c[3]);
             let n = qt.norm();
             (n > 1e-3).then(|| Sample {
-                q,
-                position: Vector3::from(p),
                 orientation: Some(qt / n),
                 sigma_position: sp,
                 sigma_orientation: sr,
+                ..Sample::position(q, Vector3::from(p))
             })
         })
 }

@@ -4,7 +4,7 @@
 //! identified end to end on simulated data.
 
 use nalgebra::{Isometry3, Vector3};
-use ta40_calib::data::{MeasurementSet, Sample};
+use ta40_calib::data::{MeasurementSet, Sample, Samples};
 use ta40_calib::identify::{identify, identify_kind, IdentifyOptions};
 use ta40_calib::measure::{MeasurementKind, SampleRows};
 use ta40_calib::simulate::{NoiseModel, SimConfig, Simulator};
@@ -30,7 +30,7 @@ impl<R: ErrorModel> MeasurementKind<R> for Beams {
         self.directions.len()
     }
 
-    fn accepts(&self, _set: &MeasurementSet<R>) -> Result<(), Error> {
+    fn accepts(&self, _set: &dyn Samples<R>) -> Result<(), Error> {
         Ok(())
     }
 
@@ -38,6 +38,7 @@ impl<R: ErrorModel> MeasurementKind<R> for Beams {
         &self,
         sample: &Sample<R>,
         model: &Isometry3<f64>,
+        _setup: &[f64],
         weights: &Weights,
     ) -> SampleRows {
         let mut out = SampleRows {

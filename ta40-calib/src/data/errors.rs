@@ -26,7 +26,7 @@ pub enum DataErrorKind {
     /// The input has no header line.
     #[error("empty input: no header line")]
     NoHeader,
-    #[error("unknown column `{0}` (expected q1..qN, x, y, z, optionally qw, qx, qy, qz, sigma_p, sigma_r)")]
+    #[error("unknown column `{0}` (expected q1..qN, then x, y, z (optionally qw, qx, qy, qz) or distance or plane; optionally target, pivot, sigma_p, sigma_r)")]
     /// A header names a column the format does not have.
     UnknownColumn(String),
     #[error("duplicate column `{0}`")]
@@ -122,6 +122,39 @@ pub enum DataErrorKind {
         has: &'static str,
         /// The set's kind.
         kind: &'static str,
+    },
+    #[error("the sample {has} a distance, but the set is a {reading} set")]
+    /// A sample with (or without) a distance in a set of another reading.
+    ReadingMismatch {
+        /// `has` or `has no`.
+        has: &'static str,
+        /// The set's reading.
+        reading: &'static str,
+    },
+    #[error("distance {value} is not a length (expected a finite value ≥ 0, m)")]
+    /// A distance that is negative or not finite.
+    NotADistance {
+        /// The value.
+        value: f64,
+    },
+    #[error("a row holds one reading: the columns {0} cannot be combined (x, y, z: a point; distance: a ballbar reading; plane: a contact)")]
+    /// Columns of two readings in one header.
+    ConflictingReadings(String),
+    #[error("column `{column}` needs {needs}")]
+    /// A column that only makes sense with another.
+    ColumnNeeds {
+        /// The column.
+        column: &'static str,
+        /// What it needs.
+        needs: &'static str,
+    },
+    #[error("column `{column}`: `{text}` is not a number from 1 to 65535")]
+    /// A target, pivot or plane number that is not a positive integer.
+    NotAnIndex {
+        /// The column.
+        column: String,
+        /// The cell.
+        text: String,
     },
     #[error("the input could not be read: {0}")]
     /// The input could not be read.

@@ -13,9 +13,14 @@
 //! | `qw`, `qx`, `qy`, `qz` | measured tool orientation as a unit quaternion (all four or none) | – |
 //! | `sigma_p` (optional) | standard deviation of each position coordinate of this row | m |
 //! | `sigma_r` (optional, needs the quaternion) | standard deviation of each orientation component | rad |
+//! | `target` (optional) | which target on the tool the row measured: 1 … T, in the campaign's order (see [`crate::targets`]); absent = target 1 | – |
+//! | `distance` (instead of `x, y, z`) | distance from a fixed pivot to the target (a ballbar reading); `sigma_p` is its σ | m |
+//! | `pivot` (optional, with `distance`) | which pivot: 1 … P; absent = pivot 1 | – |
+//! | `plane` (instead of `x, y, z`) | which plane the target touched: 1 … P (a contact: the row holds joints only) | – |
 //!
 //! With the quaternion columns the set is a full-pose set ([`Measurement::Pose`]), without them a
-//! position-only set. A sigma cell may be empty: that row then uses the identification's default
+//! position-only set; with `distance` a distance set, with `plane` a plane-contact set
+//! ([`Reading`]). A sigma cell may be empty: that row then uses the identification's default
 //! weight. Lines starting with `#` are comments; blank lines are skipped; fields are trimmed and
 //! may be wrapped in double quotes (without commas inside). Values must be finite
 //! numbers; the quaternion's norm must be 1 within 1e-6 (it is stored as written and normalised
@@ -49,11 +54,13 @@
 //! `source.rs` (sets in memory or streamed from a file, [`Samples`]).
 
 mod errors;
+mod reading;
 mod schema;
 mod source;
 pub(crate) mod tokenizer;
 
 pub use errors::{DataError, DataErrorKind, Location};
+pub use reading::Reading;
 use source::convert_sample;
 pub use source::{CsvSource, Samples, Transformed, Visitor};
 
@@ -82,6 +89,13 @@ pub struct Sample<R: Robot> {
     pub sigma_position: Option<f64>,
     /// Per-row σ of each orientation component (rad); `None` = the default.
     pub sigma_orientation: Option<f64>,
+    /// Which target on the tool was measured (0-based; the CSV's `target` column is 1-based).
+    pub target: u16,
+    /// Which fixed pivot or plane (0-based; the CSV's `pivot` / `plane` column is 1-based).
+    pub station: u16,
+    /// The measured distance from the pivot (m), `Some` exactly in a distance set; the
+    /// position is then unused (zero).
+    pub distance: Option<f64>,
 }
 
 impl<R: Robot> Sample<R> {
@@ -93,17 +107,40 @@ impl<R: Robot> Sample<R> {
             orientation: None,
             sigma_position: None,
             sigma_orientation: None,
+            target: 0,
+            station: 0,
+            distance: None,
         }
+    }
+
+    /// A distance sample (a ballbar reading `distance` from pivot 0).
+    pub fn distance(q: R::Joints, distance: f64) -> Self {
+        Sample {
+            distance: Some(distance),
+            ..Sample::position(q, Vector3::zeros())
+        }
+    }
+
+    /// A contact sample: the target touched plane 0 at `q`.
+    pub fn contact(q: R::Joints) -> Self {
+        Sample::position(q, Vector3::zeros())
+    }
+
+    /// The same sample of another target (0-based).
+    pub fn with_target(self, target: u16) -> Self {
+        Sample { target, ..self }
+    }
+
+    /// The same sample at another pivot or plane (0-based).
+    pub fn with_station(self, station: u16) -> Self {
+        Sample { station, ..self }
     }
 
     /// A full-pose sample.
     pub fn pose(q: R::Joints, pose: &Isometry3<f64>) -> Self {
         Sample {
-            q,
-            position: pose.translation.vector,
             orientation: Some(*pose.rotation.quaternion()),
-            sigma_position: None,
-            sigma_orientation: None,
+            ..Sample::position(q, pose.translation.vector)
         }
     }
 
@@ -126,6 +163,9 @@ impl<R: Robot> PartialEq for Sample<R> {
             && self.orientation == o.orientation
             && self.sigma_position == o.sigma_position
             && self.sigma_orientation == o.sigma_orientation
+            && self.target == o.target
+            && self.station == o.station
+            && self.distance == o.distance
     }
 }
 impl<R: Robot> fmt::Debug for Sample<R> {
@@ -136,6 +176,9 @@ impl<R: Robot> fmt::Debug for Sample<R> {
             .field("orientation", &self.orientation)
             .field("sigma_position", &self.sigma_position)
             .field("sigma_orientation", &self.sigma_orientation)
+            .field("target", &self.target)
+            .field("station", &self.station)
+            .field("distance", &self.distance)
             .finish()
     }
 }
@@ -182,28 +225,28 @@ pub struct Loaded<R: Robot> {
 
 /// The measurements of one campaign: all rows of one kind (full pose or position only).
 pub struct MeasurementSet<R: Robot> {
-    kind: Measurement,
+    reading: Reading,
     samples: Vec<Sample<R>>,
 }
 
 impl<R: Robot> Clone for MeasurementSet<R> {
     fn clone(&self) -> Self {
         MeasurementSet {
-            kind: self.kind,
+            reading: self.reading,
             samples: self.samples.clone(),
         }
     }
 }
 impl<R: Robot> PartialEq for MeasurementSet<R> {
     fn eq(&self, o: &Self) -> bool {
-        self.kind == o.kind && self.samples == o.samples
+        self.reading == o.reading && self.samples == o.samples
     }
 }
 impl<R: Robot> fmt::Debug for MeasurementSet<R> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("MeasurementSet")
             .field("robot", &R::NAME)
-            .field("kind", &self.kind)
+            .field("reading", &self.reading)
             .field("samples", &self.samples)
             .finish()
     }
@@ -213,8 +256,28 @@ fn kind_label(kind: Measurement) -> &'static str {
     crate::kind::kind_name(kind)
 }
 
-/// Checks one sample against the set's kind (everything finite, unit quaternion, σ > 0).
-fn check_sample<R: Robot>(kind: Measurement, s: &Sample<R>) -> Result<(), DataErrorKind> {
+/// Checks one sample against the set's reading (everything finite, unit quaternion, σ > 0,
+/// a distance exactly in a distance set).
+fn check_sample<R: Robot>(reading: Reading, s: &Sample<R>) -> Result<(), DataErrorKind> {
+    let kind = reading.observation();
+    match (reading, s.distance) {
+        (Reading::Distance, None) => {
+            return Err(DataErrorKind::ReadingMismatch {
+                has: "has no",
+                reading: reading.name(),
+            })
+        }
+        (Reading::Distance, Some(d)) if !(d.is_finite() && d >= 0.0) => {
+            return Err(DataErrorKind::NotADistance { value: d })
+        }
+        (Reading::Pose | Reading::Position | Reading::Contact, Some(_)) => {
+            return Err(DataErrorKind::ReadingMismatch {
+                has: "has",
+                reading: reading.name(),
+            })
+        }
+        _ => {}
+    }
     if !s.q.as_ref().iter().all(|v| v.is_finite()) {
         return Err(DataErrorKind::NonFiniteValue {
             what: "a joint value",
@@ -323,27 +386,38 @@ fn limit_warnings_of<R: Robot>(i: usize, line: Option<u64>, s: &Sample<R>) -> Ve
 impl<R: Robot> MeasurementSet<R> {
     /// An empty set of the given kind.
     pub fn empty(kind: Measurement) -> Self {
+        Self::empty_of(kind.into())
+    }
+
+    /// An empty set of the given reading.
+    pub fn empty_of(reading: Reading) -> Self {
         MeasurementSet {
-            kind,
+            reading,
             samples: Vec::new(),
         }
+    }
+
+    /// A set of any reading from samples, each checked as by [`Self::new`] (a distance
+    /// exactly in a [`Reading::Distance`] set).
+    pub fn with_reading(reading: Reading, samples: Vec<Sample<R>>) -> Result<Self, DataError> {
+        for (i, s) in samples.iter().enumerate() {
+            check_sample(reading, s).map_err(|kind| DataError {
+                location: Location::Sample(i),
+                kind,
+            })?;
+        }
+        Ok(MeasurementSet { reading, samples })
     }
 
     /// A set from samples, each checked: finite values, an orientation exactly when `kind` is
     /// [`Measurement::Pose`], unit quaternions, positive σ.
     pub fn new(kind: Measurement, samples: Vec<Sample<R>>) -> Result<Self, DataError> {
-        for (i, s) in samples.iter().enumerate() {
-            check_sample(kind, s).map_err(|kind| DataError {
-                location: Location::Sample(i),
-                kind,
-            })?;
-        }
-        Ok(MeasurementSet { kind, samples })
+        Self::with_reading(kind.into(), samples)
     }
 
     /// Appends a checked sample.
     pub fn push(&mut self, sample: Sample<R>) -> Result<(), DataError> {
-        check_sample(self.kind, &sample).map_err(|kind| DataError {
+        check_sample(self.reading, &sample).map_err(|kind| DataError {
             location: Location::Sample(self.samples.len()),
             kind,
         })?;
@@ -351,9 +425,14 @@ impl<R: Robot> MeasurementSet<R> {
         Ok(())
     }
 
-    /// Full pose or position only.
+    /// Full pose or position only (the observation of [`Self::reading`]).
     pub fn kind(&self) -> Measurement {
-        self.kind
+        self.reading.observation()
+    }
+
+    /// What every row holds.
+    pub fn reading(&self) -> Reading {
+        self.reading
     }
 
     /// The samples, in order.
@@ -387,7 +466,7 @@ impl<R: Robot> MeasurementSet<R> {
     /// When an index is out of range.
     pub fn subset(&self, indices: &[usize]) -> Self {
         MeasurementSet {
-            kind: self.kind,
+            reading: self.reading,
             samples: indices.iter().map(|&i| self.samples[i]).collect(),
         }
     }
@@ -395,7 +474,10 @@ impl<R: Robot> MeasurementSet<R> {
     /// The same rows without orientations (a position-only set).
     pub fn positions_only(&self) -> Self {
         MeasurementSet {
-            kind: Measurement::Position,
+            reading: match self.reading {
+                Reading::Pose => Reading::Position,
+                r => r,
+            },
             samples: self
                 .samples
                 .iter()
@@ -412,7 +494,7 @@ impl<R: Robot> MeasurementSet<R> {
     /// world with the inverse of a registration).
     pub fn transformed(&self, t: &Isometry3<f64>) -> Self {
         MeasurementSet {
-            kind: self.kind,
+            reading: self.reading,
             samples: self
                 .samples
                 .iter()
@@ -431,7 +513,7 @@ impl<R: Robot> MeasurementSet<R> {
     /// unit-free.
     pub fn converted(&self, metres: f64, radians: f64) -> Self {
         MeasurementSet {
-            kind: self.kind,
+            reading: self.reading,
             samples: self
                 .samples
                 .iter()
@@ -484,14 +566,14 @@ impl<R: Robot> MeasurementSet<R> {
                 kind,
             };
             let s = header.row::<R>(&fields).map_err(at)?;
-            check_sample(header.kind(), &s).map_err(at)?;
+            check_sample(header.reading(), &s).map_err(at)?;
             warnings.extend(limit_warnings_of(samples.len(), Some(line), &s));
             samples.push(s);
             numbers.push(line);
         }
         Ok(Loaded {
             set: MeasurementSet {
-                kind: header.kind(),
+                reading: header.reading(),
                 samples,
             },
             warnings,
@@ -507,13 +589,30 @@ impl<R: Robot> MeasurementSet<R> {
     /// Writes the CSV text. Loss-free: every `f64` is written in its shortest exact form, so
     /// reading the text back gives a set equal to this one, bit for bit.
     pub fn write_to(&self, mut w: impl Write) -> io::Result<()> {
-        let pose = self.kind == Measurement::Pose;
+        let reading = self.reading;
         let sig_p = self.samples.iter().any(|s| s.sigma_position.is_some());
         let sig_r = self.samples.iter().any(|s| s.sigma_orientation.is_some());
+        let target = self.samples.iter().any(|s| s.target != 0);
+        let station = reading == Reading::Contact || self.samples.iter().any(|s| s.station != 0);
         let mut head: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
-        head.extend(["x", "y", "z"].map(String::from));
-        if pose {
-            head.extend(["qw", "qx", "qy", "qz"].map(String::from));
+        match reading {
+            Reading::Pose => head.extend(["x", "y", "z", "qw", "qx", "qy", "qz"].map(String::from)),
+            Reading::Position => head.extend(["x", "y", "z"].map(String::from)),
+            Reading::Distance => head.push("distance".into()),
+            Reading::Contact => {}
+        }
+        if target {
+            head.push("target".into());
+        }
+        if station {
+            head.push(
+                if reading == Reading::Contact {
+                    "plane"
+                } else {
+                    "pivot"
+                }
+                .into(),
+            );
         }
         if sig_p {
             head.push("sigma_p".into());
@@ -532,9 +631,20 @@ impl<R: Robot> MeasurementSet<R> {
                 line.push_str(&format!("{v:?}"));
             };
             s.q.as_ref().iter().for_each(|&v| put(v));
-            s.position.iter().for_each(|&v| put(v));
+            if reading.has_position() {
+                s.position.iter().for_each(|&v| put(v));
+            }
             if let Some(qt) = &s.orientation {
                 [qt.w, qt.i, qt.j, qt.k].into_iter().for_each(&mut put);
+            }
+            if let Some(d) = s.distance {
+                put(d);
+            }
+            if target {
+                line.push_str(&format!(",{}", u32::from(s.target) + 1));
+            }
+            if station {
+                line.push_str(&format!(",{}", u32::from(s.station) + 1));
             }
             let mut opt = |v: Option<f64>| {
                 line.push(',');

@@ -1,10 +1,10 @@
 //! The measurement CSV's columns: the header's mapping and one row as a [`Sample`].
 
 use super::tokenizer::parse_number;
-use super::{DataErrorKind, Sample};
+use super::{DataErrorKind, Reading, Sample};
 use crate::message::{echo, echo_bytes};
 use nalgebra::{Quaternion, Vector3};
-use ta40_model::{FixedVector, Measurement, Robot};
+use ta40_model::{FixedVector, Robot};
 
 /// What a CSV column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -14,6 +14,10 @@ pub(super) enum Column {
     Quat(usize),
     SigmaP,
     SigmaR,
+    Target,
+    Pivot,
+    Plane,
+    Distance,
 }
 
 impl Column {
@@ -28,6 +32,10 @@ impl Column {
             "qz" => Column::Quat(3),
             "sigma_p" => Column::SigmaP,
             "sigma_r" => Column::SigmaR,
+            "target" => Column::Target,
+            "pivot" => Column::Pivot,
+            "plane" => Column::Plane,
+            "distance" => Column::Distance,
             _ => {
                 let k: usize = name.strip_prefix('q')?.parse().ok()?;
                 // Only the canonical spelling `q7`, not `q07` or `q+7`.
@@ -44,7 +52,7 @@ impl Column {
 pub(super) struct Header {
     columns: Vec<Column>,
     names: Vec<String>,
-    has_quat: bool,
+    reading: Reading,
 }
 
 impl Header {
@@ -79,10 +87,31 @@ impl Header {
                 highest,
             });
         }
-        for (k, n) in ["x", "y", "z"].iter().enumerate() {
-            if !columns.contains(&Column::Pos(k)) {
-                return Err(DataErrorKind::MissingColumn((*n).into()));
+        let has = |c: Column| columns.contains(&c);
+        let pos = (0..3).filter(|&k| has(Column::Pos(k))).count();
+        let readings: Vec<&str> = [
+            (pos > 0, "x, y, z"),
+            (has(Column::Distance), "distance"),
+            (has(Column::Plane), "plane"),
+        ]
+        .into_iter()
+        .filter_map(|(present, name)| present.then_some(name))
+        .collect();
+        if readings.len() > 1 {
+            return Err(DataErrorKind::ConflictingReadings(readings.join(" and ")));
+        }
+        if readings.is_empty() || pos > 0 {
+            for (k, n) in ["x", "y", "z"].iter().enumerate() {
+                if !has(Column::Pos(k)) {
+                    return Err(DataErrorKind::MissingColumn((*n).into()));
+                }
             }
+        }
+        if has(Column::Pivot) && !has(Column::Distance) {
+            return Err(DataErrorKind::ColumnNeeds {
+                column: "pivot",
+                needs: "the `distance` column (a pivot is the fixed end of a ballbar)",
+            });
         }
         let quats = columns
             .iter()
@@ -92,22 +121,33 @@ impl Header {
             return Err(DataErrorKind::IncompleteQuaternion);
         }
         let has_quat = quats == 4;
+        if has_quat && pos == 0 {
+            return Err(DataErrorKind::ColumnNeeds {
+                column: "qw",
+                needs: "the position columns x, y, z",
+            });
+        }
+        let reading = if has_quat {
+            Reading::Pose
+        } else if pos > 0 {
+            Reading::Position
+        } else if has(Column::Distance) {
+            Reading::Distance
+        } else {
+            Reading::Contact
+        };
         if columns.contains(&Column::SigmaR) && !has_quat {
             return Err(DataErrorKind::SigmaWithoutOrientation);
         }
         Ok(Header {
             columns,
             names,
-            has_quat,
+            reading,
         })
     }
 
-    pub(super) fn kind(&self) -> Measurement {
-        if self.has_quat {
-            Measurement::Pose
-        } else {
-            Measurement::Position
-        }
+    pub(super) fn reading(&self) -> Reading {
+        self.reading
     }
 
     pub(super) fn row<R: Robot>(&self, rec: &[&[u8]]) -> Result<Sample<R>, DataErrorKind> {
@@ -121,9 +161,18 @@ impl Header {
         let mut p = [0.0; 3];
         let mut quat = [0.0; 4];
         let (mut sp, mut sr) = (None, None);
+        let (mut target, mut station, mut distance) = (0, 0, None);
         for ((field, col), name) in rec.iter().zip(&self.columns).zip(&self.names) {
             let optional = matches!(col, Column::SigmaP | Column::SigmaR);
             if optional && field.is_empty() {
+                continue;
+            }
+            if let Column::Target | Column::Pivot | Column::Plane = col {
+                let k = parse_index(field, name)?;
+                match col {
+                    Column::Target => target = k,
+                    _ => station = k,
+                }
                 continue;
             }
             let v = parse_number(field, name)?;
@@ -133,16 +182,33 @@ impl Header {
                 Column::Quat(k) => quat[k] = v,
                 Column::SigmaP => sp = Some(v),
                 Column::SigmaR => sr = Some(v),
+                Column::Distance => distance = Some(v),
+                Column::Target | Column::Pivot | Column::Plane => {}
             }
         }
         Ok(Sample {
             q,
             position: Vector3::from(p),
-            orientation: self
-                .has_quat
+            orientation: (self.reading == Reading::Pose)
                 .then(|| Quaternion::new(quat[0], quat[1], quat[2], quat[3])),
             sigma_position: sp,
             sigma_orientation: sr,
+            target,
+            station,
+            distance,
         })
     }
+}
+
+/// A 1-based target, pivot or plane number as the 0-based index.
+fn parse_index(field: &[u8], name: &str) -> Result<u16, DataErrorKind> {
+    std::str::from_utf8(field)
+        .ok()
+        .and_then(|t| t.parse::<u16>().ok())
+        .filter(|&k| k >= 1)
+        .map(|k| k - 1)
+        .ok_or_else(|| DataErrorKind::NotAnIndex {
+            column: name.into(),
+            text: crate::message::echo_bytes(field),
+        })
 }

@@ -12,6 +12,10 @@ pub type Visitor<'f, R> = dyn FnMut(usize, Option<u64>, &Sample<R>) -> Result<()
 pub trait Samples<R: Robot> {
     /// Full pose or position only.
     fn kind(&self) -> Measurement;
+    /// What every sample holds (by default the reading of [`Self::kind`]).
+    fn reading(&self) -> Reading {
+        self.kind().into()
+    }
     /// Number of samples.
     fn len(&self) -> usize;
     /// True without samples.
@@ -25,7 +29,10 @@ pub trait Samples<R: Robot> {
 
 impl<R: Robot> Samples<R> for MeasurementSet<R> {
     fn kind(&self) -> Measurement {
-        self.kind
+        self.reading.observation()
+    }
+    fn reading(&self) -> Reading {
+        self.reading
     }
     fn len(&self) -> usize {
         self.samples.len()
@@ -50,6 +57,9 @@ impl<R: Robot> Samples<R> for Transformed<'_, R> {
     fn kind(&self) -> Measurement {
         self.inner.kind()
     }
+    fn reading(&self) -> Reading {
+        self.inner.reading()
+    }
     fn len(&self) -> usize {
         self.inner.len()
     }
@@ -73,7 +83,7 @@ impl<R: Robot> Samples<R> for Transformed<'_, R> {
 /// factors (see [`MeasurementSet::converted`]). A file that changes between passes is an error.
 pub struct CsvSource<R: Robot> {
     path: std::path::PathBuf,
-    kind: Measurement,
+    reading: Reading,
     len: usize,
     metres: f64,
     radians: f64,
@@ -99,7 +109,7 @@ impl<R: Robot> CsvSource<R> {
         let path = path.as_ref().to_path_buf();
         let mut src = CsvSource {
             path,
-            kind: Measurement::Position,
+            reading: Reading::Position,
             len: 0,
             metres,
             radians,
@@ -108,14 +118,14 @@ impl<R: Robot> CsvSource<R> {
             passes: std::cell::Cell::new(0),
             _robot: std::marker::PhantomData,
         };
-        let (kind, len) = src.pass(&mut |_, _, _| Ok(()), true)?;
-        src.kind = kind;
+        let (reading, len) = src.pass(&mut |_, _, _| Ok(()), true)?;
+        src.reading = reading;
         src.len = len;
         Ok(src)
     }
 
     /// One pass; with `first`, also the kind, the count and the warnings.
-    fn pass(&mut self, f: &mut Visitor<'_, R>, first: bool) -> Result<(Measurement, usize), Error> {
+    fn pass(&mut self, f: &mut Visitor<'_, R>, first: bool) -> Result<(Reading, usize), Error> {
         let mut warnings = Vec::new();
         let mut count = 0;
         let out = self.read(&mut |i, line, s| {
@@ -140,7 +150,7 @@ impl<R: Robot> CsvSource<R> {
     fn read(
         &self,
         f: &mut dyn FnMut(usize, u64, &Sample<R>) -> Result<(), Error>,
-    ) -> Result<(Measurement, usize), Error> {
+    ) -> Result<(Reading, usize), Error> {
         use std::io::BufRead;
         self.passes.set(self.passes.get() + 1);
         let path = &self.path;
@@ -180,7 +190,7 @@ impl<R: Robot> CsvSource<R> {
                 }
                 Some(h) => {
                     let mut s = h.row::<R>(&fields).map_err(|k| in_file(number, k))?;
-                    check_sample(h.kind(), &s).map_err(|k| in_file(number, k))?;
+                    check_sample(h.reading(), &s).map_err(|k| in_file(number, k))?;
                     if convert {
                         s = convert_sample(&s, self.metres, self.radians);
                     }
@@ -200,13 +210,16 @@ impl<R: Robot> CsvSource<R> {
                 ),
             ));
         }
-        Ok((header.kind(), index))
+        Ok((header.reading(), index))
     }
 }
 
 impl<R: Robot> Samples<R> for CsvSource<R> {
     fn kind(&self) -> Measurement {
-        self.kind
+        self.reading.observation()
+    }
+    fn reading(&self) -> Reading {
+        self.reading
     }
     fn len(&self) -> usize {
         self.len
@@ -230,6 +243,7 @@ pub(super) fn convert_sample<R: Robot>(s: &Sample<R>, metres: f64, radians: f64)
         position: s.position * metres,
         sigma_position: s.sigma_position.map(|v| v * metres),
         sigma_orientation: s.sigma_orientation.map(|v| v * radians),
+        distance: s.distance.map(|v| v * metres),
         ..*s
     }
 }

@@ -16,6 +16,9 @@
 //! downstream see only this trait; the identified `ε*` and its covariance `T·Cov(θ)·Tᵀ` are what
 //! validation, the model file and the report use.
 
+mod subset;
+pub use subset::Subset;
+
 use crate::data::Sample;
 use crate::Error;
 use nalgebra::DMatrix;
