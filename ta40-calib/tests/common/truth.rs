@@ -39,6 +39,8 @@ pub struct TrueArm {
     pub targets: Vec<Vector3<f64>>,
     /// `p_tracker = tracker_from_world · p_world`.
     pub tracker_from_world: Isometry3<f64>,
+    /// Factor on the tracker noise (1: the tracker's; 0: noise-free readings, same σ).
+    pub noise_scale: f64,
     rng: std::cell::RefCell<ChaCha8Rng>,
 }
 
@@ -65,8 +67,100 @@ impl TrueArm {
             chain,
             targets,
             tracker_from_world,
+            noise_scale: 1.0,
             rng: std::cell::RefCell::new(rng),
         }
+    }
+
+    /// The same arm with joint zero offsets `dq` added (joint i at command `q_i` stands at
+    /// `q_i + dq_i`): a rotation about (slide along) each moving joint's own axis after its
+    /// origin.
+    pub fn with_joint_offsets(mut self, dq: &[f64]) -> Self {
+        use ta40_tests::oracle::OracleKind;
+        let mut k = 0;
+        for s in &mut self.chain.steps {
+            match s.kind {
+                None => {}
+                Some(OracleKind::Revolute) => {
+                    s.origin *= ta40_tests::oracle::mat::rodrigues(&s.axis, dq[k]);
+                    k += 1;
+                }
+                Some(OracleKind::Prismatic) => {
+                    let d = s.axis * dq[k];
+                    s.origin *= ta40_tests::oracle::mat::translation(d.x, d.y, d.z);
+                    k += 1;
+                }
+            }
+        }
+        self
+    }
+
+    /// Ballbar readings from `pivot` (world frame) to target `t`, σ `sigma`, one per
+    /// configuration (`distance` column).
+    pub fn ballbar(
+        &self,
+        qs: &[Joints],
+        t: usize,
+        pivot: &Vector3<f64>,
+        sigma: f64,
+    ) -> MeasurementSet<Ta40> {
+        let mut rng = self.rng.borrow_mut();
+        let samples = qs
+            .iter()
+            .map(|q| {
+                let d = (self.point(q, t) - pivot).norm() + sigma * normal(&mut rng);
+                let mut s = Sample::distance(*q, d).with_target(t as u16);
+                s.sigma_position = Some(sigma);
+                s
+            })
+            .collect();
+        MeasurementSet::with_reading(Reading::Distance, samples).unwrap()
+    }
+
+    /// Configurations near `qs` where target `t` touches the plane `n·x = h` (world frame),
+    /// found by moving joint `joint` (Newton steps on the true arm), the probe's trigger
+    /// noise σ `sigma` along the normal; configurations where that fails are skipped.
+    pub fn contacts(
+        &self,
+        qs: &[Joints],
+        t: usize,
+        n: &Vector3<f64>,
+        h: f64,
+        joint: usize,
+        sigma: f64,
+    ) -> MeasurementSet<Ta40> {
+        let mut rng = self.rng.borrow_mut();
+        let mut samples = Vec::new();
+        for q0 in qs {
+            let target = h + sigma * normal(&mut rng);
+            let mut q = *q0;
+            let f = |q: &Joints| n.dot(&self.point(q, t)) - target;
+            let mut ok = false;
+            for _ in 0..30 {
+                let v = f(&q);
+                if v.abs() < 1e-13 {
+                    ok = true;
+                    break;
+                }
+                let mut qh = q;
+                qh.as_mut()[joint] += 1e-6;
+                let dv = (f(&qh) - v) / 1e-6;
+                if dv.abs() < 1e-3 {
+                    break;
+                }
+                q.as_mut()[joint] -= (v / dv).clamp(-0.3, 0.3);
+            }
+            let within = Ta40::joints()
+                .iter()
+                .zip(q.as_ref())
+                .all(|(j, &v)| j.within_limits(v));
+            if ok && within {
+                let mut s = Sample::contact(q).with_target(t as u16);
+                s.sigma_position = Some(sigma);
+                samples.push(s);
+            }
+        }
+        MeasurementSet::with_reading(Reading::Contact, samples).unwrap()
     }
 
     /// The true tool pose (world frame).
@@ -101,7 +195,8 @@ impl TrueArm {
             for &t in targets {
                 let p = self.point(q, t);
                 let s = self.sigma(&p);
-                let noise = Vector3::new(normal(&mut rng), normal(&mut rng), normal(&mut rng)) * s;
+                let noise = Vector3::new(normal(&mut rng), normal(&mut rng), normal(&mut rng))
+                    * (s * self.noise_scale);
                 let m = self.tracker_from_world.transform_point(&p.into()).coords + noise;
                 let mut sample = Sample::position(*q, m).with_target(t as u16);
                 sample.sigma_position = Some(s);
