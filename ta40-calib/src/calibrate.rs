@@ -20,16 +20,19 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+use crate::campaign::{Campaign, CampaignKind};
 use crate::data::{MeasurementSet, Samples, Transformed};
+use crate::eliminate::{identify_eliminating, Elimination};
 use crate::identify::{Identification, IdentifyOptions, IterationRecord};
+use crate::measure::MeasurementKind;
 use crate::model_io::CalibratedModel;
-use crate::register::{register_source, Registration};
-use crate::residual::Residual;
+use crate::param::ParamSpec;
+use crate::register::{register_source, register_targets, Registration};
 use crate::robust::RobustLoss;
-use crate::validate::{compare_source, Comparison, ErrorStats};
+use crate::validate::{compare_kind, compare_source, Comparison, ErrorStats};
 use crate::Error;
 use std::fmt::Write;
-use ta40_model::ErrorModel;
+use ta40_model::{ErrorModel, FixedVector};
 
 /// Options of [`calibrate`].
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +53,11 @@ pub struct CalibrationOptions {
     pub lines: Vec<u64>,
     /// The same for the held-out set.
     pub holdout_lines: Vec<u64>,
+    /// The measurement setup known at run time (targets, pivots, planes); empty: the compiled
+    /// model's own observation ([`CalibrationOptions::identify`]'s kind).
+    pub campaign: Campaign,
+    /// The unknowns: all of `ε*` (default), joint offsets, fixed values, priors.
+    pub params: ParamSpec,
 }
 
 impl Default for CalibrationOptions {
@@ -61,6 +69,8 @@ impl Default for CalibrationOptions {
             plausibility: true,
             lines: Vec::new(),
             holdout_lines: Vec::new(),
+            campaign: Campaign::default(),
+            params: ParamSpec::default(),
         }
     }
 }
@@ -123,6 +133,77 @@ pub struct Calibration<R: ErrorModel> {
     pub holdout: Option<Comparison>,
     /// Flagged poses, the robust σ and the threshold.
     pub outliers: OutlierReport,
+    /// The run-time setup and what was identified of it, for a campaign.
+    pub setup: Option<SetupEstimate>,
+}
+
+impl SetupEstimate {
+    /// The record for the model file.
+    pub fn record<R: ErrorModel>(&self, id: &Identification<R>) -> crate::campaign::SetupRecord {
+        let start = self.kind.as_kind::<R>().setup_initial();
+        crate::campaign::SetupRecord {
+            kind: self.kind.name().into(),
+            nominal: self.kind.campaign(&start),
+            calibrated: self.kind.campaign(&self.values),
+            bar_offset: match &self.kind {
+                CampaignKind::Ballbar(b) if b.length == crate::setup::BarLength::Identified => {
+                    Some(b.offset_at(&self.values))
+                }
+                _ => None,
+            },
+            unknowns: id
+                .setup
+                .iter()
+                .map(|u| crate::model_io::ParameterRecord {
+                    name: u.name.clone(),
+                    value: u.value,
+                    sigma: u.sigma,
+                })
+                .collect(),
+            not_identified: self
+                .elimination
+                .dropped
+                .iter()
+                .map(|d| d.to_string())
+                .collect(),
+        }
+    }
+
+    /// Summary lines: the kind, the count and what the data did not determine.
+    pub fn summary(&self) -> String {
+        let e = &self.elimination;
+        let mut t = format!(
+            "{}: {} target{}; {} unknowns identified ({} of the arm, {} of the setup)",
+            self.kind.name(),
+            self.kind.targets().len(),
+            if self.kind.targets().len() == 1 {
+                ""
+            } else {
+                "s"
+            },
+            e.count(),
+            e.free_params.len(),
+            e.free_setup.len()
+        );
+        if !e.dropped.is_empty() {
+            t.push_str("\nnot identifiable from this data (held at their start):");
+            for d in &e.dropped {
+                t.push_str(&format!("\n  {d}"));
+            }
+        }
+        t
+    }
+}
+
+/// A campaign's setup as identified ([`crate::setup`], [`crate::eliminate`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetupEstimate {
+    /// The kind, with its first guesses.
+    pub kind: CampaignKind,
+    /// All of the kind's setup unknowns at the estimate (dropped ones at their start).
+    pub values: Vec<f64>,
+    /// Which unknowns the data determined, and what the others are combinations of.
+    pub elimination: Elimination,
 }
 
 /// Registers (optionally), identifies and validates.
@@ -151,6 +232,9 @@ impl<R: ErrorModel> Samples<R> for Without<'_, R> {
     fn kind(&self) -> ta40_model::Measurement {
         self.inner.kind()
     }
+    fn reading(&self) -> crate::data::Reading {
+        self.inner.reading()
+    }
     fn len(&self) -> usize {
         self.inner.len() - self.skip.len()
     }
@@ -177,40 +261,96 @@ pub fn calibrate_source<R: ErrorModel>(
     per_pose: bool,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
-    if options.plausibility {
+    let campaign = options.campaign.kind::<R>(data)?;
+    if campaign.is_some() && options.register && !data.reading().has_position() {
+        return Err(Error::invalid(
+            "--register",
+            format!(
+                "{} data has no tracker frame to register",
+                data.reading().name()
+            ),
+        ));
+    }
+    // The plausibility checks compare the data with the compiled tool point: not for targets
+    // elsewhere on the tool, distances or contacts.
+    let plausibility = options.plausibility && campaign.is_none();
+    if plausibility {
         crate::plausibility::check_before_registration(data, &options.lines)?;
     }
-    let registration = options
-        .register
-        .then(|| register_source(data))
-        .transpose()?;
+    let registration = match (&campaign, options.register) {
+        (_, false) => None,
+        (Some(c), true) => Some(register_targets(data, c.targets())?),
+        (None, true) => Some(register_source(data)?),
+    };
     let train = world(data, registration.as_ref());
     let train = train.as_ref();
     let kind = options.identify.kind;
-    if options.plausibility {
+    if plausibility {
         crate::plausibility::check_misfit(train, kind, options.register)?;
     }
-    let first = identify_source_with_progress(train, &options.identify, progress)?;
-    // `first` stays the screening fit (its flags, standardised residuals and weights).
-    let (identification, screened) = if options.exclude_outliers && !first.outliers.is_empty() {
-        let rest = Without {
-            inner: train,
-            skip: &first.outliers,
-        };
-        let refit = identify_source_with_progress(&rest, &options.identify, progress)?;
-        (refit, Some(first))
-    } else {
-        (first, None)
+    let measurement: &dyn MeasurementKind<R> = match &campaign {
+        Some(c) => c.as_kind::<R>(),
+        None => &options.identify.kind,
     };
+    let params = options.params.build::<R>(measurement.observation())?;
+    let run = |set: &dyn Samples<R>,
+               progress: &mut dyn FnMut(&IterationRecord)|
+     -> Result<Fit<R>, Error> {
+        match &campaign {
+            Some(_) => {
+                let out = identify_eliminating(
+                    set,
+                    measurement,
+                    params.as_ref(),
+                    &options.identify,
+                    progress,
+                )?;
+                Ok((out.identification, Some((out.elimination, out.setup))))
+            }
+            None if options.params.is_geometric() => Ok((
+                identify_source_with_progress(set, &options.identify, progress)?,
+                None,
+            )),
+            None => Ok((
+                crate::identify::identify_source(
+                    set,
+                    measurement,
+                    params.as_ref(),
+                    &options.identify,
+                    progress,
+                )?,
+                None,
+            )),
+        }
+    };
+    let (first, first_setup) = run(train, progress)?;
+    // `first` stays the screening fit (its flags, standardised residuals and weights).
+    let (identification, setup_fit, screened) =
+        if options.exclude_outliers && !first.outliers.is_empty() {
+            let rest = Without {
+                inner: train,
+                skip: &first.outliers,
+            };
+            let (refit, refit_setup) = run(&rest, progress)?;
+            (refit, refit_setup, Some(first))
+        } else {
+            (first, first_setup, None)
+        };
     let excluded = screened.is_some();
     let first = screened.as_ref().unwrap_or(&identification);
     let eps = identification.errors()?;
-    let training = compare_source(train, kind, &eps, per_pose)?;
+    let setup0 = measurement.setup_initial();
+    let setup = setup_fit
+        .as_ref()
+        .map_or(setup0.clone(), |(_, v)| v.clone());
+    let zero = R::Errors::zeros();
+    let compare = |set: &dyn Samples<R>| match &campaign {
+        None => compare_source(set, kind, &eps, per_pose),
+        Some(_) => compare_kind(set, measurement, (&zero, &setup0), (&eps, &setup), per_pose),
+    };
+    let training = compare(train)?;
     let holdout_world = holdout.map(|h| world(h, registration.as_ref()));
-    let holdout = holdout_world
-        .as_deref()
-        .map(|h| compare_source(h, kind, &eps, per_pose))
-        .transpose()?;
+    let holdout = holdout_world.as_deref().map(compare).transpose()?;
     let scale = first.robust_scale;
     let threshold = options.identify.outlier_threshold;
     // The flagged poses' residuals at the calibrated model (one more pass).
@@ -221,7 +361,7 @@ pub fn calibrate_source<R: ErrorModel>(
         let mut out = Vec::new();
         set.for_each(&mut |i, line, s| {
             if let Some((standardised, weight)) = z(i) {
-                let r = Residual::of(s, kind, &R::fk_with_errors(&s.q, &eps));
+                let r = measurement.residual(s, &R::fk_with_errors(&s.q, &eps), &setup);
                 out.push(Flagged {
                     index: i,
                     line: line.or_else(|| lines.get(i).copied()),
@@ -244,10 +384,10 @@ pub fn calibrate_source<R: ErrorModel>(
     })?;
     let holdout_flags = match &holdout_world {
         Some(h) => {
-            let z = crate::identify::standardised_source(
+            let z = crate::identify::standardised_kind(
                 h.as_ref(),
-                kind,
-                &eps,
+                measurement,
+                (&eps, &setup),
                 &options.identify.weights,
                 scale,
             )?;
@@ -273,8 +413,19 @@ pub fn calibrate_source<R: ErrorModel>(
             holdout: holdout_flags,
             excluded,
         },
+        setup: match (campaign, setup_fit) {
+            (Some(kind), Some((elimination, values))) => Some(SetupEstimate {
+                kind,
+                values,
+                elimination,
+            }),
+            _ => None,
+        },
     })
 }
+
+/// An identification with, for a campaign, its elimination and full setup vector.
+type Fit<R> = (Identification<R>, Option<(Elimination, Vec<f64>)>);
 
 /// `set` in the world frame (with the registration's inverse, if any).
 fn world<'a, R: ErrorModel>(
@@ -296,6 +447,9 @@ struct Borrowed<'a, R: ErrorModel>(&'a dyn Samples<R>);
 impl<R: ErrorModel> Samples<R> for Borrowed<'_, R> {
     fn kind(&self) -> ta40_model::Measurement {
         self.0.kind()
+    }
+    fn reading(&self) -> crate::data::Reading {
+        self.0.reading()
     }
     fn len(&self) -> usize {
         self.0.len()
@@ -405,7 +559,8 @@ impl OutlierReport {
 impl<R: ErrorModel> Calibration<R> {
     /// The model record (with the registration, if any) for [`CalibratedModel::write_yaml`].
     pub fn model(&self) -> Result<CalibratedModel, crate::Error> {
-        let m = CalibratedModel::from_identification(&self.identification)?;
+        let mut m = CalibratedModel::from_identification(&self.identification)?;
+        m.setup = self.setup.as_ref().map(|s| s.record(&self.identification));
         Ok(match &self.registration {
             Some(r) => m.with_registration(&r.tracker_from_world),
             None => m,
@@ -421,7 +576,7 @@ impl<R: ErrorModel> Calibration<R> {
             t,
             "{}: {} parameters from {} poses ({:?}), {} iterations, {}; σ̂ = {:.3}, condition number {:.1}",
             R::NAME,
-            id.estimate.len(),
+            id.unknowns.len() + id.setup.len(),
             id.diagnostics.poses,
             id.method,
             id.iterations,
@@ -429,6 +584,9 @@ impl<R: ErrorModel> Calibration<R> {
             id.sigma0,
             id.diagnostics.condition_number,
         );
+        if let Some(setup) = &self.setup {
+            let _ = writeln!(t, "{}", setup.summary());
+        }
         let _ = writeln!(
             t,
             "{:<14} {:>6}  {:>27}  {:>27}",

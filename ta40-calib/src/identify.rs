@@ -383,11 +383,23 @@ pub fn standardised_source<R: ErrorModel>(
     scale: f64,
 ) -> Result<Vec<f64>, Error> {
     check_kind(&MeasurementSet::<R>::empty(set.kind()), kind)?;
+    standardised_kind(set, &kind, (eps, &[]), weights, scale)
+}
+
+/// [`standardised_source`] for any [`MeasurementKind`] at errors `ε` with its setup
+/// unknowns.
+pub fn standardised_kind<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: &dyn MeasurementKind<R>,
+    (eps, setup): (&R::Errors, &[f64]),
+    weights: &Weights,
+    scale: f64,
+) -> Result<Vec<f64>, Error> {
     weights.check()?;
     let mut out = Vec::with_capacity(set.len());
     set.for_each(&mut |_, _, s| {
         let model = R::fk_with_errors(&s.q, eps);
-        let sr = MeasurementKind::<R>::sample_rows(&kind, s, &model, &[], weights);
+        let sr = kind.sample_rows(s, &model, setup, weights);
         let n = sr.rows.clamp(1, MAX_ROWS);
         let ss: f64 = (0..n)
             .map(|r| (sr.residual[r] * sr.weight[r]).powi(2))

@@ -53,6 +53,7 @@
 
 pub mod atomic;
 pub mod calibrate;
+pub mod campaign;
 pub mod cli;
 pub mod data;
 pub mod diagnostics;

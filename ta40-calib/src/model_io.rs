@@ -112,6 +112,9 @@ pub struct CalibratedModel {
     /// The tracker registration applied to the data before identification, if any:
     /// `p_tracker = T·p_world`.
     pub registration: Option<RigidTransform>,
+    /// The run-time setup of a campaign (targets, pivots, planes), nominal and calibrated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setup: Option<crate::campaign::SetupRecord>,
 }
 
 impl CalibratedModel {
@@ -143,6 +146,7 @@ impl CalibratedModel {
                 .collect(),
             errors: named_values(R::error_ids(), id.errors()?.as_ref()),
             registration: None,
+            setup: None,
         })
     }
 

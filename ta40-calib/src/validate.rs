@@ -6,6 +6,7 @@
 
 use crate::data::{MeasurementSet, Samples};
 use crate::identify::{check_kind, identify, IdentifyOptions};
+use crate::measure::MeasurementKind;
 use crate::output::{self, Overwrite};
 use crate::residual::Residual;
 use crate::Error;
@@ -152,15 +153,35 @@ pub fn compare_source<R: ErrorModel>(
     per_pose: bool,
 ) -> Result<Comparison, Error> {
     check_kind(&MeasurementSet::<R>::empty(set.kind()), kind)?;
-    let zero = R::Errors::zeros();
+    let mut c = compare_kind(set, &kind, (&R::Errors::zeros(), &[]), (eps, &[]), per_pose)?;
+    c.kind = kind;
+    Ok(c)
+}
+
+/// [`compare_source`] for any [`MeasurementKind`]: the residuals
+/// ([`MeasurementKind::residual`]) at `before` and at `after`, each a full error vector with
+/// the kind's setup unknowns (the nominal setup and the identified one, for a kind with setup
+/// unknowns such as targets on the tool: [`crate::setup`]).
+pub fn compare_kind<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: &dyn MeasurementKind<R>,
+    before: (&R::Errors, &[f64]),
+    after: (&R::Errors, &[f64]),
+    per_pose: bool,
+) -> Result<Comparison, Error> {
+    kind.accepts(set)?;
     let mut acc = [[Accumulator::default(); 2]; 2];
     let mut has_o = [true; 2];
     let mut tables = [Vec::new(), Vec::new()];
     let mut n = 0;
-    set.for_each(&mut |_, _, s| {
+    set.for_each(&mut |i, line, s| {
+        kind.check(s).map_err(|m| {
+            let place = line.map_or(format!("sample {i}"), |l| format!("line {l}"));
+            Error::invalid("measurements", format!("{place}: {m}"))
+        })?;
         n += 1;
-        for (k, e) in [&zero, eps].into_iter().enumerate() {
-            let r = Residual::of(s, kind, &R::fk_with_errors(&s.q, e));
+        for (k, (e, setup)) in [before, after].into_iter().enumerate() {
+            let r = kind.residual(s, &R::fk_with_errors(&s.q, e), setup);
             acc[k][0].add(r.position_error());
             match r.orientation_error() {
                 Some(o) => acc[k][1].add(o),
@@ -181,8 +202,13 @@ pub fn compare_source<R: ErrorModel>(
             orientation: (has_o[k] && n > 0).then(|| acc[k][1].stat()),
         },
     };
+    let with_orientation = has_o[0] && has_o[1] && n > 0;
     Ok(Comparison {
-        kind,
+        kind: if with_orientation {
+            Measurement::Pose
+        } else {
+            Measurement::Position
+        },
         before: eval(0, before),
         after: eval(1, after),
     })

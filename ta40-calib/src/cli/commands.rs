@@ -424,16 +424,19 @@ fn calibrate_streamed<R: ErrorModel>(
         .map(|h| open_source::<R>(h, &a.units))
         .transpose()?;
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
-    if !a.no_plausibility {
+    if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
         }
     }
+    let (campaign, params) = a.setup.build()?;
     let options = CalibrationOptions {
         identify: IdentifyOptions { kind, ..identify },
         register: a.register,
         exclude_outliers: a.solver.exclude_outliers,
         plausibility: !a.no_plausibility,
+        campaign,
+        params,
         ..CalibrationOptions::default()
     };
     let pb = progress.iterations(options.identify.max_iterations);
@@ -490,8 +493,9 @@ pub(super) fn calibrate<R: ErrorModel>(
         None => (None, Vec::new()),
     };
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
+    let (campaign, params) = a.setup.build()?;
     check_out_dir(&a.out)?;
-    if !a.no_plausibility {
+    if !a.no_plausibility && campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &holdout_lines)
@@ -505,6 +509,8 @@ pub(super) fn calibrate<R: ErrorModel>(
         plausibility: !a.no_plausibility,
         lines,
         holdout_lines,
+        campaign,
+        params,
     };
     let c =
         calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
@@ -544,6 +550,14 @@ pub(super) fn calibrate<R: ErrorModel>(
     Ok(())
 }
 
+/// A model with a run-time setup used on data its campaign gives no kind for.
+fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
+    CliError::Input(format!(
+        "the model was calibrated with {} but the data holds no readings of that kind",
+        setup.kind
+    ))
+}
+
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
     let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
@@ -551,11 +565,38 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         // The model was identified from tracker data registered with this transform.
         set = set.transformed(&reg.to_isometry().inverse());
     }
-    let kind = match (model.kind, set.kind()) {
-        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+    let kind = match (model.kind, set.kind(), &model.setup) {
+        (Measurement::Pose, Measurement::Pose, None) => Measurement::Pose,
         _ => Measurement::Position,
     };
-    let c = compare(&set, kind, &model.full_errors::<R>()?)?;
+    let eps = model.full_errors::<R>()?;
+    let c = match &model.setup {
+        None => compare(&set, kind, &eps)?,
+        Some(setup) => {
+            // Before: the nominal arm with the campaign as given; after: both calibrated.
+            let kinds = [&setup.nominal, &setup.calibrated]
+                .map(|c| c.kind::<R>(&set).map(|k| k.ok_or_else(|| no_setup(setup))));
+            let [before, after] = kinds;
+            let (before, after) = (before??, after??);
+            let zero = <R::Errors as ta40_model::FixedVector>::zeros();
+            let b = crate::validate::compare_kind(
+                &set,
+                before.as_kind::<R>(),
+                (&zero, &[]),
+                (&zero, &[]),
+                true,
+            )?;
+            let mut c = crate::validate::compare_kind(
+                &set,
+                after.as_kind::<R>(),
+                (&eps, &[]),
+                (&eps, &[]),
+                true,
+            )?;
+            c.before = b.before;
+            c
+        }
+    };
     if let Some(p) = &a.residuals {
         c.write_csv(p, Overwrite::Never)?;
     }

@@ -1,6 +1,15 @@
 //! `compensate`: joint commands with which the calibrated arm reaches target poses (source
 //! Fig. 6). Nominal analytic IK gives the starts, Newton steps on the calibrated chain
 //! (`fk_with_errors`) finish them; each target seeds the next.
+//!
+//! Targets are in the world frame, or in the tracker's with `--frame tracker` (the model's
+//! registration brings them to the world frame). A target with a position only (`x,y,z`
+//! columns) leaves the orientation free: it is solved on the position alone by damped least
+//! squares on the calibrated chain, from the previous target's solution (so the arm moves as
+//! little as it can in joint space), else from the all-zero configuration, else from 16 fixed
+//! random configurations within the limits; the first start that converges wins. For a
+//! model calibrated with run-time targets (`calibrate --target`), the point brought onto the
+//! target is a calibrated target (`--point K`, default 1), not the tool frame's origin.
 
 use super::console::{say, tell};
 use super::CliError;
@@ -13,16 +22,24 @@ use std::path::{Path, PathBuf};
 use ta40_model::ik::{AnalyticIk, CalibratedIk, IkError};
 use ta40_model::ErrorModel;
 
-/// Target poses file: a header `x,y,z,qw,qx,qy,qz` (any order), then one pose per line in the
-/// world frame (metres; unit quaternion).
+/// Target poses file: a header `x,y,z,qw,qx,qy,qz` or `x,y,z` (any order), then one target
+/// per line (metres; unit quaternion).
 #[derive(Debug, Clone, clap::Args)]
 pub struct CompensateArgs {
     /// Calibrated model YAML (written by calibrate or demo)
     #[arg(long, value_name = "FILE")]
     pub model: PathBuf,
-    /// Target poses CSV: header x,y,z,qw,qx,qy,qz
+    /// Target poses CSV: header x,y,z,qw,qx,qy,qz, or x,y,z (orientation free)
     #[arg(long, value_name = "FILE")]
     pub targets: PathBuf,
+    /// The frame of the targets: the robot's base (world) frame, or the tracker's (needs a
+    /// model calibrated with --register)
+    #[arg(long, value_enum, default_value = "base")]
+    pub frame: TargetFrame,
+    /// For a model calibrated with run-time targets: which calibrated target (1, 2, …) is
+    /// brought onto the targets
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub point: usize,
     /// Joint commands CSV to write (a new file): target, q1..qn, residuals, status
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -31,11 +48,29 @@ pub struct CompensateArgs {
     pub force: bool,
 }
 
+/// The frame targets are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TargetFrame {
+    /// The robot's base (world) frame.
+    Base,
+    /// The laser tracker's frame of the calibration data.
+    Tracker,
+}
+
 const COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
+
+/// One target: a position and, unless free, an orientation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    /// Position (m).
+    pub position: nalgebra::Vector3<f64>,
+    /// Orientation, `None` when free.
+    pub orientation: Option<UnitQuaternion<f64>>,
+}
 
 /// Reads the targets with the measurements' tokenizer ([`crate::data::tokenizer`]): 1-based
 /// lines counting every line, `#` comments and blank lines skipped; errors name the line.
-pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
+pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
     let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));
     let bytes = std::fs::read(path)
         .map_err(|e| CliError::Input(format!("{}: {}", path.display(), echo(&e.to_string()))))?;
@@ -69,7 +104,10 @@ pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
             }
         }
     }
-    if let Some(k) = index.iter().position(|&i| i == usize::MAX) {
+    // The orientation columns all or none (a position-only target).
+    let with_orientation = index[3..].iter().any(|&i| i != usize::MAX);
+    let needed = if with_orientation { 7 } else { 3 };
+    if let Some(k) = index[..needed].iter().position(|&i| i == usize::MAX) {
         return Err(bad(header_line, format!("missing column `{}`", COLUMNS[k])));
     }
     let mut out = Vec::new();
@@ -80,12 +118,12 @@ pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
                 format!("{} fields, but the header has {}", rec.len(), header.len()),
             ));
         }
-        let mut v = [0.0; 7];
-        for (k, &i) in index.iter().enumerate() {
+        let mut v = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+        for (k, &i) in index[..needed].iter().enumerate() {
             v[k] = parse_number(rec[i], COLUMNS[k]).map_err(|e| bad(line, e.to_string()))?;
         }
         let q: Quaternion<f64> = Quaternion::new(v[3], v[4], v[5], v[6]);
-        if (q.norm() - 1.0).abs() > 1e-6 {
+        if with_orientation && (q.norm() - 1.0).abs() > 1e-6 {
             return Err(bad(
                 line,
                 format!("the quaternion has norm {:.9}, expected 1", q.norm()),
@@ -102,10 +140,10 @@ pub fn read_targets(path: &Path) -> Result<Vec<Isometry3<f64>>, CliError> {
                 ),
             ));
         }
-        out.push(Isometry3::from_parts(
-            Translation3::new(v[0], v[1], v[2]),
-            UnitQuaternion::from_quaternion(q),
-        ));
+        out.push(Target {
+            position: nalgebra::Vector3::new(v[0], v[1], v[2]),
+            orientation: with_orientation.then(|| UnitQuaternion::from_quaternion(q)),
+        });
     }
     if out.is_empty() {
         return Err(CliError::Input(format!(
@@ -123,6 +161,35 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     let model = super::commands::read_model::<R>(&a.model, a.force)?;
     let eps = model.full_errors::<R>()?;
     let targets = read_targets(&a.targets)?;
+    let world_from_targets = match (a.frame, &model.registration) {
+        (TargetFrame::Base, _) => Isometry3::identity(),
+        (TargetFrame::Tracker, Some(r)) => r.to_isometry().inverse(),
+        (TargetFrame::Tracker, None) => {
+            return Err(CliError::Usage(format!(
+                "--frame tracker: {} has no registration (calibrate with --register)",
+                a.model.display()
+            )))
+        }
+    };
+    // The point brought onto the targets, in the tool frame.
+    let offsets: Vec<nalgebra::Vector3<f64>> = match &model.setup {
+        Some(s) => s
+            .calibrated
+            .targets
+            .iter()
+            .map(|&t| nalgebra::Vector3::from(t))
+            .collect(),
+        None => vec![nalgebra::Vector3::zeros()],
+    };
+    let offset = *offsets.get(a.point.wrapping_sub(1)).ok_or_else(|| {
+        CliError::Usage(format!(
+            "--point {}: the model has {} target{} (1 … {})",
+            a.point,
+            offsets.len(),
+            if offsets.len() == 1 { "" } else { "s" },
+            offsets.len()
+        ))
+    })?;
     let ik = CalibratedIk::<R>::new(&eps)
         .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
     // The whole table first, then one atomic write: never a file cut mid-row.
@@ -135,7 +202,26 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     );
     let (mut reached, mut seed): (usize, Option<R::Joints>) = (0, None);
     for (k, t) in targets.iter().enumerate() {
-        let (q, p, o, status) = match ik.solve(t, seed.as_ref()) {
+        let position = world_from_targets
+            .transform_point(&t.position.into())
+            .coords;
+        let Some(r) = t.orientation else {
+            let (q, p, ok) =
+                super::reach::reach_point::<R>(&eps, &offset, &position, seed.as_ref());
+            let vals: Vec<String> = q.as_ref().iter().map(|v| format!("{v:?}")).collect();
+            let status = if ok { "ok" } else { "unreachable" };
+            let _ = writeln!(table, "{},{},{p:?},,{status}", k + 1, vals.join(","));
+            if ok {
+                reached += 1;
+                seed = Some(q);
+            }
+            continue;
+        };
+        let rotation = world_from_targets.rotation * r;
+        // The tool pose that puts the point at the target.
+        let tool =
+            Isometry3::from_parts(Translation3::from(position - rotation * offset), rotation);
+        let (q, p, o, status) = match ik.solve(&tool, seed.as_ref()) {
             Ok(s) => {
                 reached += 1;
                 (s.q, s.position_residual, s.orientation_residual, "ok")
@@ -157,9 +243,23 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
         std::io::Write::write_all(w, table.as_bytes())
     })?;
     say!(
-        "wrote {}: {reached} of {} targets reached by the calibrated arm",
+        "wrote {}: {reached} of {} targets reached by the calibrated arm (targets in the {} frame{}{})",
         a.out.display(),
-        targets.len()
+        targets.len(),
+        match a.frame {
+            TargetFrame::Base => "base",
+            TargetFrame::Tracker => "tracker",
+        },
+        if model.setup.is_some() {
+            format!(", calibrated target {} brought onto them", a.point)
+        } else {
+            String::new()
+        },
+        if targets.iter().any(|t| t.orientation.is_none()) {
+            "; free orientations: position-only solutions nearest the previous one"
+        } else {
+            ""
+        }
     );
     if reached < targets.len() {
         tell!(
@@ -174,7 +274,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
 mod tests {
     use super::*;
 
-    fn read(text: &str) -> Result<Vec<Isometry3<f64>>, CliError> {
+    fn read(text: &str) -> Result<Vec<Target>, CliError> {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("t.csv");
         std::fs::write(&p, text).unwrap();
@@ -186,12 +286,18 @@ mod tests {
         let ok = "# targets in the world frame\n\nx,y,z,qw,qx,qy,qz\n# first\n0.9,0,1,1,0,0,0\n\n1.0,0.1,0.9,1,0,0,0\n";
         let t = read(ok).unwrap();
         assert_eq!(t.len(), 2);
-        assert_eq!(t[1].translation.vector.y, 0.1);
+        assert_eq!(t[1].position.y, 0.1);
+        let free = read("x,y,z\n0.9,0,1\n").unwrap();
+        assert!(free[0].orientation.is_none());
         // A bad cell after comments and blank lines is reported at its own line (7).
         let bad = "# c\n\nx,y,z,qw,qx,qy,qz\n0.9,0,1,1,0,0,0\n# c\n\n1.0,zero,0.9,1,0,0,0\n";
         let e = read(bad).unwrap_err().to_string();
         assert!(e.ends_with(":7: column `y`: `zero` is not a number"), "{e}");
         // The header's line is the one named for header errors.
+        let e = read("# c\nx,y,z,qw,qx,qy\n").unwrap_err().to_string();
+        assert!(e.ends_with(":2: missing column `qz`"), "{e}");
+        let e = read("# c\nx,y,qw,qx,qy,qz\n").unwrap_err().to_string();
+        assert!(e.ends_with(":2: missing column `z`"), "{e}");
         let e = read("# c\nx,y,z,qw,qx,qy\n").unwrap_err().to_string();
         assert!(e.ends_with(":2: missing column `qz`"), "{e}");
         let e = read("x,y,z,qw,qx,qy,qz\n1,2,3,1,0,0\n")

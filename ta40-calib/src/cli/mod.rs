@@ -36,6 +36,7 @@ pub mod compensate;
 pub(crate) mod console;
 mod demo;
 mod progress;
+mod reach;
 
 pub use progress::Progress;
 
@@ -374,6 +375,71 @@ pub struct CalibrateArgs {
     /// Data files larger than this (MiB) are streamed
     #[arg(long, default_value_t = 64, value_name = "MIB")]
     pub stream_above: u64,
+    /// The run-time setup and the unknowns.
+    #[command(flatten)]
+    pub setup: SetupArgs,
+}
+
+/// The measurement setup known at run time and the unknowns (`calibrate`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct SetupArgs {
+    /// A target on the tool at this offset from the tool frame, x,y,z in m (repeatable: target
+    /// 1, 2, …; the CSV's `target` column says which one a row measured). Its offset error is
+    /// identified with the arm
+    #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub targets: Vec<String>,
+    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
+    #[arg(long, value_name = "FILE", conflicts_with = "targets")]
+    pub campaign: Option<PathBuf>,
+    /// The unknowns: all independent errors, or the joints' zero offsets only
+    #[arg(long, default_value = "all", value_name = "all|joint-offsets")]
+    pub params: String,
+    /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
+    #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub fixed: Vec<String>,
+    /// A Gaussian prior on an unknown, NAME=VALUE±SIGMA or NAME=VALUE+-SIGMA (repeatable):
+    /// a maximum a-posteriori fit whose reported σ reflects prior and data
+    #[arg(
+        long = "prior",
+        value_name = "NAME=VALUE±SIGMA",
+        allow_hyphen_values = true
+    )]
+    pub priors: Vec<String>,
+}
+
+impl SetupArgs {
+    /// The campaign and the parametrisation asked for.
+    pub fn build(
+        &self,
+    ) -> Result<(crate::campaign::Campaign, crate::param::ParamSpec), crate::Error> {
+        use crate::campaign::{parse_target, Campaign};
+        use crate::param::{ParamSet, ParamSpec};
+        let campaign = match &self.campaign {
+            Some(p) => Campaign::read_yaml(p)?,
+            None => Campaign {
+                targets: self
+                    .targets
+                    .iter()
+                    .map(|t| parse_target(t))
+                    .collect::<Result<_, _>>()?,
+                ..Campaign::default()
+            },
+        };
+        let spec = ParamSpec {
+            set: ParamSet::parse(&self.params)?,
+            fixed: self
+                .fixed
+                .iter()
+                .map(|f| ParamSpec::parse_fixed(f))
+                .collect::<Result<_, _>>()?,
+            priors: self
+                .priors
+                .iter()
+                .map(|f| ParamSpec::parse_prior(f))
+                .collect::<Result<_, _>>()?,
+        };
+        Ok((campaign, spec))
+    }
 }
 
 /// `validate`.

@@ -16,7 +16,9 @@
 //! downstream see only this trait; the identified `ε*` and its covariance `T·Cov(θ)·Tᵀ` are what
 //! validation, the model file and the report use.
 
+mod spec;
 mod subset;
+pub use spec::{ParamSet, ParamSpec};
 pub use subset::Subset;
 
 use crate::data::Sample;
@@ -232,20 +234,7 @@ impl Linear {
 
     /// Adds the prior `name = value ± sigma` on an unknown.
     pub fn with_prior(mut self, name: &str, value: f64, sigma: f64) -> Result<Self, Error> {
-        let wanted = ErrorId::parse(name.trim()).map(|id| id.to_string());
-        let index = self
-            .names
-            .iter()
-            .position(|n| n == name.trim() || Some(n) == wanted.as_ref())
-            .ok_or_else(|| {
-                Error::invalid(
-                    "prior",
-                    format!(
-                        "`{name}` is not an unknown (they are {})",
-                        self.names.join(", ")
-                    ),
-                )
-            })?;
+        let index = self.position(name, "prior")?;
         if !(value.is_finite() && sigma.is_finite() && sigma > 0.0) {
             return Err(Error::invalid(
                 "prior",
@@ -258,6 +247,51 @@ impl Linear {
             sigma,
         });
         Ok(self)
+    }
+
+    /// Holds the unknown `name` (`εy3`, `δq2`, ASCII `ey3`, `dq2`) at `value`: its column of
+    /// `T` moves into `c`. Priors on later unknowns keep their targets.
+    pub fn fix(mut self, name: &str, value: f64) -> Result<Self, Error> {
+        let j = self.position(name, "fixed value")?;
+        if !value.is_finite() {
+            return Err(Error::invalid("fixed value", format!("{name} = {value}")));
+        }
+        if self.priors.iter().any(|p| p.index == j) {
+            return Err(Error::invalid(
+                "fixed value",
+                format!("{name} has a prior; give either a prior or a fixed value"),
+            ));
+        }
+        for (k, o) in self.offset.iter_mut().enumerate() {
+            *o += self.map[(k, j)] * value;
+        }
+        self.map = self.map.remove_column(j);
+        self.names.remove(j);
+        for p in &mut self.priors {
+            if p.index > j {
+                p.index -= 1;
+            }
+        }
+        Ok(self)
+    }
+
+    /// Index of the unknown `name` (Greek or ASCII spelling).
+    fn position(&self, name: &str, what: &'static str) -> Result<usize, Error> {
+        let name = name.trim();
+        let ascii = name.replacen("dq", "δq", 1);
+        let wanted = ErrorId::parse(name).map(|id| id.to_string());
+        self.names
+            .iter()
+            .position(|n| n == name || *n == ascii || Some(n) == wanted.as_ref())
+            .ok_or_else(|| {
+                Error::invalid(
+                    what,
+                    format!(
+                        "`{name}` is not an unknown (they are {})",
+                        self.names.join(", ")
+                    ),
+                )
+            })
     }
 
     /// The unknowns' names.

@@ -41,6 +41,16 @@ pub struct Ballbar {
 }
 
 impl Ballbar {
+    /// Pivot `k` (world frame) at the full setup vector `setup`.
+    pub fn pivot_at(&self, k: u16, setup: &[f64]) -> Vector3<f64> {
+        self.pivot(k, setup)
+    }
+
+    /// The reading offset `b` at `setup` (0 for a known length).
+    pub fn offset_at(&self, setup: &[f64]) -> f64 {
+        self.offset(setup)
+    }
+
     fn pivot(&self, k: u16, setup: &[f64]) -> Vector3<f64> {
         let k = usize::from(k).min(self.pivots.len().saturating_sub(1));
         let at = self.targets.unknowns() + 3 * k;

@@ -91,7 +91,7 @@ impl TargetSet {
 
     /// The offset of target `t` with its error from `setup` (the first [`Self::unknowns`]
     /// values).
-    pub(crate) fn offset(&self, t: u16, setup: &[f64]) -> Vector3<f64> {
+    pub fn offset(&self, t: u16, setup: &[f64]) -> Vector3<f64> {
         let t = usize::from(t).min(self.len() - 1);
         let d = setup
             .get(3 * t..3 * t + 3)

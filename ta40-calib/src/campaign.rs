@@ -1,0 +1,322 @@
+//! The campaign file: the measurement setup known only at run time — the targets on the tool
+//! (laser-tracker reflectors, a ballbar cup, a probe tip), ballbar pivots, contact planes — as
+//! YAML (`--campaign FILE`) or from `--target x,y,z` options.
+//!
+//! ```yaml
+//! # Offsets in the tool frame (the frame the model's fk gives), m; target 1 first. The CSV's
+//! # `target` column numbers them from 1. Absent: one target at the tool point.
+//! targets:
+//!   - [0.100, 0.0, 0.0]
+//!   - [-0.050, 0.080, 0.020]
+//! # Ballbar: first guesses of the pivots (world frame, m); absent: fitted from the distances
+//! # (a sphere through the nominal model's points). `bar: identified` when the readings carry
+//! # an unknown constant (a bar read relative to an uncalibrated length).
+//! pivots:
+//!   - [0.70, 0.35, 0.25]
+//! bar: known
+//! # Plane contacts: first guesses (unit normal and offset, n·x = offset, world frame);
+//! # absent: fitted to the nominal model's contact points.
+//! planes:
+//!   - normal: [0, 0, 1]
+//!     offset: 0.45
+//! ```
+//!
+//! What the data reads decides the kind: positions (`x, y, z`) with targets → the target
+//! positions ([`TargetPositions`]), `distance` → [`Ballbar`], `plane` → [`PlaneContacts`];
+//! positions without a campaign → the compiled model's own observation.
+
+use crate::data::{Reading, Samples};
+use crate::measure::MeasurementKind;
+use crate::output;
+use crate::setup::{Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetPositions, TargetSet};
+use crate::Error;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use ta40_model::ErrorModel;
+
+/// A plane's first guess in the file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    /// Normal (normalised on use).
+    pub normal: [f64; 3],
+    /// `n·x = offset` (m).
+    pub offset: f64,
+}
+
+/// How the ballbar's readings relate to the distance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BarSpec {
+    /// The reading is the distance.
+    #[default]
+    Known,
+    /// The reading is the distance plus an unknown constant, identified.
+    Identified,
+}
+
+/// The campaign's setup (see the module documentation).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Campaign {
+    /// Target offsets in the tool frame (m), target 1 first.
+    #[serde(default)]
+    pub targets: Vec<[f64; 3]>,
+    /// Ballbar pivots' first guesses (world frame, m).
+    #[serde(default)]
+    pub pivots: Vec<[f64; 3]>,
+    /// The ballbar's reading.
+    #[serde(default)]
+    pub bar: BarSpec,
+    /// Contact planes' first guesses.
+    #[serde(default)]
+    pub planes: Vec<PlaneSpec>,
+}
+
+/// The kind a campaign gives for a data set.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CampaignKind {
+    /// Target positions.
+    Targets(TargetPositions),
+    /// Ballbar distances.
+    Ballbar(Ballbar),
+    /// Plane contacts.
+    Planes(PlaneContacts),
+}
+
+impl CampaignKind {
+    /// As a measurement kind.
+    pub fn as_kind<R: ErrorModel>(&self) -> &dyn MeasurementKind<R> {
+        match self {
+            CampaignKind::Targets(k) => k,
+            CampaignKind::Ballbar(k) => k,
+            CampaignKind::Planes(k) => k,
+        }
+    }
+
+    /// The targets.
+    pub fn targets(&self) -> &TargetSet {
+        match self {
+            CampaignKind::Targets(k) => &k.targets,
+            CampaignKind::Ballbar(k) => &k.targets,
+            CampaignKind::Planes(k) => &k.targets,
+        }
+    }
+
+    /// The calibrated targets' offsets (tool frame) at the kind's full setup vector `setup`.
+    pub fn target_offsets(&self, setup: &[f64]) -> Vec<Vector3<f64>> {
+        let t = self.targets();
+        (0..t.len()).map(|k| t.offset(k as u16, setup)).collect()
+    }
+}
+
+/// A campaign's setup in the calibrated model file: the campaign as given (with fitted first
+/// guesses), as calibrated, and the identified setup unknowns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetupRecord {
+    /// The kind (`target positions`, `ballbar`, `plane contacts`).
+    pub kind: String,
+    /// The setup before calibration (the guesses fitted from the data included).
+    pub nominal: Campaign,
+    /// The calibrated setup: use it as `--campaign` for data of the calibrated arm.
+    pub calibrated: Campaign,
+    /// The calibrated ballbar reading offset (m), when identified.
+    #[serde(default)]
+    pub bar_offset: Option<f64>,
+    /// The identified setup unknowns.
+    pub unknowns: Vec<crate::model_io::ParameterRecord>,
+    /// The unknowns (arm and setup) the data did not determine, each with what it is a
+    /// combination of.
+    pub not_identified: Vec<String>,
+}
+
+impl CampaignKind {
+    /// The campaign this kind stands for at the full setup vector `setup` (its first guesses
+    /// at the kind's start).
+    pub fn campaign(&self, setup: &[f64]) -> Campaign {
+        let targets = self
+            .target_offsets(setup)
+            .iter()
+            .map(|v| [v.x, v.y, v.z])
+            .collect();
+        match self {
+            CampaignKind::Targets(_) => Campaign {
+                targets,
+                ..Campaign::default()
+            },
+            CampaignKind::Ballbar(b) => Campaign {
+                targets,
+                pivots: (0..b.pivots.len())
+                    .map(|k| {
+                        let p = b.pivot_at(k as u16, setup);
+                        [p.x, p.y, p.z]
+                    })
+                    .collect(),
+                bar: match b.length {
+                    BarLength::Known => BarSpec::Known,
+                    BarLength::Identified => BarSpec::Identified,
+                },
+                ..Campaign::default()
+            },
+            CampaignKind::Planes(p) => Campaign {
+                targets,
+                planes: (0..p.planes.len())
+                    .map(|k| {
+                        let g = p.plane_at(k as u16, setup);
+                        PlaneSpec {
+                            normal: [g.normal.x, g.normal.y, g.normal.z],
+                            offset: g.offset,
+                        }
+                    })
+                    .collect(),
+                ..Campaign::default()
+            },
+        }
+    }
+
+    /// The kind's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            CampaignKind::Targets(_) => "target positions",
+            CampaignKind::Ballbar(_) => "ballbar",
+            CampaignKind::Planes(_) => "plane contacts",
+        }
+    }
+}
+
+impl Campaign {
+    /// Reads a campaign file (errors name the file and, for YAML errors, the line).
+    pub fn read_yaml(path: impl AsRef<Path>) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let c: Campaign = output::parse_yaml(&text, path)?;
+        c.check().map_err(|e| Error::InFile {
+            path: path.to_path_buf(),
+            line: None,
+            source: Box::new(e),
+        })?;
+        Ok(c)
+    }
+
+    /// Whether the campaign says nothing (the compiled observation is used).
+    pub fn is_empty(&self) -> bool {
+        self.targets.is_empty() && self.pivots.is_empty() && self.planes.is_empty()
+    }
+
+    fn check(&self) -> Result<(), Error> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        for (what, list) in [("targets", &self.targets), ("pivots", &self.pivots)] {
+            if let Some(k) = list.iter().position(|v| !finite(v)) {
+                return Err(Error::invalid(
+                    what,
+                    format!("entry {} is not finite", k + 1),
+                ));
+            }
+        }
+        for (k, p) in self.planes.iter().enumerate() {
+            let n = Vector3::from(p.normal);
+            if !(finite(&p.normal) && p.offset.is_finite() && n.norm() > 1e-9) {
+                return Err(Error::invalid(
+                    "planes",
+                    format!(
+                        "plane {}: needs a finite, non-zero normal and a finite offset",
+                        k + 1
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn target_set(&self) -> Result<TargetSet, Error> {
+        if self.targets.is_empty() {
+            Ok(TargetSet::tool_point())
+        } else {
+            TargetSet::new(self.targets.iter().map(|&t| Vector3::from(t)).collect())
+        }
+    }
+
+    /// The kind for `set` (`None`: positions or poses without targets — the compiled
+    /// observation). Missing first guesses are fitted from the data with the nominal model.
+    pub fn kind<R: ErrorModel>(&self, set: &dyn Samples<R>) -> Result<Option<CampaignKind>, Error> {
+        self.check()?;
+        let targets = self.target_set()?;
+        let stations = |what: &'static str| -> Result<u16, Error> {
+            let mut n = 0u16;
+            set.for_each(&mut |_, _, s| {
+                n = n.max(s.station + 1);
+                Ok(())
+            })?;
+            if n == 0 {
+                return Err(Error::invalid(what, "the data set is empty"));
+            }
+            Ok(n)
+        };
+        Ok(match set.reading() {
+            Reading::Pose | Reading::Position => {
+                if self.targets.is_empty() {
+                    None
+                } else {
+                    Some(CampaignKind::Targets(TargetPositions { targets }))
+                }
+            }
+            Reading::Distance => {
+                let n = stations("ballbar")?;
+                let pivots = if self.pivots.is_empty() {
+                    (0..n)
+                        .map(|k| Ballbar::fit_pivot::<R>(set, &targets, k))
+                        .collect::<Result<Vec<_>, _>>()?
+                } else {
+                    self.pivots.iter().map(|&p| Vector3::from(p)).collect()
+                };
+                Some(CampaignKind::Ballbar(Ballbar {
+                    targets,
+                    pivots,
+                    length: match self.bar {
+                        BarSpec::Known => BarLength::Known,
+                        BarSpec::Identified => BarLength::Identified,
+                    },
+                }))
+            }
+            Reading::Contact => {
+                let n = stations("plane contacts")?;
+                let planes = if self.planes.is_empty() {
+                    (0..n)
+                        .map(|k| PlaneGuess::fit::<R>(set, &targets, k))
+                        .collect::<Result<Vec<_>, _>>()?
+                } else {
+                    self.planes
+                        .iter()
+                        .map(|p| {
+                            let n = Vector3::from(p.normal);
+                            let len = n.norm();
+                            PlaneGuess {
+                                normal: n / len,
+                                offset: p.offset / len,
+                            }
+                        })
+                        .collect()
+                };
+                Some(CampaignKind::Planes(PlaneContacts { targets, planes }))
+            }
+        })
+    }
+}
+
+/// Parses `x,y,z` (m) of a `--target` option.
+pub fn parse_target(text: &str) -> Result<[f64; 3], Error> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| Error::invalid("--target", format!("`{text}`: expected x,y,z in metres")))?;
+    match v.as_slice() {
+        [x, y, z] if v.iter().all(|a| a.is_finite()) => Ok([*x, *y, *z]),
+        _ => Err(Error::invalid(
+            "--target",
+            format!("`{text}`: expected three finite numbers x,y,z in metres"),
+        )),
+    }
+}
