@@ -584,6 +584,21 @@ impl<R: ErrorModel> Calibration<R> {
             id.sigma0,
             id.diagnostics.condition_number,
         );
+        let kept = R::kept(id.kind);
+        if id.unknowns.len() != kept.len()
+            || id
+                .unknowns
+                .iter()
+                .zip(kept)
+                .any(|(u, k)| u.name != k.name())
+        {
+            let list: Vec<String> = id
+                .unknowns
+                .iter()
+                .map(|u| format!("{} = {:.6e} ± {:.1e}", u.name, u.value, u.sigma))
+                .collect();
+            let _ = writeln!(t, "unknowns: {}", list.join(", "));
+        }
         if let Some(setup) = &self.setup {
             let _ = writeln!(t, "{}", setup.summary());
         }

@@ -112,6 +112,10 @@ pub struct CalibratedModel {
     /// The tracker registration applied to the data before identification, if any:
     /// `p_tracker = T·p_world`.
     pub registration: Option<RigidTransform>,
+    /// The unknowns identified when they are not `ε*` itself (`--params joint-offsets`,
+    /// `--fix`, `--prior`): name, value, σ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unknowns: Option<Vec<ParameterRecord>>,
     /// The run-time setup of a campaign (targets, pivots, planes), nominal and calibrated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setup: Option<crate::campaign::SetupRecord>,
@@ -146,6 +150,20 @@ impl CalibratedModel {
                 .collect(),
             errors: named_values(R::error_ids(), id.errors()?.as_ref()),
             registration: None,
+            unknowns: {
+                let kept: Vec<String> = R::kept(id.kind).iter().map(|k| k.name()).collect();
+                let names: Vec<&String> = id.unknowns.iter().map(|u| &u.name).collect();
+                (names != kept.iter().collect::<Vec<_>>()).then(|| {
+                    id.unknowns
+                        .iter()
+                        .map(|u| ParameterRecord {
+                            name: u.name.clone(),
+                            value: u.value,
+                            sigma: u.sigma,
+                        })
+                        .collect()
+                })
+            },
             setup: None,
         })
     }
