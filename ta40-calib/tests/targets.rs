@@ -124,6 +124,29 @@ fn one_target_off_the_axis() {
         err * 1e6
     );
     assert!(err <= 10e-6, "calibrated vs true target: {err:e} m RMS");
+
+    // The calibrated URDF with the target frame, read back by the independent URDF chain.
+    let mut urdf = ta40_calib::export_urdf::calibrated_urdf::<Ta40>(&eps, "test").unwrap();
+    let names = ta40_calib::export_urdf::add_targets::<Ta40>(&mut urdf, &eps, &[offset]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("calibrated.urdf");
+    std::fs::write(&path, &urdf.text).unwrap();
+    let chain =
+        ta40_tests::oracle::urdf::UrdfOracle::from_file(&path, Some("base_link"), Some(&names[0]))
+            .unwrap();
+    let err = rms(fresh.iter().map(|q| {
+        let p = to_model.transform_point(&truth.point(q, 0).into()).coords;
+        let m = chain.fk(q.as_ref());
+        (p - Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)])).norm()
+    }));
+    eprintln!(
+        "calibrated URDF's target frame vs the true target: {:.2} µm RMS",
+        err * 1e6
+    );
+    assert!(
+        err <= 10e-6,
+        "calibrated URDF vs true target: {err:e} m RMS"
+    );
 }
 
 /// Three reflectors per pose, position only: the arm's 30 parameters with the targets'

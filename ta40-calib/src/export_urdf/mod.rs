@@ -114,7 +114,63 @@ pub fn export_urdf<R: ErrorModel>(model: &CalibratedModel) -> Result<CalibratedU
     for p in &model.parameters {
         let _ = write!(note, "\n    {} = {:?} +- {:?}", p.name, p.value, p.sigma);
     }
-    calibrated_urdf::<R>(&eps, &note)
+    let mut urdf = calibrated_urdf::<R>(&eps, &note)?;
+    if let Some(setup) = &model.setup {
+        let offsets: Vec<nalgebra::Vector3<f64>> =
+            setup.calibrated.targets.iter().map(|&t| t.into()).collect();
+        add_targets::<R>(&mut urdf, &eps, &offsets)?;
+    }
+    Ok(urdf)
+}
+
+/// Adds a fixed joint and a link `ta40_target_K` per calibrated target (offsets in the tool
+/// frame, from a campaign: [`crate::campaign`]) to an exported URDF, on the link of the last
+/// DH frame: origin `G_n⁻¹·E_n·T_tool·Trans(r_K)`, so that the chain from the base link to
+/// `ta40_target_K` ends at the calibrated target. Returns the links' names.
+pub fn add_targets<R: ErrorModel>(
+    urdf: &mut CalibratedUrdf,
+    eps: &R::Errors,
+    offsets: &[nalgebra::Vector3<f64>],
+) -> Result<Vec<String>, Error> {
+    let n = R::DOF;
+    let (link, g) = match R::DESCRIPTION_KIND {
+        DescriptionKind::Urdf => {
+            let f = R::urdf_frames().get(n).ok_or_else(|| {
+                Error::Urdf("the model has no URDF frame of its last joint".into())
+            })?;
+            (f.link.to_string(), f.link_in_dh)
+        }
+        DescriptionKind::DhYaml => (format!("dh_frame_{n}"), Isometry3::identity()),
+    };
+    let e = frame_error::<R>(eps, n).unwrap_or_else(Isometry3::identity);
+    let at = urdf
+        .text
+        .rfind("</robot>")
+        .ok_or_else(|| Error::Urdf("the exported text has no </robot>".into()))?;
+    let mut block = String::new();
+    let mut names = Vec::new();
+    for (k, r) in offsets.iter().enumerate() {
+        let mut name = format!("ta40_target_{}", k + 1);
+        while urdf.text.contains(&format!("\"{name}\"")) {
+            name.push('_');
+        }
+        let origin = g.inverse() * e * R::tool() * nalgebra::Translation3::from(*r);
+        let _ = write!(
+            block,
+            "  <!-- ta40: calibrated target {} (offset {:?} m in the tool frame) -->\n  \
+             <link name=\"{name}\"/>\n  <joint name=\"{name}_joint\" type=\"fixed\">\n    {}\n    \
+             <parent link=\"{}\"/>\n    <child link=\"{name}\"/>\n  </joint>\n",
+            k + 1,
+            [r.x, r.y, r.z],
+            origins::origin_tag(&origin),
+            text_edit::xml_escape(&link),
+        );
+        names.push(name);
+    }
+    urdf.text.insert_str(at, &block);
+    urdf.changed
+        .extend(names.iter().map(|n| format!("{n}_joint")));
+    Ok(names)
 }
 
 /// The URDF of the arm with errors `eps` (`fk_with_errors(q, eps)`), with `note` in the comment
