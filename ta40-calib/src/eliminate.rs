@@ -214,6 +214,29 @@ pub fn identify_eliminating<R: ErrorModel>(
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Eliminated<R>, Error> {
     let elimination = eliminate(set, kind, params, options)?;
+    if kind.scale_free() {
+        // First-order ranks at the start cannot see it: the misfit of the start breaks the
+        // invariance, and the fit slides towards a collapsed arm whose point never moves.
+        let lengths: Vec<String> = elimination
+            .free_params
+            .iter()
+            .map(|&j| params.name(j))
+            .filter(|n| ["εx", "εy", "εz"].iter().any(|p| n.starts_with(p)))
+            .collect();
+        if !lengths.is_empty() {
+            return Err(Error::invalid(
+                "parametrisation",
+                format!(
+                    "{} readings carry no length (an arm scaled about any point touches the \
+                     scaled planes at the same joint values): the arm's translation errors \
+                     {} are not identifiable from them; identify the angular errors only \
+                     (e.g. --params joint-offsets), or fix these",
+                    kind.name(),
+                    lengths.join(", ")
+                ),
+            ));
+        }
+    }
     let sub = Subset::new(params, elimination.free_params.clone(), params.initial())?;
     let fixed = FixedSetup::new(kind, elimination.free_setup.clone(), kind.setup_initial())?;
     let identification = identify_source(set, &fixed, &sub, options, progress)?;

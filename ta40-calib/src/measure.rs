@@ -75,6 +75,12 @@ pub trait MeasurementKind<R: ErrorModel> {
     fn setup_names(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Whether the readings carry no length (contacts with planes of unknown place: an arm
+    /// scaled about any point touches the scaled planes at the same joint values), so that the
+    /// arm's lengths are not identifiable from them.
+    fn scale_free(&self) -> bool {
+        false
+    }
     /// Whether this kind can use `sample` (e.g. its target number exists); the message says
     /// what is wrong, the caller adds the place.
     fn check(&self, _sample: &Sample<R>) -> Result<(), String> {

@@ -190,3 +190,27 @@ fn plane_contacts_name_the_identifiable_subset() {
         (plane.offset - 0.45).abs() * 1e6
     );
 }
+
+/// Contacts carry no length: the geometric model's translation errors are refused, by name,
+/// with the reason (the fit would otherwise slide to a collapsed arm whose point never moves).
+#[test]
+fn plane_contacts_refuse_lengths() {
+    let truth = TrueArm::new(4, 1e-3, 1e-3, tool().offsets(), 0.0);
+    let set = truth.contacts(&configurations(52, 150), 0, &Vector3::z(), 0.45, 1, SIGMA);
+    let guess = PlaneGuess::fit::<Ta40>(&set, &tool(), 0).unwrap();
+    let kind = PlaneContacts {
+        targets: tool(),
+        planes: vec![guess],
+    };
+    let params = Geometric {
+        observation: Measurement::Pose,
+    };
+    let err = identify_eliminating(&set, &kind, &params, &options(), &mut |_| {})
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("carry no length") && err.contains("εx1"),
+        "{err}"
+    );
+}

@@ -74,6 +74,9 @@ impl<R: ErrorModel> MeasurementKind<R> for FixedSetup<'_, R> {
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
         self.inner.accepts(set)
     }
+    fn scale_free(&self) -> bool {
+        self.inner.scale_free()
+    }
     fn setup_names(&self) -> Vec<String> {
         let names = self.inner.setup_names();
         self.free.iter().map(|&j| names[j].clone()).collect()

@@ -7,7 +7,10 @@
 //! model's value `n·x − h` has `∂/∂ΔX = nᵀ·L`, `∂/∂r = nᵀ·R`, `∂/∂a = (∂n/∂a)·x` with
 //! `∂n/∂a = (e₁ − n(n·e₁))/‖m‖`, and `∂/∂δh = −1`. A plane cannot see the arm's motions along itself nor about its normal: with
 //! the plane's own three unknowns, the base frame's six errors are not identifiable (the
-//! run-time elimination names them).
+//! run-time elimination names them). Nor is the arm's scale: an arm scaled about any point
+//! touches the scaled planes at the same joint values, so contacts carry no length and the
+//! identification refuses translation errors of the arm (joint offsets and the other angular
+//! errors are identifiable; [`crate::eliminate`]).
 
 use super::targets::TargetSet;
 use crate::data::{Reading, Sample, Samples};
@@ -144,6 +147,9 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
             return Err(Error::invalid("plane contacts", "no plane"));
         }
         Ok(())
+    }
+    fn scale_free(&self) -> bool {
+        true
     }
     fn setup_names(&self) -> Vec<String> {
         let mut names = self.targets.names();
