@@ -58,6 +58,10 @@ fn calibrate_validate_compensate_with_a_runtime_target() {
     assert!(out.contains("εx6 ≈ +1.000·t1.dx"), "{out}");
     let model = std::fs::read_to_string(cwd.join("c/calibrated.yaml")).unwrap();
     assert!(model.contains("kind: target positions"), "{model}");
+    let report = std::fs::read_to_string(cwd.join("c/report.html")).unwrap();
+    assert!(report.contains("<h2>Measurement setup</h2>") && report.contains("t1.dx"));
+    let urdf = std::fs::read_to_string(cwd.join("c/calibrated.urdf")).unwrap();
+    assert!(urdf.contains("<link name=\"ta40_target_1\"/>"));
 
     // Held-out rows, in the tracker frame like the data.
     let (ok, out, err) = bin(

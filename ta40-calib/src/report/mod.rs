@@ -370,6 +370,22 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         }
     }
 
+    // The run-time setup: the kind, what the data determined, the identified setup unknowns.
+    if let Some(setup) = &c.setup {
+        h.push_str("<h2>Measurement setup</h2>\n<pre>");
+        h.push_str(&escape(&setup.summary()));
+        h.push_str("</pre>\n<table><tr><th>setup unknown</th><th>estimate</th><th>σ</th></tr>\n");
+        for u in &id.setup {
+            h.push_str(&format!(
+                "<tr><td>{}</td><td>{:.6e}</td><td>{:.2e}</td></tr>\n",
+                escape(&u.name),
+                u.value,
+                u.sigma
+            ));
+        }
+        h.push_str("</table>\n");
+    }
+
     // Identifiability.
     h.push_str("<h2>Identifiability</h2>\n");
     h.push_str(&plots::singular_values(
