@@ -207,6 +207,7 @@ fn sample_strategy() -> impl Strategy<Value = Sample<Ta40>> {
                 orientation: Some(qt / n),
                 sigma_position: sp,
                 sigma_orientation: sr,
+                load: None,
             })
         })
 }

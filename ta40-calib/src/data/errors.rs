@@ -26,7 +26,7 @@ pub enum DataErrorKind {
     /// The input has no header line.
     #[error("empty input: no header line")]
     NoHeader,
-    #[error("unknown column `{0}` (expected q1..qN, x, y, z, optionally qw, qx, qy, qz, sigma_p, sigma_r)")]
+    #[error("unknown column `{0}` (expected q1..qN, x, y, z, optionally qw, qx, qy, qz, sigma_p, sigma_r, payload_kg, fx, fy, fz, tx, ty, tz)")]
     /// A header names a column the format does not have.
     UnknownColumn(String),
     #[error("duplicate column `{0}`")]
@@ -122,6 +122,19 @@ pub enum DataErrorKind {
         has: &'static str,
         /// The set's kind.
         kind: &'static str,
+    },
+    #[error("the wrench needs all of fx, fy, fz, tx, ty, tz")]
+    /// Some but not all of the wrench columns.
+    IncompleteWrench,
+    #[error(
+        "column `{column}`: {value} is not a valid load (finite, payload ≥ 0, magnitude ≤ 1e7)"
+    )]
+    /// A payload < 0 or a load value beyond any arm's.
+    InvalidLoad {
+        /// The column.
+        column: &'static str,
+        /// The value.
+        value: f64,
     },
     #[error("the input could not be read: {0}")]
     /// The input could not be read.

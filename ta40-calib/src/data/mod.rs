@@ -13,6 +13,8 @@
 //! | `qw`, `qx`, `qy`, `qz` | measured tool orientation as a unit quaternion (all four or none) | – |
 //! | `sigma_p` (optional) | standard deviation of each position coordinate of this row | m |
 //! | `sigma_r` (optional, needs the quaternion) | standard deviation of each orientation component | rad |
+//! | `payload_kg` (optional) | payload mass at the tool point under gravity (world −z); empty cell = none | kg |
+//! | `fx, fy, fz, tx, ty, tz` (optional, all six) | external wrench at the tool point, world frame ([`Load`]) | N, N·m |
 //!
 //! With the quaternion columns the set is a full-pose set ([`Measurement::Pose`]), without them a
 //! position-only set. A sigma cell may be empty: that row then uses the identification's default
@@ -49,11 +51,13 @@
 //! `source.rs` (sets in memory or streamed from a file, [`Samples`]).
 
 mod errors;
+mod load;
 mod schema;
 mod source;
 pub(crate) mod tokenizer;
 
 pub use errors::{DataError, DataErrorKind, Location};
+pub use load::{Load, GRAVITY, MAX_LOAD, WRENCH_COLUMNS};
 use source::convert_sample;
 pub use source::{CsvSource, Samples, Transformed, Visitor};
 
@@ -82,6 +86,8 @@ pub struct Sample<R: Robot> {
     pub sigma_position: Option<f64>,
     /// Per-row σ of each orientation component (rad); `None` = the default.
     pub sigma_orientation: Option<f64>,
+    /// The load the row was measured under (payload, wrench), if recorded.
+    pub load: Option<Load>,
 }
 
 impl<R: Robot> Sample<R> {
@@ -93,6 +99,7 @@ impl<R: Robot> Sample<R> {
             orientation: None,
             sigma_position: None,
             sigma_orientation: None,
+            load: None,
         }
     }
 
@@ -104,6 +111,7 @@ impl<R: Robot> Sample<R> {
             orientation: Some(*pose.rotation.quaternion()),
             sigma_position: None,
             sigma_orientation: None,
+            load: None,
         }
     }
 
@@ -126,6 +134,7 @@ impl<R: Robot> PartialEq for Sample<R> {
             && self.orientation == o.orientation
             && self.sigma_position == o.sigma_position
             && self.sigma_orientation == o.sigma_orientation
+            && self.load == o.load
     }
 }
 impl<R: Robot> fmt::Debug for Sample<R> {
@@ -136,6 +145,7 @@ impl<R: Robot> fmt::Debug for Sample<R> {
             .field("orientation", &self.orientation)
             .field("sigma_position", &self.sigma_position)
             .field("sigma_orientation", &self.sigma_orientation)
+            .field("load", &self.load)
             .finish()
     }
 }
@@ -263,6 +273,10 @@ fn check_sample<R: Robot>(kind: Measurement, s: &Sample<R>) -> Result<(), DataEr
                 return Err(DataErrorKind::NonPositiveSigma { column, value: v });
             }
         }
+    }
+    if let Some(l) = &s.load {
+        l.check()
+            .map_err(|(column, value)| DataErrorKind::InvalidLoad { column, value })?;
     }
     check_ranges(s)
 }
@@ -521,6 +535,20 @@ impl<R: Robot> MeasurementSet<R> {
         if sig_r {
             head.push("sigma_r".into());
         }
+        let payload = self
+            .samples
+            .iter()
+            .any(|s| s.load.is_some_and(|l| l.payload_kg.is_some()));
+        let wrench = self
+            .samples
+            .iter()
+            .any(|s| s.load.is_some_and(|l| l.wrench.is_some()));
+        if payload {
+            head.push("payload_kg".into());
+        }
+        if wrench {
+            head.extend(WRENCH_COLUMNS.map(String::from));
+        }
         writeln!(w, "{}", head.join(","))?;
         let mut line = String::new();
         for s in &self.samples {
@@ -547,6 +575,13 @@ impl<R: Robot> MeasurementSet<R> {
             }
             if sig_r {
                 opt(s.sigma_orientation);
+            }
+            if payload {
+                opt(s.load.and_then(|l| l.payload_kg));
+            }
+            if wrench {
+                let w = s.load.and_then(|l| l.wrench);
+                (0..6).for_each(|k| opt(w.map(|w| w[k])));
             }
             writeln!(w, "{line}")?;
         }

@@ -14,6 +14,10 @@ pub(super) enum Column {
     Quat(usize),
     SigmaP,
     SigmaR,
+    /// `payload_kg`.
+    Payload,
+    /// `fx … tz`, 0…5.
+    Wrench(usize),
 }
 
 impl Column {
@@ -28,6 +32,13 @@ impl Column {
             "qz" => Column::Quat(3),
             "sigma_p" => Column::SigmaP,
             "sigma_r" => Column::SigmaR,
+            "payload_kg" => Column::Payload,
+            _ if super::WRENCH_COLUMNS.contains(&name) => Column::Wrench(
+                super::WRENCH_COLUMNS
+                    .iter()
+                    .position(|c| *c == name)
+                    .unwrap_or(0),
+            ),
             _ => {
                 let k: usize = name.strip_prefix('q')?.parse().ok()?;
                 // Only the canonical spelling `q7`, not `q07` or `q+7`.
@@ -92,6 +103,13 @@ impl Header {
             return Err(DataErrorKind::IncompleteQuaternion);
         }
         let has_quat = quats == 4;
+        let wrenches = columns
+            .iter()
+            .filter(|c| matches!(c, Column::Wrench(_)))
+            .count();
+        if wrenches != 0 && wrenches != 6 {
+            return Err(DataErrorKind::IncompleteWrench);
+        }
         if columns.contains(&Column::SigmaR) && !has_quat {
             return Err(DataErrorKind::SigmaWithoutOrientation);
         }
@@ -121,8 +139,12 @@ impl Header {
         let mut p = [0.0; 3];
         let mut quat = [0.0; 4];
         let (mut sp, mut sr) = (None, None);
+        let (mut payload, mut wrench) = (None, [None; 6]);
         for ((field, col), name) in rec.iter().zip(&self.columns).zip(&self.names) {
-            let optional = matches!(col, Column::SigmaP | Column::SigmaR);
+            let optional = matches!(
+                col,
+                Column::SigmaP | Column::SigmaR | Column::Payload | Column::Wrench(_)
+            );
             if optional && field.is_empty() {
                 continue;
             }
@@ -133,8 +155,20 @@ impl Header {
                 Column::Quat(k) => quat[k] = v,
                 Column::SigmaP => sp = Some(v),
                 Column::SigmaR => sr = Some(v),
+                Column::Payload => payload = Some(v),
+                Column::Wrench(k) => wrench[k] = Some(v),
             }
         }
+        // A wrench is all six cells or none (empty cells: no wrench on this row).
+        let given = wrench.iter().filter(|w| w.is_some()).count();
+        if given != 0 && given != 6 {
+            return Err(DataErrorKind::IncompleteWrench);
+        }
+        let wrench = (given == 6).then(|| wrench.map(|w| w.unwrap_or(0.0)));
+        let load = (payload.is_some() || wrench.is_some()).then_some(super::Load {
+            payload_kg: payload,
+            wrench,
+        });
         Ok(Sample {
             q,
             position: Vector3::from(p),
@@ -143,6 +177,7 @@ impl Header {
                 .then(|| Quaternion::new(quat[0], quat[1], quat[2], quat[3])),
             sigma_position: sp,
             sigma_orientation: sr,
+            load,
         })
     }
 }
