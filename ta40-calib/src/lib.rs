@@ -58,6 +58,7 @@ pub mod data;
 pub mod diagnostics;
 mod error;
 pub mod export_urdf;
+pub mod generalized;
 pub mod identify;
 pub mod kind;
 pub mod measure;
