@@ -21,7 +21,9 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
-use crate::data::{MeasurementSet, Sample};
+pub mod elastic;
+
+use crate::data::{Load, MeasurementSet, Sample};
 use crate::kind::serde_kind;
 use crate::named::{check_robot, named_values, values_for, NamedValue};
 use crate::output::{self, Overwrite};
@@ -272,6 +274,7 @@ pub struct Simulator<R: ErrorModel> {
     true_errors: R::Errors,
     tracker_from_world: Option<Isometry3<f64>>,
     tracker_origin: Vector3<f64>,
+    elastic: Option<elastic::ElasticArm>,
 }
 
 impl<R: ErrorModel> Simulator<R> {
@@ -324,7 +327,73 @@ impl<R: ErrorModel> Simulator<R> {
             true_errors: eps,
             tracker_from_world,
             tracker_origin,
+            elastic: None,
         })
+    }
+
+    /// The same arm, elastic: it deflects under gravity and its load
+    /// ([`elastic::ElasticArm`]); errors when the model does not fit `R`.
+    pub fn with_elastic(mut self, arm: elastic::ElasticArm) -> Result<Self, Error> {
+        arm.check::<R>()?;
+        self.elastic = Some(arm);
+        Ok(self)
+    }
+
+    /// The structural model, for an elastic arm.
+    pub fn elastic(&self) -> Option<&elastic::ElasticArm> {
+        self.elastic.as_ref()
+    }
+
+    /// The true (noiseless) tool pose at `q` under `load` (world frame): the geometric errors
+    /// plus, for an elastic arm, its deflection.
+    pub fn true_pose_loaded(&self, q: &R::Joints, load: Option<&Load>) -> Isometry3<f64> {
+        match &self.elastic {
+            None => R::fk_with_errors(q, &self.true_errors),
+            Some(arm) => {
+                let mut eps = self.true_errors;
+                for (e, d) in eps
+                    .as_mut()
+                    .iter_mut()
+                    .zip(arm.deflection::<R>(q, load).as_ref())
+                {
+                    *e += d;
+                }
+                R::fk_with_errors(q, &eps)
+            }
+        }
+    }
+
+    /// `n` random configurations measured under payloads (kg) taken in turn: data set `stream`.
+    pub fn sample_loaded(
+        &self,
+        n: usize,
+        stream: u64,
+        payloads: &[f64],
+    ) -> Result<Simulation<R>, Error> {
+        let mut r = rng(self.config.seed, stream.wrapping_add(1));
+        let qs: Vec<R::Joints> = (0..n).map(|_| random_configuration::<R>(&mut r)).collect();
+        let loads: Vec<Option<Load>> = (0..n)
+            .map(|i| (!payloads.is_empty()).then(|| Load::payload(payloads[i % payloads.len()])))
+            .collect();
+        self.measure_with(&qs, &loads, stream, &mut r)
+    }
+
+    /// The given configurations under the given loads, measured with the noise of data set
+    /// `stream` (`loads`: one per configuration, or empty for none).
+    pub fn measure_loaded(
+        &self,
+        qs: &[R::Joints],
+        loads: &[Option<Load>],
+        stream: u64,
+    ) -> Result<Simulation<R>, Error> {
+        if !loads.is_empty() && loads.len() != qs.len() {
+            return Err(Error::invalid(
+                "loads",
+                format!("{} loads for {} configurations", loads.len(), qs.len()),
+            ));
+        }
+        let mut r = rng(self.config.seed, stream.wrapping_add(1));
+        self.measure_with(qs, loads, stream, &mut r)
     }
 
     /// The configuration the simulator was built with.
@@ -384,7 +453,7 @@ impl<R: ErrorModel> Simulator<R> {
 
     /// The true (noiseless) tool pose at `q`, in the world frame.
     pub fn true_pose(&self, q: &R::Joints) -> Isometry3<f64> {
-        R::fk_with_errors(q, &self.true_errors)
+        self.true_pose_loaded(q, None)
     }
 
     /// `n` random configurations, measured: data set `stream`.
@@ -393,18 +462,19 @@ impl<R: ErrorModel> Simulator<R> {
     pub fn sample(&self, n: usize, stream: u64) -> Result<Simulation<R>, Error> {
         let mut r = rng(self.config.seed, stream.wrapping_add(1));
         let qs: Vec<R::Joints> = (0..n).map(|_| random_configuration::<R>(&mut r)).collect();
-        self.measure_with(&qs, stream, &mut r)
+        self.measure_with(&qs, &[], stream, &mut r)
     }
 
     /// The given configurations, measured with the noise of data set `stream`.
     pub fn measure(&self, qs: &[R::Joints], stream: u64) -> Result<Simulation<R>, Error> {
         let mut r = rng(self.config.seed, stream.wrapping_add(1));
-        self.measure_with(qs, stream, &mut r)
+        self.measure_with(qs, &[], stream, &mut r)
     }
 
     fn measure_with(
         &self,
         qs: &[R::Joints],
+        loads: &[Option<Load>],
         stream: u64,
         r: &mut ChaCha8Rng,
     ) -> Result<Simulation<R>, Error> {
@@ -412,8 +482,9 @@ impl<R: ErrorModel> Simulator<R> {
         let pose_kind = cfg.kind == Measurement::Pose;
         let frame = self.tracker_from_world.unwrap_or_else(Isometry3::identity);
         let mut samples = Vec::with_capacity(qs.len());
-        for q in qs {
-            let world = self.true_pose(q);
+        for (i, q) in qs.iter().enumerate() {
+            let load = loads.get(i).copied().flatten();
+            let world = self.true_pose_loaded(q, load.as_ref());
             let dist = (world.translation.vector - self.tracker_origin).norm();
             let sp = cfg.noise.position_sigma(dist);
             let sr = cfg.noise.orientation_sigma();
@@ -428,6 +499,7 @@ impl<R: ErrorModel> Simulator<R> {
             } else {
                 Sample::position(*q, m.translation.vector)
             };
+            s.load = load;
             if cfg.write_sigma && cfg.noise != NoiseModel::None {
                 s.sigma_position = (sp > 0.0).then_some(sp);
                 s.sigma_orientation = (pose_kind && sr > 0.0).then_some(sr);
@@ -485,6 +557,7 @@ impl<R: ErrorModel> Simulator<R> {
             ),
             tracker_from_world: self.tracker_from_world.as_ref().map(RigidTransform::from),
             tracker_origin: self.tracker_origin.into(),
+            elastic: self.elastic.clone(),
         })
     }
 }
@@ -520,6 +593,9 @@ pub struct GroundTruth {
     /// The tracker's position in the world (m).
     #[serde(deserialize_with = "crate::named::finite_array")]
     pub tracker_origin: [f64; 3],
+    /// The structural model of an elastic arm (its deflection is not in the errors above).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic: Option<elastic::ElasticArm>,
 }
 
 impl GroundTruth {

@@ -51,7 +51,11 @@ impl<R: ErrorModel> GeneralizedFit<R> {
     pub fn evaluator(&self) -> Result<Evaluator, Error> {
         Evaluator::new::<R>(
             self.selection.parametrisation.clone(),
-            self.identification.unknowns.iter().map(|u| u.value).collect(),
+            self.identification
+                .unknowns
+                .iter()
+                .map(|u| u.value)
+                .collect(),
         )
     }
 }

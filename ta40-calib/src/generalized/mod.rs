@@ -62,7 +62,10 @@ impl Generalized {
         }
         Ok(Generalized {
             observation,
-            geometric: R::kept(observation).iter().map(|id| id.to_string()).collect(),
+            geometric: R::kept(observation)
+                .iter()
+                .map(|id| id.to_string())
+                .collect(),
             terms,
             directions,
         })
@@ -119,8 +122,7 @@ impl<R: ErrorModel> Parametrisation<R> for Generalized {
         !self.terms.is_empty()
     }
     fn check(&self, observation: Measurement) -> Result<(), Error> {
-        if observation != self.observation || self.geometric.len() != R::kept(observation).len()
-        {
+        if observation != self.observation || self.geometric.len() != R::kept(observation).len() {
             return Err(Error::invalid(
                 "parametrisation",
                 format!(

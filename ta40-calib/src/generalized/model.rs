@@ -101,7 +101,8 @@ impl GeneralizedModel {
                 ),
             ));
         }
-        let params = Generalized::new::<R>(observation, self.terms.iter().map(|t| t.term).collect())?;
+        let params =
+            Generalized::new::<R>(observation, self.terms.iter().map(|t| t.term).collect())?;
         let theta = geometric
             .iter()
             .copied()
@@ -124,7 +125,11 @@ impl Evaluator {
         if theta.len() != crate::param::Parametrisation::<R>::len(&params) {
             return Err(Error::invalid(
                 "generalized model",
-                format!("{} unknowns for {} terms", theta.len(), params.terms().len()),
+                format!(
+                    "{} unknowns for {} terms",
+                    theta.len(),
+                    params.terms().len()
+                ),
             ));
         }
         Ok(Evaluator { params, theta })
