@@ -20,6 +20,7 @@
 //! duplicate others (numerical rank) and keeps only those the data supports (significance).
 
 pub mod basis;
+pub mod compensate;
 pub mod fit;
 pub mod model;
 pub mod select;

@@ -1,8 +1,9 @@
 //! Identifiability and term selection of the expanded model.
 //!
 //! The regressor of term t is `W·G_e(q)·M·e_t·φ_t(q, w)` (rows whitened by their σ), stacked
-//! over the samples at the geometric estimate, beside the geometric columns `W·G_e`. Every
-//! column is scaled to unit norm, so the thresholds are relative.
+//! over the samples beside the geometric columns `W·G_e`: on the nominal chain for the rank
+//! test (a structural property, as the compiler's proof), at the geometric estimate for the
+//! selection. Every column is scaled to unit norm, so the thresholds are relative.
 //!
 //! 1. **Redundancy** (numerical rank): the geometric columns are factored by nalgebra's QR; the
 //!    candidates are then taken in order, each projected out of the span of the columns kept so
@@ -175,14 +176,18 @@ pub fn select<R: ErrorModel>(
         return Err(Error::invalid("selection threshold", "must be positive"));
     }
     let all = Generalized::new::<R>(observation, candidates.to_vec())?;
-    let Stack { mut a, mut c, b } = stack(
+    // The rank is structural: on the nominal chain, where `J_e·e_t = G_e·M·e_t` holds exactly
+    // (at the estimate only to first order in ε, which would hide exact duplicates).
+    let zero = vec![0.0; geometric.len()];
+    let nominal = stack(
         set,
         observation,
         candidates,
         &all.directions,
-        geometric,
+        &zero,
         weights,
     )?;
+    let Stack { mut a, mut c, .. } = nominal;
     let (n, pk, k) = (a.nrows(), a.ncols(), c.ncols());
     unit_columns(&mut a);
     let nonzero = unit_columns(&mut c);
@@ -242,8 +247,22 @@ pub fn select<R: ErrorModel>(
         accepted.push(t);
     }
 
-    // 2. Forward selection against the geometric span.
-    let geo = q.columns(0, pk).into_owned();
+    // 2. Forward selection against the geometric span, linearised at the geometric estimate.
+    let Stack {
+        a: mut a,
+        c: mut c,
+        b,
+    } = stack(
+        set,
+        observation,
+        candidates,
+        &all.directions,
+        geometric,
+        weights,
+    )?;
+    unit_columns(&mut a);
+    unit_columns(&mut c);
+    let geo = a.qr().q();
     let project = |v: &DVector<f64>| v - &geo * geo.tr_mul(v);
     let mut res = project(&b);
     let mut cand: Vec<(usize, DVector<f64>)> = accepted

@@ -18,8 +18,9 @@
 //! [`ElasticArm::ta40`] states the TA-40 defaults (the URDF has no `<inertial>`; these are
 //! assumptions, like the geometry): rated payload 40 kg; link masses 30, 25, 15, 15, 5, 4 kg
 //! with centres of mass at the middle of each link's segment between consecutive DH frame
-//! origins; joint stiffness 8·10⁵, 4·10⁵, 2.5·10⁵, 1·10⁵, 1·10⁵, 5·10⁴ N·m/rad; bending compliance
-//! 2·10⁻⁷ (turret), 4·10⁻⁷ (upper arm), 4·10⁻⁷, 8·10⁻⁷ (forearm), 1·10⁻⁶, 1·10⁻⁶ rad/(N·m).
+//! origins; joint stiffness 1.2·10⁶, 6·10⁵, 4·10⁵, 1.5·10⁵, 1.5·10⁵, 8·10⁴ N·m/rad; bending
+//! compliance 1.5·10⁻⁷ (turret), 3·10⁻⁷ (upper arm), 3·10⁻⁷, 5·10⁻⁷ (forearm), 7·10⁻⁷, 7·10⁻⁷
+//! rad/(N·m).
 //! With the rated payload at full horizontal reach that is ≈ 4 mm at the tool
 //! ([`ElasticArm::tool_deflection`]).
 
@@ -69,8 +70,8 @@ impl ElasticArm {
     pub fn ta40<R: ErrorModel>() -> Result<Self, Error> {
         Self::with_values::<R>(
             &[30.0, 25.0, 15.0, 15.0, 5.0, 4.0],
-            &[8e5, 4e5, 2.5e5, 1e5, 1e5, 5e4],
-            &[2e-7, 4e-7, 4e-7, 8e-7, 1e-6, 1e-6],
+            &[1.2e6, 6e5, 4e5, 1.5e5, 1.5e5, 8e4],
+            &[1.5e-7, 3e-7, 3e-7, 5e-7, 7e-7, 7e-7],
             40.0,
         )
     }

@@ -1,0 +1,259 @@
+//! Acceptance of issue 13 (generalized errors on an elastic TA-40; figures in
+//! ta40-calib/README.md): 200 identification poses under payloads of 0 / 50 / 100 % of the rated
+//! load, laser-tracker noise, held-out poses under 0 / 50 / 75 / 100 % (75 % is not in the
+//! identification set).
+
+use ta40_calib::data::{Load, MeasurementSet};
+use ta40_calib::generalized::{compensate, fit, Family, FitOptions, GeneralizedFit};
+use ta40_calib::simulate::elastic::ElasticArm;
+use ta40_calib::simulate::{SimConfig, Simulator};
+use ta40_calib::validate::compare;
+use ta40_model::{ErrorModel, Robot, Ta40};
+
+/// RMS over the poses of `‖noise‖` (√3·σ per pose): what a perfect model reaches on `set`.
+fn noise_floor<R: ErrorModel>(set: &MeasurementSet<R>) -> f64 {
+    let ss: f64 = set
+        .iter()
+        .map(|s| 3.0 * s.sigma_position.expect("simulated σ").powi(2))
+        .sum();
+    (ss / set.len() as f64).sqrt()
+}
+
+fn sim(seed: u64, elastic: bool) -> Simulator<Ta40> {
+    let s = Simulator::<Ta40>::new(SimConfig {
+        seed,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    if elastic {
+        s.with_elastic(ElasticArm::ta40::<Ta40>().unwrap()).unwrap()
+    } else {
+        s
+    }
+}
+
+const RATED: f64 = 40.0;
+
+struct Campaign {
+    train: MeasurementSet<Ta40>,
+    test: MeasurementSet<Ta40>,
+    fit: GeneralizedFit<Ta40>,
+}
+
+fn campaign(seed: u64, elastic: bool) -> Campaign {
+    let s = sim(seed, elastic);
+    assert_eq!(ElasticArm::ta40::<Ta40>().unwrap().rated_payload, RATED);
+    let train = s
+        .sample_loaded(200, 0, &[0.0, 0.5 * RATED, RATED])
+        .unwrap()
+        .data;
+    let test = s
+        .sample_loaded(200, 1, &[0.0, 0.5 * RATED, 0.75 * RATED, RATED])
+        .unwrap()
+        .data;
+    let fit = fit(&train, &FitOptions::default()).unwrap();
+    Campaign { train, test, fit }
+}
+
+fn geometric_rms(c: &Campaign) -> f64 {
+    let eps = c.fit.geometric.errors().unwrap();
+    compare(&c.test, c.test.kind(), &eps)
+        .unwrap()
+        .after
+        .stats
+        .position
+        .rms
+}
+
+#[test]
+fn elastic_arm_geometric_plateaus_and_generalized_reaches_the_noise_floor() {
+    for seed in [1, 2] {
+        let c = campaign(seed, true);
+        let floor = noise_floor(&c.test);
+        let geo = geometric_rms(&c);
+        let ev = c.fit.evaluator().unwrap();
+        let gen = ev.stats(&c.test).position.rms;
+        println!(
+            "seed {seed}: floor {:.1} µm, geometric {:.1} µm ({:.1}×), generalized {:.1} µm ({:.2}×), {} terms",
+            floor * 1e6,
+            geo * 1e6,
+            geo / floor,
+            gen * 1e6,
+            gen / floor,
+            c.fit.selection.selected.len()
+        );
+        assert!(geo >= 10.0 * floor, "geometric {geo} vs floor {floor}");
+        assert!(gen <= 1.3 * floor, "generalized {gen} vs floor {floor}");
+        // Per payload, including the 75 % never seen in identification.
+        let groups = ev.stats_by_payload(&c.test);
+        assert_eq!(groups.len(), 4);
+        for (p, st) in groups {
+            let subset: Vec<usize> = (0..c.test.len())
+                .filter(|&i| c.test.samples()[i].load.and_then(|l| l.payload_kg) == p)
+                .collect();
+            let f = noise_floor(&c.test.subset(&subset));
+            println!(
+                "  payload {p:?} kg: {:.1} µm ({:.2}×)",
+                st.position.rms * 1e6,
+                st.position.rms / f
+            );
+            assert!(
+                st.position.rms <= 1.3 * f,
+                "payload {p:?}: {} vs {f}",
+                st.position.rms
+            );
+        }
+        // The training fit is at the noise level too (σ̂ ≈ 1), the geometric one far above.
+        assert!(
+            c.fit.identification.sigma0 < 1.2,
+            "{}",
+            c.fit.identification.sigma0
+        );
+        assert!(c.fit.geometric.sigma0 > 5.0, "{}", c.fit.geometric.sigma0);
+        assert!(c.train.len() == 200);
+    }
+}
+
+#[test]
+fn rigid_arm_selects_no_generalized_terms_and_is_not_worse() {
+    for seed in [1, 2, 3] {
+        let c = campaign(seed, false);
+        let ev = c.fit.evaluator().unwrap();
+        let geo = geometric_rms(&c);
+        let gen = ev.stats(&c.test).position.rms;
+        let pk = c.fit.selection.parametrisation.geometric_len();
+        for u in &c.fit.identification.unknowns[pk..] {
+            assert!(
+                u.value.abs() <= 3.0 * u.sigma,
+                "{} = {} ± {}",
+                u.name,
+                u.value,
+                u.sigma
+            );
+        }
+        println!(
+            "seed {seed}: {} terms selected, geometric {:.2} µm, generalized {:.2} µm",
+            c.fit.selection.selected.len(),
+            geo * 1e6,
+            gen * 1e6
+        );
+        assert!(gen <= geo * 1.005, "{gen} vs {geo}");
+    }
+}
+
+#[test]
+fn compensation_with_payload_reaches_targets_on_the_elastic_truth() {
+    let c = campaign(1, true);
+    let s = sim(1, true);
+    let ev = c.fit.evaluator().unwrap();
+    let floor = noise_floor(&c.test);
+    let mut ss = 0.0;
+    let mut nominal_ss = 0.0;
+    let count = 60;
+    // Reachable targets: nominal poses of held-out configurations under their loads (the 75 %
+    // payload included), away from the stretched-elbow singularity (q3 ≈ −90°: at full reach a
+    // sagging arm cannot be lifted back) and the wrist singularity (q5 ≈ 0).
+    let reachable = c
+        .test
+        .iter()
+        .filter(|s| (s.q[2] + std::f64::consts::FRAC_PI_2).abs() > 0.3 && s.q[4].abs() > 0.1);
+    for (k, sample) in reachable.take(count).enumerate() {
+        let target = Ta40::fk(&sample.q);
+        let load = sample.load;
+        let q = compensate::command::<Ta40>(&ev, &target, load.as_ref(), Some(&sample.q))
+            .unwrap_or_else(|e| panic!("target {k} at {:?}: {e}", sample.q))
+            .q;
+        let reached = s.true_pose_loaded(&q, load.as_ref());
+        ss += (reached.translation.vector - target.translation.vector).norm_squared();
+        let uncompensated = s.true_pose_loaded(&sample.q, load.as_ref());
+        nominal_ss += (uncompensated.translation.vector - target.translation.vector).norm_squared();
+    }
+    let rms = (ss / count as f64).sqrt();
+    let nominal = (nominal_ss / count as f64).sqrt();
+    println!(
+        "compensated {:.1} µm (floor {:.1} µm), nominal commands {:.1} µm",
+        rms * 1e6,
+        floor * 1e6,
+        nominal * 1e6
+    );
+    assert!(rms <= 1.5 * floor, "{rms} vs {floor}");
+    assert!(nominal > 20.0 * rms);
+}
+
+#[test]
+fn redundant_terms_are_named_with_the_columns_they_duplicate() {
+    let c = campaign(4, true);
+    let red = &c.fit.selection.redundant;
+    let find = |name: &str| red.iter().find(|r| r.term.to_string() == name);
+    // Joint 1's axis is vertical: no gravity moment about it (a zero column).
+    assert!(find("εr0·w(o3)").unwrap().combination.is_empty());
+    // The wrist centre is frames 4 and 5's common origin: the same weight twice.
+    let r = find("εp1·w(o5)").unwrap();
+    assert_eq!(r.combination[0].0, "εp1·w(o4)");
+    assert!((r.combination[0].1 - 1.0).abs() < 1e-9);
+    // Selected terms are never among the redundant ones.
+    for s in &c.fit.selection.selected {
+        assert!(find(&s.term.to_string()).is_none());
+    }
+
+    // trig: cos q_i / sin q_i on frame i−1's translations duplicate frame i's geometric errors.
+    let opts = FitOptions {
+        families: vec![Family::Trig],
+        ..FitOptions::default()
+    };
+    let f = fit(&c.train, &opts).unwrap();
+    let r = f
+        .selection
+        .redundant
+        .iter()
+        .find(|r| r.term.to_string() == "εy1·cos(q2)")
+        .expect("cos q2 on εy1 is redundant");
+    // θ2 = q2 − 90°: a translation along x2 is εx1·cos θ2 + εy1·sin θ2 = εx1·sin q2 − εy1·cos q2.
+    let partners: Vec<&str> = r.combination.iter().map(|(n, _)| n.as_str()).collect();
+    assert!(partners.contains(&"εx1·sin(q2)"), "{partners:?}");
+    assert!(
+        partners
+            .iter()
+            .any(|p| p.starts_with("εx2") || p.starts_with("εy2")),
+        "{partners:?}"
+    );
+}
+
+#[test]
+fn load_columns_round_trip_and_bad_loads_name_the_line() {
+    let s = sim(5, true);
+    let set = s.sample_loaded(5, 0, &[0.0, 12.5]).unwrap().data;
+    let text = set.to_csv_string();
+    assert!(
+        text.lines().next().unwrap().ends_with(",payload_kg"),
+        "{text}"
+    );
+    let back = MeasurementSet::<Ta40>::from_reader(text.as_bytes())
+        .unwrap()
+        .set;
+    assert_eq!(back, set);
+    assert_eq!(back.samples()[1].load, Some(Load::payload(12.5)));
+
+    let head = "q1,q2,q3,q4,q5,q6,x,y,z,payload_kg,fx,fy,fz,tx,ty,tz\n";
+    let ok = format!("{head}0,0,0,0,0,0,0.99,0,1.075,,1,2,3,0,0,0\n");
+    let l = MeasurementSet::<Ta40>::from_reader(ok.as_bytes()).unwrap();
+    let load = l.set.samples()[0].load.unwrap();
+    assert_eq!(
+        (load.payload_kg, load.wrench),
+        (None, Some([1.0, 2.0, 3.0, 0.0, 0.0, 0.0]))
+    );
+    let bad = format!("{head}0,0,0,0,0,0,0.99,0,1.075,-2,,,,,,\n");
+    let e = MeasurementSet::<Ta40>::from_reader(bad.as_bytes())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("line 2: column `payload_kg`: -2"), "{e}");
+    let bad = format!("{head}0,0,0,0,0,0,0.99,0,1.075,1,1,2,,0,0,0\n");
+    let e = MeasurementSet::<Ta40>::from_reader(bad.as_bytes())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, "line 2: the wrench needs all of fx, fy, fz, tx, ty, tz");
+    let e = MeasurementSet::<Ta40>::from_reader("q1,q2,q3,q4,q5,q6,x,y,z,fx\n".as_bytes())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, "line 1: the wrench needs all of fx, fy, fz, tx, ty, tz");
+}
