@@ -238,15 +238,18 @@ pub(crate) fn assemble<R: ErrorModel>(
 
 /// `G_θ = G_e·∂ε*/∂θ`: `g` is `obs_rows × pk`, `deriv` `pk × m`, `out` `obs_rows × m`, all
 /// column-major.
+/// Zero entries of `deriv` are skipped: the maps of subsets, joint offsets and generalized terms
+/// have a few non-zeros per column.
 fn chain_rule(g: &[f64], deriv: &[f64], obs_rows: usize, pk: usize, out: &mut [f64]) {
     for (c, col) in out.chunks_exact_mut(obs_rows).enumerate() {
-        let d = &deriv[c * pk..(c + 1) * pk];
-        for (r, v) in col.iter_mut().enumerate() {
-            *v = d
-                .iter()
-                .enumerate()
-                .map(|(k, dk)| g[k * obs_rows + r] * dk)
-                .sum();
+        col.fill(0.0);
+        for (k, &dk) in deriv[c * pk..(c + 1) * pk].iter().enumerate() {
+            if dk != 0.0 {
+                let gk = &g[k * obs_rows..(k + 1) * obs_rows];
+                for (v, gv) in col.iter_mut().zip(gk) {
+                    *v += gv * dk;
+                }
+            }
         }
     }
 }

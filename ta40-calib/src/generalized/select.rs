@@ -248,11 +248,7 @@ pub fn select<R: ErrorModel>(
     }
 
     // 2. Forward selection against the geometric span, linearised at the geometric estimate.
-    let Stack {
-        a: mut a,
-        c: mut c,
-        b,
-    } = stack(
+    let Stack { mut a, mut c, b } = stack(
         set,
         observation,
         candidates,
