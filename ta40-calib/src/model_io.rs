@@ -112,6 +112,11 @@ pub struct CalibratedModel {
     /// The tracker registration applied to the data before identification, if any:
     /// `p_tracker = T·p_world`.
     pub registration: Option<RigidTransform>,
+    /// Configuration- and load-dependent terms ([`crate::generalized`]): `parameters` is then
+    /// their geometric part `ε*_0`, and the model's errors at (q, w) are
+    /// [`crate::generalized::Evaluator`]'s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generalized: Option<crate::generalized::GeneralizedModel>,
 }
 
 impl CalibratedModel {
@@ -143,6 +148,7 @@ impl CalibratedModel {
                 .collect(),
             errors: named_values(R::error_ids(), id.errors()?.as_ref()),
             registration: None,
+            generalized: None,
         })
     }
 
@@ -294,6 +300,9 @@ impl CalibratedModel {
             .collect();
         values_for::<R>("parameters", R::kept(self.kind), &named)?;
         values_for::<R>("errors", R::error_ids(), &self.errors)?;
+        if let Some(g) = &self.generalized {
+            g.check::<R>()?;
+        }
         self.check_values()
     }
 

@@ -355,8 +355,13 @@ pub(super) fn simulate<R: ErrorModel>(
             return Err(Error::OutputExists(p.clone()).into());
         }
     }
-    let sim = Simulator::<R>::new(a.sim.config())?;
-    let s = simulate_set(&sim, a.poses, a.stream, "", progress)?;
+    let (sim, payloads) =
+        super::generalized::simulator(Simulator::<R>::new(a.sim.config())?, &a.elastic)?;
+    let s = if a.elastic.elastic || !payloads.is_empty() {
+        super::generalized::sample(&sim, a.poses, a.stream, &payloads)?
+    } else {
+        simulate_set(&sim, a.poses, a.stream, "", progress)?
+    };
     let truth = ground_truth(&sim, &s, progress)?;
     // Both or neither: each file is written atomically, and the CSV is removed again when the
     // ground truth cannot be written.
@@ -476,6 +481,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     progress: Progress,
 ) -> Result<(), CliError> {
     check_out_dir(&a.out)?;
+    if a.model.model == super::ModelKind::Generalized {
+        return super::generalized::calibrate::<R>(a, progress);
+    }
     if streams(a) {
         let identify = identify_options(Measurement::Pose, &a.solver)?;
         return calibrate_streamed::<R>(a, identify, progress);
@@ -555,6 +563,19 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
         _ => Measurement::Position,
     };
+    if model.generalized.is_some() {
+        let table = super::generalized::validate::<R>(&model, &set)?;
+        say!(
+            "{}: {} model with {} generalized terms on {} ({} poses)",
+            R::NAME,
+            crate::kind::kind_name(model.kind),
+            model.generalized.as_ref().map_or(0, |g| g.terms.len()),
+            a.data.display(),
+            set.len()
+        );
+        super::console::out(format_args!("{table}"));
+        return Ok(());
+    }
     let c = compare(&set, kind, &model.full_errors::<R>()?)?;
     if let Some(p) = &a.residuals {
         c.write_csv(p, Overwrite::Never)?;
@@ -596,6 +617,13 @@ pub(super) fn export<R: ErrorModel>(a: &ExportArgs) -> Result<(), CliError> {
     );
     if let Some(t) = &u.added_tip {
         say!("the calibrated tool frame is the added link {t}");
+    }
+    if let Some(g) = &model.generalized {
+        say!(
+            "the model's {} configuration- and load-dependent terms are not in the URDF (it holds \
+             the geometric part only); evaluate them from the YAML",
+            g.terms.len()
+        );
     }
     Ok(())
 }

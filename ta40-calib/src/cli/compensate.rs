@@ -29,6 +29,10 @@ pub struct CompensateArgs {
     /// Use a model calibrated for another version of the arm's description (warn, not refuse)
     #[arg(long)]
     pub force: bool,
+    /// Payload the arm carries at the tool (kg): evaluates a model with generalized
+    /// (load-dependent) terms under it
+    #[arg(long, value_name = "KG")]
+    pub payload: Option<f64>,
 }
 
 const COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
@@ -125,6 +129,22 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     let targets = read_targets(&a.targets)?;
     let ik = CalibratedIk::<R>::new(&eps)
         .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
+    if let Some(p) = a.payload.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+        return Err(CliError::Usage(format!(
+            "--payload: {p} is not a mass ≥ 0 kg"
+        )));
+    }
+    let load = a.payload.map(crate::data::Load::payload);
+    // A model with generalized terms: its errors at the commands and the load.
+    let generalized = model
+        .generalized
+        .as_ref()
+        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .transpose()?;
+    let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
+        Some(ev) => crate::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed),
+        None => ik.solve(t, seed),
+    };
     // The whole table first, then one atomic write: never a file cut mid-row.
     let mut table = String::new();
     let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
@@ -135,7 +155,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     );
     let (mut reached, mut seed): (usize, Option<R::Joints>) = (0, None);
     for (k, t) in targets.iter().enumerate() {
-        let (q, p, o, status) = match ik.solve(t, seed.as_ref()) {
+        let (q, p, o, status) = match solve(t, seed.as_ref()) {
             Ok(s) => {
                 reached += 1;
                 (s.q, s.position_residual, s.orientation_residual, "ok")

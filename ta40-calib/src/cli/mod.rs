@@ -35,8 +35,10 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+mod generalized;
 mod progress;
 
+pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
 
 use crate::identify::Method;
@@ -333,6 +335,9 @@ pub struct SimulateArgs {
     /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Elastic arm and payloads.
+    #[command(flatten)]
+    pub elastic: ElasticArgs,
 }
 
 /// `calibrate`.
@@ -374,6 +379,9 @@ pub struct CalibrateArgs {
     /// Data files larger than this (MiB) are streamed
     #[arg(long, default_value_t = 64, value_name = "MIB")]
     pub stream_above: u64,
+    /// The error model and the generalized basis.
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// `validate`.

@@ -25,7 +25,6 @@ pub struct TermRecord {
     /// Its name (`εr1·w(o3)`), information only.
     pub name: String,
     /// The term.
-    #[serde(flatten)]
     pub term: Term,
     /// Coefficient (rad or m per unit of φ: per metre of lever arm for weights, per N·m for the
     /// load, per unit for harmonics and powers).
