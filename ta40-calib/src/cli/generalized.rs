@@ -165,7 +165,10 @@ fn summary<R: ErrorModel>(
         let _ = writeln!(
             t,
             "  {:<18} {:+.6e} ± {:.2e}  (t = {:.1})",
-            rec.name, rec.value, rec.sigma, sel.t
+            rec.term.to_string(),
+            rec.value,
+            rec.sigma,
+            sel.t
         );
     }
     if s.selected.is_empty() {
@@ -284,7 +287,7 @@ pub(super) fn validate<R: ErrorModel>(
     let after = ev.stats(set);
     let mut t = stats_table(&[
         ("before", &before),
-        ("geometric part", &geo),
+        ("geometric part alone", &geo),
         ("after", &after),
     ]);
     let _ = writeln!(t, "by payload:");

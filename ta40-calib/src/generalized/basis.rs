@@ -94,8 +94,7 @@ impl Family {
 }
 
 /// Where a unit weight of the [`Family::Gravity`] terms sits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Point {
     /// The origin of DH frame j.
     Frame(usize),
@@ -105,8 +104,7 @@ pub enum Point {
 
 /// One basis function `φ(q, w)`; evaluated for the error it is placed on (its frame's origin and
 /// axis).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Function {
     /// Moment of a unit weight at the point about the error's frame origin, along its axis (m).
     Weight(Point),
@@ -127,25 +125,74 @@ pub enum Function {
     Power(usize, u32),
 }
 
-/// One term: a basis function on one error of the full vector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+/// One term: a basis function on one error of the full vector. Written and read as its name
+/// (`εr1·w(o3)`, `εp4·load`, `εs2·com(3x)`, `εx0·cos(q1)`, `εr1·q2^2`; `e` for `ε` and `*` for
+/// `·` are accepted).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Term {
     /// The error the function multiplies.
-    #[serde(with = "error_name")]
     pub error: ErrorId,
     /// The function.
     pub function: Function,
 }
 
-mod error_name {
-    use ta40_model::ErrorId;
-    pub fn serialize<S: serde::Serializer>(id: &ErrorId, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&id.to_string())
+impl Term {
+    /// Parses a term's name (see [`Term`]).
+    pub fn parse(text: &str) -> Option<Term> {
+        let text = text.trim();
+        let (e, f) = text.split_once('·').or_else(|| text.split_once('*'))?;
+        let error = ErrorId::parse(e.trim())?;
+        let f = f.trim();
+        let joint = |s: &str| -> Option<usize> {
+            let k: usize = s.strip_prefix('q')?.parse().ok()?;
+            k.checked_sub(1)
+        };
+        let inner = |name: &str| f.strip_prefix(name)?.strip_prefix('(')?.strip_suffix(')');
+        let function = if f == "load" {
+            Function::Load
+        } else if let Some(p) = inner("w") {
+            match p {
+                "tool" => Function::Weight(Point::Tool),
+                _ => Function::Weight(Point::Frame(p.strip_prefix('o')?.parse().ok()?)),
+            }
+        } else if let Some(p) = inner("com") {
+            let axis = match p.chars().last()? {
+                'x' => 0,
+                'y' => 1,
+                'z' => 2,
+                _ => return None,
+            };
+            Function::Com {
+                frame: p[..p.len() - 1].parse().ok()?,
+                axis,
+            }
+        } else if let Some(p) = inner("cos") {
+            Function::Cos(joint(p)?)
+        } else if let Some(p) = inner("sin") {
+            Function::Sin(joint(p)?)
+        } else {
+            let (q, k) = f.split_once('^').unwrap_or((f, "1"));
+            Function::Power(joint(q)?, k.parse().ok()?)
+        };
+        Some(Term { error, function })
     }
-    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<ErrorId, D::Error> {
+}
+
+impl serde::Serialize for Term {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Term {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Term, D::Error> {
         let text: String = serde::Deserialize::deserialize(d)?;
-        ErrorId::parse(&text)
-            .ok_or_else(|| serde::de::Error::custom(format!("`{text}` is not an error name")))
+        Term::parse(&text).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "`{}` is not a generalized term (e.g. εr1·w(o3), εp4·load)",
+                crate::message::echo(&text)
+            ))
+        })
     }
 }
 
@@ -309,5 +356,38 @@ pub fn check_term<R: ErrorModel>(t: &Term) -> Result<(), Error> {
         }
         Function::Power(_, k) if !(1..=4).contains(&k) => bad("power beyond 1…4".into()),
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ta40_model::Ta40;
+
+    #[test]
+    fn every_candidate_name_parses_back() {
+        let all = candidates::<Ta40>(&Family::ALL);
+        assert!(all.len() > 300);
+        for t in &all {
+            assert_eq!(Term::parse(&t.to_string()), Some(*t), "{t}");
+        }
+        assert_eq!(
+            Term::parse("er1*w(o3)"),
+            Some(Term {
+                error: ErrorId::new(1, ErrorComponent::R),
+                function: Function::Weight(Point::Frame(3))
+            })
+        );
+        for bad in [
+            "",
+            "εr1",
+            "εr1·w(3)",
+            "εr1·cos(q0)",
+            "εq1·load",
+            "εr1·com(3w)",
+            "εr1·q2^x",
+        ] {
+            assert_eq!(Term::parse(bad), None, "{bad}");
+        }
     }
 }

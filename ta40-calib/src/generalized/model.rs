@@ -22,9 +22,7 @@ use ta40_model::{ErrorModel, Measurement};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TermRecord {
-    /// Its name (`εr1·w(o3)`), information only.
-    pub name: String,
-    /// The term.
+    /// The term, by its name (`εr1·w(o3)`, see [`Term`]).
     pub term: Term,
     /// Coefficient (rad or m per unit of φ: per metre of lever arm for weights, per N·m for the
     /// load, per unit for harmonics and powers).
@@ -59,7 +57,6 @@ impl GeneralizedModel {
                 .iter()
                 .zip(&id.unknowns[pk..])
                 .map(|(t, u)| TermRecord {
-                    name: t.to_string(),
                     term: *t,
                     value: u.value,
                     sigma: u.sigma,
@@ -75,7 +72,7 @@ impl GeneralizedModel {
             if !(t.value.is_finite() && t.sigma.is_finite() && t.sigma >= 0.0) {
                 return Err(Error::invalid(
                     "generalized term",
-                    format!("{}: value {} ± {} is not finite", t.name, t.value, t.sigma),
+                    format!("{}: value {} ± {} is not finite", t.term, t.value, t.sigma),
                 ));
             }
         }
