@@ -8,7 +8,7 @@ use ta40_calib::generalized::{compensate, fit, Family, FitOptions, GeneralizedFi
 use ta40_calib::simulate::elastic::ElasticArm;
 use ta40_calib::simulate::{SimConfig, Simulator};
 use ta40_calib::validate::compare;
-use ta40_model::{ErrorModel, Robot, Ta40};
+use ta40_model::{ErrorModel, Ta40};
 
 /// RMS over the poses of `‖noise‖` (√3·σ per pose): what a perfect model reaches on `set`.
 fn noise_floor<R: ErrorModel>(set: &MeasurementSet<R>) -> f64 {

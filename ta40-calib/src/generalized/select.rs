@@ -221,7 +221,7 @@ pub fn select<R: ErrorModel>(
         let mut coef = DVector::zeros(m);
         for _ in 0..2 {
             let d = basis.tr_mul(&rest);
-            rest -= &basis * &d;
+            rest -= basis * &d;
             coef += d;
         }
         let norm = rest.norm();
