@@ -1,0 +1,231 @@
+//! The generalized model on the command line: `simulate --elastic --payload`, `calibrate --model
+//! generalized`, `validate` per payload, `export` (geometric part), `compensate --payload`, and
+//! bad arguments.
+
+use std::path::Path;
+use std::process::Command;
+use ta40_calib::CalibratedModel;
+use ta40_model::Ta40;
+
+/// Exit status, stdout, stderr; never a panic. Option errors found after parsing exit with 1
+/// (clap's own with 2).
+fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+        .args(args)
+        .arg("-q")
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs");
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
+    (o.status.code().unwrap_or(-1), out, err)
+}
+
+#[track_caller]
+fn ok(args: &[&str], cwd: &Path) -> String {
+    let (code, out, err) = run(args, cwd);
+    assert_eq!(code, 0, "{args:?}:\n{out}\n{err}");
+    out
+}
+
+/// The RMS of a table row `name  poses  rms …` (µm).
+fn rms(table: &str, name: &str) -> f64 {
+    let line = table
+        .lines()
+        .find(|l| l.starts_with(name))
+        .unwrap_or_else(|| panic!("no row {name} in\n{table}"));
+    let rest = line[name.len()..].split_whitespace().collect::<Vec<_>>();
+    rest[1].parse().unwrap()
+}
+
+#[test]
+fn simulate_calibrate_validate_export_compensate() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    ok(
+        &[
+            "simulate",
+            "--elastic",
+            "--payload",
+            "0,50,100",
+            "--poses",
+            "200",
+            "--out",
+            "id.csv",
+        ],
+        d,
+    );
+    ok(
+        &[
+            "simulate",
+            "--elastic",
+            "--payload",
+            "0,75,100",
+            "--poses",
+            "90",
+            "--stream",
+            "1",
+            "--out",
+            "ho.csv",
+        ],
+        d,
+    );
+    let head = std::fs::read_to_string(d.join("ho.csv")).unwrap();
+    assert!(head.lines().next().unwrap().ends_with(",payload_kg"));
+    assert!(
+        head.lines().nth(2).unwrap().ends_with(",30.0"),
+        "75 % of 40 kg"
+    );
+    let truth = std::fs::read_to_string(d.join("id.truth.yaml")).unwrap();
+    assert!(truth.contains("joint_stiffness"));
+
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "id.csv",
+            "--holdout",
+            "ho.csv",
+            "--model",
+            "generalized",
+            "--out",
+            "cal",
+        ],
+        d,
+    );
+    assert!(out.contains("selected terms"), "{out}");
+    assert!(out.contains("≡ no effect (zero column)"), "{out}");
+    let (geo, gen) = (
+        rms(&out, "held-out geometric"),
+        rms(&out, "held-out generalized"),
+    );
+    assert!(geo > 10.0 * gen, "{out}");
+    assert!(gen < 35.0, "{out}");
+    let model = CalibratedModel::read_yaml::<Ta40>(d.join("cal/calibrated.yaml")).unwrap();
+    let g = model.generalized.as_ref().expect("terms stored");
+    assert!(!g.terms.is_empty());
+
+    let v = ok(
+        &[
+            "validate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--data",
+            "ho.csv",
+        ],
+        d,
+    );
+    assert!((rms(&v, "after") - gen).abs() < 0.05, "{v}");
+    assert!(v.contains("payload 30 kg"), "{v}");
+
+    let e = ok(
+        &[
+            "export",
+            "--model",
+            "cal/calibrated.yaml",
+            "--urdf-out",
+            "cal.urdf",
+        ],
+        d,
+    );
+    assert!(e.contains("geometric part only"), "{e}");
+
+    std::fs::write(d.join("t.csv"), "x,y,z,qw,qx,qy,qz\n1.0,0.2,1.0,0,0,1,0\n").unwrap();
+    let c = ok(
+        &[
+            "compensate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--targets",
+            "t.csv",
+            "--out",
+            "c.csv",
+            "--payload",
+            "40",
+        ],
+        d,
+    );
+    assert!(c.contains("1 of 1 targets reached"), "{c}");
+    // The load moves the commands: without payload they differ.
+    ok(
+        &[
+            "compensate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--targets",
+            "t.csv",
+            "--out",
+            "c0.csv",
+        ],
+        d,
+    );
+    let a = std::fs::read_to_string(d.join("c.csv")).unwrap();
+    let b = std::fs::read_to_string(d.join("c0.csv")).unwrap();
+    assert_ne!(a, b);
+}
+
+#[test]
+fn bad_generalized_arguments_are_usage_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    ok(
+        &[
+            "simulate",
+            "--poses",
+            "30",
+            "--payload",
+            "0,100",
+            "--out",
+            "m.csv",
+        ],
+        d,
+    );
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "m.csv",
+            "--model",
+            "generalized",
+            "--basis",
+            "gravity,wind",
+            "--out",
+            "o",
+        ],
+        d,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("`wind` is not a basis family"), "{err}");
+    let (code, _, err) = run(
+        &[
+            "simulate",
+            "--poses",
+            "3",
+            "--payload",
+            "-5",
+            "--out",
+            "n.csv",
+        ],
+        d,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("-5 is not a percentage"), "{err}");
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "m.csv",
+            "--model",
+            "generalized",
+            "--stream",
+            "--out",
+            "o",
+        ],
+        d,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(!d.join("o").exists() && !d.join("n.csv").exists());
+}
