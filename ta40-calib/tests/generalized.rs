@@ -4,7 +4,9 @@
 //! identification set).
 
 use ta40_calib::data::{Load, MeasurementSet};
-use ta40_calib::generalized::{compensate, fit, Family, FitOptions, GeneralizedFit};
+use ta40_calib::generalized::{
+    compensate, cross_validate, fit, Family, FitOptions, GeneralizedFit,
+};
 use ta40_calib::simulate::elastic::ElasticArm;
 use ta40_calib::simulate::{SimConfig, Simulator};
 use ta40_calib::validate::compare;
@@ -256,4 +258,29 @@ fn load_columns_round_trip_and_bad_loads_name_the_line() {
         .unwrap_err()
         .to_string();
     assert_eq!(e, "line 1: the wrench needs all of fx, fy, fz, tx, ty, tz");
+}
+
+#[test]
+fn cross_validation_of_the_selection_never_loses_to_the_geometric_model() {
+    for (seed, elastic) in [(6, false), (6, true)] {
+        let s = sim(seed, elastic);
+        let set = s
+            .sample_loaded(150, 0, &[0.0, 0.5 * RATED, RATED])
+            .unwrap()
+            .data;
+        let cv = cross_validate(&set, &FitOptions::default(), 5, 1).unwrap();
+        let (geo, gen) = (cv.geometric.position.rms, cv.generalized.position.rms);
+        println!(
+            "elastic {elastic}: 5-fold geometric {:.1} µm, generalized {:.1} µm, terms {:?}",
+            geo * 1e6,
+            gen * 1e6,
+            cv.terms
+        );
+        assert!(gen <= geo * 1.005, "{gen} vs {geo}");
+        if elastic {
+            assert!(gen * 10.0 < geo);
+        } else {
+            assert!(cv.terms.iter().all(|&t| t <= 1), "{:?}", cv.terms);
+        }
+    }
 }

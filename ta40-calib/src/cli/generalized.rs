@@ -56,6 +56,9 @@ pub struct ModelArgs {
     /// Smallest partial t statistic of a selected generalized term
     #[arg(long, default_value_t = crate::generalized::select::DEFAULT_THRESHOLD, value_name = "T")]
     pub select_threshold: f64,
+    /// Also cross-validate the selection with this many folds (0: no)
+    #[arg(long, default_value_t = 0, value_name = "K")]
+    pub folds: usize,
 }
 
 /// The simulator of `simulate`, elastic when asked, and its payloads in kg.
@@ -248,7 +251,24 @@ pub(super) fn calibrate<R: ErrorModel>(
     let f = f?;
     let mut model = CalibratedModel::from_identification(&f.identification)?;
     model.generalized = Some(f.model.clone());
-    let text = summary(&f, &data, holdout.as_ref())?;
+    let mut text = summary(&f, &data, holdout.as_ref())?;
+    if a.model.folds > 0 {
+        let pb = progress.spinner(format!(
+            "{}-fold cross-validation of the selection",
+            a.model.folds
+        ));
+        let cv = crate::generalized::cross_validate(&data, &options, a.model.folds, 1);
+        pb.finish_and_clear();
+        let cv = cv?;
+        let _ = writeln!(
+            text,
+            "{}-fold cross-validation (selection repeated per fold; terms {:?}): RMS position geometric {:.1} µm, generalized {:.1} µm",
+            a.model.folds,
+            cv.terms,
+            cv.geometric.position.rms * 1e6,
+            cv.generalized.position.rms * 1e6
+        );
+    }
     let staging = StagingDir::new(&a.out)?;
     let write = || -> Result<Vec<PathBuf>, CliError> {
         let dir = staging.path();

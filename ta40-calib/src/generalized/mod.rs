@@ -21,11 +21,13 @@
 
 pub mod basis;
 pub mod compensate;
+pub mod cross;
 pub mod fit;
 pub mod model;
 pub mod select;
 
 pub use basis::{candidates, Context, Family, Function, Point, Term};
+pub use cross::{cross_validate, CrossValidation};
 pub use fit::{fit, FitOptions, GeneralizedFit};
 pub use model::{Evaluator, GeneralizedModel, TermRecord};
 pub use select::{select, Redundant, SelectOptions, Selected, Selection};
