@@ -60,6 +60,7 @@ pub mod diagnostics;
 pub mod eliminate;
 mod error;
 pub mod export_urdf;
+pub mod generalized;
 pub mod identify;
 pub mod kind;
 pub mod measure;

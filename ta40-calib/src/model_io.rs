@@ -119,6 +119,11 @@ pub struct CalibratedModel {
     /// The run-time setup of a campaign (targets, pivots, planes), nominal and calibrated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setup: Option<crate::campaign::SetupRecord>,
+    /// Configuration- and load-dependent terms ([`crate::generalized`]): `parameters` is then
+    /// their geometric part `ε*_0`, and the model's errors at (q, w) are
+    /// [`crate::generalized::Evaluator`]'s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generalized: Option<crate::generalized::GeneralizedModel>,
 }
 
 impl CalibratedModel {
@@ -165,6 +170,7 @@ impl CalibratedModel {
                 })
             },
             setup: None,
+            generalized: None,
         })
     }
 
@@ -316,6 +322,9 @@ impl CalibratedModel {
             .collect();
         values_for::<R>("parameters", R::kept(self.kind), &named)?;
         values_for::<R>("errors", R::error_ids(), &self.errors)?;
+        if let Some(g) = &self.generalized {
+            g.check::<R>()?;
+        }
         self.check_values()
     }
 

@@ -46,6 +46,10 @@ pub struct CompensateArgs {
     /// Use a model calibrated for another version of the arm's description (warn, not refuse)
     #[arg(long)]
     pub force: bool,
+    /// Payload the arm carries at the tool (kg): evaluates a model with generalized
+    /// (load-dependent) terms under it
+    #[arg(long, value_name = "KG")]
+    pub payload: Option<f64>,
 }
 
 /// The frame targets are given in.
@@ -192,6 +196,22 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     })?;
     let ik = CalibratedIk::<R>::new(&eps)
         .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
+    if let Some(p) = a.payload.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+        return Err(CliError::Usage(format!(
+            "--payload: {p} is not a mass ≥ 0 kg"
+        )));
+    }
+    let load = a.payload.map(crate::data::Load::payload);
+    // A model with generalized terms: its errors at the commands and the load.
+    let generalized = model
+        .generalized
+        .as_ref()
+        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .transpose()?;
+    let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
+        Some(ev) => crate::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed),
+        None => ik.solve(t, seed),
+    };
     // The whole table first, then one atomic write: never a file cut mid-row.
     let mut table = String::new();
     let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
@@ -206,6 +226,14 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             .transform_point(&t.position.into())
             .coords;
         let Some(r) = t.orientation else {
+            if generalized.is_some() {
+                return Err(CliError::Usage(format!(
+                    "{}: target {} has no orientation; a model with generalized terms needs \
+                     full-pose targets",
+                    a.targets.display(),
+                    k + 1
+                )));
+            }
             let (q, p, ok) =
                 super::reach::reach_point::<R>(&eps, &offset, &position, seed.as_ref());
             let vals: Vec<String> = q.as_ref().iter().map(|v| format!("{v:?}")).collect();
@@ -221,7 +249,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
         // The tool pose that puts the point at the target.
         let tool =
             Isometry3::from_parts(Translation3::from(position - rotation * offset), rotation);
-        let (q, p, o, status) = match ik.solve(&tool, seed.as_ref()) {
+        let (q, p, o, status) = match solve(&tool, seed.as_ref()) {
             Ok(s) => {
                 reached += 1;
                 (s.q, s.position_residual, s.orientation_residual, "ok")

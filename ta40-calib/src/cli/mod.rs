@@ -35,9 +35,11 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+mod generalized;
 mod progress;
 mod reach;
 
+pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
 
 use crate::identify::Method;
@@ -334,6 +336,9 @@ pub struct SimulateArgs {
     /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Elastic arm and payloads.
+    #[command(flatten)]
+    pub elastic: ElasticArgs,
 }
 
 /// `calibrate`.
@@ -378,6 +383,9 @@ pub struct CalibrateArgs {
     /// The run-time setup and the unknowns.
     #[command(flatten)]
     pub setup: SetupArgs,
+    /// The error model and the generalized basis.
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// The measurement setup known at run time and the unknowns (`calibrate`).

@@ -13,10 +13,12 @@
 //! | `qw`, `qx`, `qy`, `qz` | measured tool orientation as a unit quaternion (all four or none) | – |
 //! | `sigma_p` (optional) | standard deviation of each position coordinate of this row | m |
 //! | `sigma_r` (optional, needs the quaternion) | standard deviation of each orientation component | rad |
-//! | `target` (optional) | which target on the tool the row measured: 1 … T, in the campaign's order (see [`crate::targets`]); absent = target 1 | – |
+//! | `target` (optional) | which target on the tool the row measured: 1 … T, in the campaign's order (see [`crate::setup`]); absent = target 1 | – |
 //! | `distance` (instead of `x, y, z`) | distance from a fixed pivot to the target (a ballbar reading); `sigma_p` is its σ | m |
 //! | `pivot` (optional, with `distance`) | which pivot: 1 … P; absent = pivot 1 | – |
 //! | `plane` (instead of `x, y, z`) | which plane the target touched: 1 … P (a contact: the row holds joints only) | – |
+//! | `payload_kg` (optional) | payload mass at the tool point under gravity (world −z); empty cell = none | kg |
+//! | `fx, fy, fz, tx, ty, tz` (optional, all six) | external wrench at the tool point, world frame ([`Load`]) | N, N·m |
 //!
 //! With the quaternion columns the set is a full-pose set ([`Measurement::Pose`]), without them a
 //! position-only set; with `distance` a distance set, with `plane` a plane-contact set
@@ -54,12 +56,14 @@
 //! `source.rs` (sets in memory or streamed from a file, [`Samples`]).
 
 mod errors;
+mod load;
 mod reading;
 mod schema;
 mod source;
 pub(crate) mod tokenizer;
 
 pub use errors::{DataError, DataErrorKind, Location};
+pub use load::{Load, GRAVITY, MAX_LOAD, WRENCH_COLUMNS};
 pub use reading::Reading;
 use source::convert_sample;
 pub use source::{CsvSource, Samples, Transformed, Visitor};
@@ -96,6 +100,8 @@ pub struct Sample<R: Robot> {
     /// The measured distance from the pivot (m), `Some` exactly in a distance set; the
     /// position is then unused (zero).
     pub distance: Option<f64>,
+    /// The load the row was measured under (payload, wrench), if recorded.
+    pub load: Option<Load>,
 }
 
 impl<R: Robot> Sample<R> {
@@ -110,6 +116,7 @@ impl<R: Robot> Sample<R> {
             target: 0,
             station: 0,
             distance: None,
+            load: None,
         }
     }
 
@@ -166,6 +173,7 @@ impl<R: Robot> PartialEq for Sample<R> {
             && self.target == o.target
             && self.station == o.station
             && self.distance == o.distance
+            && self.load == o.load
     }
 }
 impl<R: Robot> fmt::Debug for Sample<R> {
@@ -179,6 +187,7 @@ impl<R: Robot> fmt::Debug for Sample<R> {
             .field("target", &self.target)
             .field("station", &self.station)
             .field("distance", &self.distance)
+            .field("load", &self.load)
             .finish()
     }
 }
@@ -326,6 +335,10 @@ fn check_sample<R: Robot>(reading: Reading, s: &Sample<R>) -> Result<(), DataErr
                 return Err(DataErrorKind::NonPositiveSigma { column, value: v });
             }
         }
+    }
+    if let Some(l) = &s.load {
+        l.check()
+            .map_err(|(column, value)| DataErrorKind::InvalidLoad { column, value })?;
     }
     check_ranges(s)
 }
@@ -620,6 +633,20 @@ impl<R: Robot> MeasurementSet<R> {
         if sig_r {
             head.push("sigma_r".into());
         }
+        let payload = self
+            .samples
+            .iter()
+            .any(|s| s.load.is_some_and(|l| l.payload_kg.is_some()));
+        let wrench = self
+            .samples
+            .iter()
+            .any(|s| s.load.is_some_and(|l| l.wrench.is_some()));
+        if payload {
+            head.push("payload_kg".into());
+        }
+        if wrench {
+            head.extend(WRENCH_COLUMNS.map(String::from));
+        }
         writeln!(w, "{}", head.join(","))?;
         let mut line = String::new();
         for s in &self.samples {
@@ -657,6 +684,13 @@ impl<R: Robot> MeasurementSet<R> {
             }
             if sig_r {
                 opt(s.sigma_orientation);
+            }
+            if payload {
+                opt(s.load.and_then(|l| l.payload_kg));
+            }
+            if wrench {
+                let w = s.load.and_then(|l| l.wrench);
+                (0..6).for_each(|k| opt(w.map(|w| w[k])));
             }
             writeln!(w, "{line}")?;
         }

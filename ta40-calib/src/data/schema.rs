@@ -18,6 +18,10 @@ pub(super) enum Column {
     Pivot,
     Plane,
     Distance,
+    /// `payload_kg`.
+    Payload,
+    /// `fx … tz`, 0…5.
+    Wrench(usize),
 }
 
 impl Column {
@@ -36,6 +40,13 @@ impl Column {
             "pivot" => Column::Pivot,
             "plane" => Column::Plane,
             "distance" => Column::Distance,
+            "payload_kg" => Column::Payload,
+            _ if super::WRENCH_COLUMNS.contains(&name) => Column::Wrench(
+                super::WRENCH_COLUMNS
+                    .iter()
+                    .position(|c| *c == name)
+                    .unwrap_or(0),
+            ),
             _ => {
                 let k: usize = name.strip_prefix('q')?.parse().ok()?;
                 // Only the canonical spelling `q7`, not `q07` or `q+7`.
@@ -136,6 +147,13 @@ impl Header {
         } else {
             Reading::Contact
         };
+        let wrenches = columns
+            .iter()
+            .filter(|c| matches!(c, Column::Wrench(_)))
+            .count();
+        if wrenches != 0 && wrenches != 6 {
+            return Err(DataErrorKind::IncompleteWrench);
+        }
         if columns.contains(&Column::SigmaR) && !has_quat {
             return Err(DataErrorKind::SigmaWithoutOrientation);
         }
@@ -162,8 +180,12 @@ impl Header {
         let mut quat = [0.0; 4];
         let (mut sp, mut sr) = (None, None);
         let (mut target, mut station, mut distance) = (0, 0, None);
+        let (mut payload, mut wrench) = (None, [None; 6]);
         for ((field, col), name) in rec.iter().zip(&self.columns).zip(&self.names) {
-            let optional = matches!(col, Column::SigmaP | Column::SigmaR);
+            let optional = matches!(
+                col,
+                Column::SigmaP | Column::SigmaR | Column::Payload | Column::Wrench(_)
+            );
             if optional && field.is_empty() {
                 continue;
             }
@@ -184,8 +206,20 @@ impl Header {
                 Column::SigmaR => sr = Some(v),
                 Column::Distance => distance = Some(v),
                 Column::Target | Column::Pivot | Column::Plane => {}
+                Column::Payload => payload = Some(v),
+                Column::Wrench(k) => wrench[k] = Some(v),
             }
         }
+        // A wrench is all six cells or none (empty cells: no wrench on this row).
+        let given = wrench.iter().filter(|w| w.is_some()).count();
+        if given != 0 && given != 6 {
+            return Err(DataErrorKind::IncompleteWrench);
+        }
+        let wrench = (given == 6).then(|| wrench.map(|w| w.unwrap_or(0.0)));
+        let load = (payload.is_some() || wrench.is_some()).then_some(super::Load {
+            payload_kg: payload,
+            wrench,
+        });
         Ok(Sample {
             q,
             position: Vector3::from(p),
@@ -196,6 +230,7 @@ impl Header {
             target,
             station,
             distance,
+            load,
         })
     }
 }
