@@ -66,6 +66,7 @@ pub mod model_io;
 pub mod named;
 pub mod output;
 pub mod param;
+pub mod plan;
 pub mod plausibility;
 mod qr;
 pub mod redundancy;
