@@ -26,6 +26,7 @@
 //! ```
 
 pub mod candidates;
+pub mod check;
 pub mod constraints;
 pub mod criteria;
 pub mod detmax;
