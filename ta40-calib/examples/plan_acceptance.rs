@@ -2,10 +2,10 @@
 //! 1 mm / 1 mrad, laser-tracker noise), accuracy = RMS tool-position error of the calibrated
 //! model against the simulated truth over 1,000 fresh noise-free poses, mean over seeds.
 //!
-//! `cargo run --release -p ta40-calib --example plan_acceptance -- [seeds] [position|pose] [planned] [candidates]`
-//! (defaults: 20 seeds, position, 30 planned poses, 10,000 candidates).
+//! `cargo run --release -p ta40-calib --example plan_acceptance -- [seeds] [position|pose] [planned] [candidates]
+//! `[criterion]` (defaults: 20 seeds, position, 30 planned poses, 10,000 candidates, d).
 
-use ta40_calib::plan::{self, check, CandidateRows, PlanOptions};
+use ta40_calib::plan::{self, check, CandidateRows, Criterion, PlanOptions};
 use ta40_calib::simulate::{SimConfig, Simulator};
 use ta40_model::{Measurement, Ta40};
 
@@ -21,6 +21,13 @@ fn main() -> Result<(), ta40_calib::Error> {
     let m: usize = args
         .get(4)
         .map_or(10_000, |s| s.parse().expect("candidates"));
+    let criterion = match args.get(5).map_or("d", |s| s.as_str()) {
+        "d" => Criterion::D,
+        "e" => Criterion::E,
+        "o4" => Criterion::O4,
+        "test-pose" => Criterion::TestPose,
+        c => panic!("criterion {c}"),
+    };
     let randoms = [30usize, 50, 75, 100, 150, 200, 300, 400, 600];
     let mut acc_plan = 0.0;
     let mut pred_plan = 0.0;
@@ -41,9 +48,13 @@ fn main() -> Result<(), ta40_calib::Error> {
         let options = PlanOptions {
             poses: planned,
             seed,
+            criterion,
             ..PlanOptions::default()
         };
-        let p = plan::plan::<Ta40>(cands, &kind, None, &options)?;
+        // Test-pose: the working poses are random ones (not the evaluation poses).
+        let working = check::fresh::<Ta40>(1000, seed + 1_000_000);
+        let w = (criterion == Criterion::TestPose).then_some(working.as_slice());
+        let p = plan::plan::<Ta40>(cands, &kind, w, &options)?;
         let eps = check::calibrate_at(&sim, &p.configurations, 0, kind)?;
         let a = check::model_error(&sim, &eps, &fresh);
         let h = holdout_rms(&heldout, &eps, kind)?;
@@ -74,7 +85,8 @@ fn main() -> Result<(), ta40_calib::Error> {
     println!("TA-40, {} kind, {seeds} seeds, true errors σ 1 mm / 1 mrad, laser-tracker noise; accuracy = RMS model error over 1,000 fresh noise-free poses (mean over seeds)", kind.name());
     println!("set                 accuracy µm  predicted µm  pred/sim  held-out µm  predicted µm  pred/sim");
     println!(
-        "planned {planned:4} (D)    {:10.2}  {:12.2}  {:8.3}  {:11.2}  {:12.2}  {:8.3}",
+        "planned {planned:4} {:9}  {:10.2}  {:12.2}  {:8.3}  {:11.2}  {:12.2}  {:8.3}",
+        criterion.name(),
         acc_plan * 1e6,
         pred_plan * 1e6,
         pred_plan / acc_plan,
