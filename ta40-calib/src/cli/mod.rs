@@ -35,6 +35,7 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+pub mod plan;
 mod progress;
 
 pub use progress::Progress;
@@ -88,6 +89,9 @@ pub enum Command {
     /// Joint commands with which the calibrated arm reaches target poses (nominal analytic IK,
     /// then Newton steps on the calibrated model)
     Compensate(compensate::CompensateArgs),
+    /// Choose the configurations to measure (D/E/O4/test-pose optimal among candidates, with
+    /// the cell's constraints) and predict the accuracy they give
+    Plan(plan::PlanArgs),
 }
 
 /// How the simulated arm and its measurements are made.
@@ -496,6 +500,7 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
         Command::Validate(a) => commands::validate::<R>(a),
         Command::Export(a) => commands::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
+        Command::Plan(a) => plan::plan::<R>(a),
     }
 }
 

@@ -230,6 +230,18 @@ impl Separation {
         })
     }
 
+    /// The separation among candidates `idx` (in that order).
+    pub fn subset(&self, idx: &[usize]) -> Separation {
+        Separation {
+            dof: self.dof,
+            q: idx
+                .iter()
+                .flat_map(|&j| self.q[j * self.dof..(j + 1) * self.dof].iter().copied())
+                .collect(),
+            min: self.min,
+        }
+    }
+
     /// Whether candidates `a` and `b` are closer than the minimum distance.
     pub fn near(&self, a: usize, b: usize) -> bool {
         let (x, y) = (

@@ -29,6 +29,10 @@ use rand::seq::index;
 /// Exchanges between two recomputations of `M⁻¹` and the `Q_j` from scratch.
 pub const REFRESH: usize = 25;
 
+/// Candidates above `1.5 ×` this many: each start is first optimised on this many of them,
+/// evenly spread over the set, then polished over all.
+pub const POOL: usize = 10_000;
+
 /// Smallest improvement of `log det M` an exchange must bring.
 pub const MIN_GAIN: f64 = 1e-10;
 
@@ -68,7 +72,8 @@ pub struct Design {
     pub exchanges: usize,
     /// The start it came from (0: greedy).
     pub start: usize,
-    /// `log det M` reached from every start, in order.
+    /// `log det M` reached from every start, in order (random starts of a candidate set
+    /// larger than 1.5 × [`POOL`]: on the pool, before the best is polished over all).
     pub start_log_dets: Vec<f64>,
     /// `log det M` of the greedy sequential design before any exchange.
     pub greedy_log_det: f64,
@@ -77,10 +82,16 @@ pub struct Design {
 type Block<const K: usize> = SMatrix<f64, K, K>;
 type Tall<const K: usize> = OMatrix<f64, Dyn, Const<K>>;
 
-/// `ln det A` of a small symmetric positive definite matrix, `None` otherwise.
-fn ln_det<const K: usize>(a: Block<K>) -> Option<f64> {
-    let c = a.cholesky()?;
-    Some(2.0 * c.l_dirty().diagonal().iter().map(|v| v.ln()).sum::<f64>())
+/// `det A` of a small symmetric matrix by Cholesky (nalgebra); 0 when it is not positive
+/// definite.
+fn det<const K: usize>(a: Block<K>) -> f64 {
+    if K == 3 {
+        // nalgebra's closed form for 3 × 3.
+        return nalgebra::Matrix3::from_iterator(a.iter().copied()).determinant();
+    }
+    a.cholesky().map_or(0.0, |c| {
+        c.l_dirty().diagonal().iter().product::<f64>().powi(2)
+    })
 }
 
 struct State<'a, const K: usize> {
@@ -100,6 +111,7 @@ impl<'a, const K: usize> State<'a, K> {
         sep: Option<&'a Separation>,
         design: Vec<usize>,
         ridge: f64,
+        with_q: bool,
     ) -> Result<Self, Error> {
         let mut member = vec![false; rows.len()];
         let mut blocked = vec![0; rows.len()];
@@ -119,8 +131,23 @@ impl<'a, const K: usize> State<'a, K> {
             minv: DMatrix::zeros(0, 0),
             q: Vec::new(),
         };
-        s.refresh()?;
+        if with_q {
+            s.refresh()?;
+        } else {
+            s.minv = s.inverse_information()?;
+        }
         Ok(s)
+    }
+
+    /// `(M + δI)⁻¹` from scratch.
+    fn inverse_information(&self) -> Result<DMatrix<f64>, Error> {
+        let mut m = self.rows.information(&self.design);
+        for i in 0..self.rows.params() {
+            m[(i, i)] += self.ridge;
+        }
+        m.cholesky()
+            .map(|c| c.inverse())
+            .ok_or_else(|| Error::Numerical("the design's information matrix is singular".into()))
     }
 
     /// `M⁻¹` and every `Q_j` from scratch.
@@ -139,17 +166,17 @@ impl<'a, const K: usize> State<'a, K> {
         self.q.reserve(self.rows.len());
         let mut z = Tall::<K>::zeros(p);
         for j in 0..self.rows.len() {
-            z.copy_from(&self.rows.fixed::<K>(j).transpose());
+            z.copy_from(&self.rows.fixed::<K>(j));
             l.solve_lower_triangular_mut(&mut z);
-            self.q.push(z.transpose() * &z);
+            self.q.push(z.tr_mul(&z));
         }
         Ok(())
     }
 
     fn quad(&self, j: usize, minv: &DMatrix<f64>) -> Block<K> {
-        let x = self.rows.fixed::<K>(j);
-        let u: Tall<K> = minv * x.transpose();
-        x * u
+        let xt = self.rows.fixed::<K>(j);
+        let u: Tall<K> = minv * xt;
+        xt.tr_mul(&u)
     }
 
     /// The best allowed candidate to add and `ln det(I + Q_a)`.
@@ -159,21 +186,20 @@ impl<'a, const K: usize> State<'a, K> {
             if self.member[j] || self.blocked[j] > 0 {
                 continue;
             }
-            if let Some(g) = ln_det(Block::<K>::identity() + q) {
-                if best.is_none_or(|(_, b)| g > b) {
-                    best = Some((j, g));
-                }
+            let g = det(Block::<K>::identity() + q);
+            if best.is_none_or(|(_, b)| g > b) {
+                best = Some((j, g));
             }
         }
-        best
+        best.map(|(j, g)| (j, g.ln()))
     }
 
     /// Adds candidate `a`: `M⁻¹ −= U S Uᵀ`; returns `(U, S)`.
-    fn add(&mut self, a: usize) -> (Tall<K>, Block<K>) {
-        let s = (Block::<K>::identity() + self.q[a])
+    fn add(&mut self, a: usize, qa: Block<K>) -> (Tall<K>, Block<K>) {
+        let s = (Block::<K>::identity() + qa)
             .try_inverse()
             .unwrap_or_else(Block::<K>::zeros);
-        let u: Tall<K> = &self.minv * self.rows.fixed::<K>(a).transpose();
+        let u: Tall<K> = &self.minv * self.rows.fixed::<K>(a);
         self.minv -= &u * s * u.transpose();
         self.include(a, 1);
         self.design.push(a);
@@ -190,9 +216,9 @@ impl<'a, const K: usize> State<'a, K> {
     /// Every `Q_j` after `M⁻¹ += Σ sign·U S Uᵀ`.
     fn update_all(&mut self, terms: &[(&Tall<K>, &Block<K>, f64)]) {
         for (j, q) in self.q.iter_mut().enumerate() {
-            let x = self.rows.fixed::<K>(j);
+            let xt = self.rows.fixed::<K>(j);
             for &(u, s, sign) in terms {
-                let y: Block<K> = x * u;
+                let y = Block::<K>::from_fn(|a, b| xt.column(a).dot(&u.column(b)));
                 *q += (y * s * y.transpose()) * sign;
             }
         }
@@ -206,15 +232,15 @@ impl<'a, const K: usize> State<'a, K> {
                 break;
             };
             let minv0 = self.minv.clone();
-            let (ua, sa) = self.add(a);
+            let (ua, sa) = self.add(a, self.q[a]);
             // The point whose removal loses least, the new one included.
             let mut best: Option<(usize, f64)> = None;
             for (pos, &i) in self.design.iter().enumerate() {
                 let qi = self.quad(i, &self.minv);
-                if let Some(l) = ln_det(Block::<K>::identity() - qi) {
-                    if best.is_none_or(|(_, b)| l > b) {
-                        best = Some((pos, l));
-                    }
+                let d = det(Block::<K>::identity() - qi);
+                // d ≤ 0: removing it would leave M singular.
+                if d > 0.0 && best.is_none_or(|(_, b)| d.ln() > b) {
+                    best = Some((pos, d.ln()));
                 }
             }
             let improved =
@@ -231,7 +257,7 @@ impl<'a, const K: usize> State<'a, K> {
             let sr = (Block::<K>::identity() - qr)
                 .try_inverse()
                 .ok_or_else(|| Error::Numerical("exchange: singular removal".into()))?;
-            let ur: Tall<K> = &self.minv * self.rows.fixed::<K>(r).transpose();
+            let ur: Tall<K> = &self.minv * self.rows.fixed::<K>(r);
             self.minv += &ur * sr * ur.transpose();
             self.include(r, -1);
             made += 1;
@@ -244,13 +270,15 @@ impl<'a, const K: usize> State<'a, K> {
         Ok(made)
     }
 
-    /// Greedy sequential design: `n` times the candidate that raises `det M` most.
+    /// Greedy sequential design: `n` times the candidate that raises `det M` most, from
+    /// `M = δI` (a lazy evaluation after Minoux 1978 re-evaluates nearly every candidate per
+    /// step here, as every gain shrinks by a similar factor; the full pass is faster).
     fn greedy(&mut self, n: usize) -> Result<(), Error> {
         while self.design.len() < n {
             let Some((a, _)) = self.best_add() else {
                 return Err(separation_error(self.sep, self.design.len(), n));
             };
-            let (u, s) = self.add(a);
+            let (u, s) = self.add(a, self.q[a]);
             self.update_all(&[(&u, &s, -1.0)]);
         }
         Ok(())
@@ -298,7 +326,7 @@ fn greedy_k<const K: usize>(
     n: usize,
     sep: Option<&Separation>,
 ) -> Result<Vec<usize>, Error> {
-    let mut s = State::<K>::new(rows, sep, Vec::new(), GREEDY_RIDGE)?;
+    let mut s = State::<K>::new(rows, sep, Vec::new(), GREEDY_RIDGE, true)?;
     s.greedy(n)?;
     Ok(s.design)
 }
@@ -309,10 +337,10 @@ fn exchange_k<const K: usize>(
     sep: Option<&Separation>,
     max: usize,
 ) -> Result<(Vec<usize>, usize), Error> {
-    let mut s = match State::<K>::new(rows, sep, start.clone(), 0.0) {
+    let mut s = match State::<K>::new(rows, sep, start.clone(), 0.0, true) {
         Ok(s) => s,
         // A rank-deficient start: a tiny ridge until the exchanges fix it.
-        Err(_) => State::<K>::new(rows, sep, start, GREEDY_RIDGE)?,
+        Err(_) => State::<K>::new(rows, sep, start, GREEDY_RIDGE, true)?,
     };
     let made = s.exchange(max)?;
     Ok((s.design, made))
@@ -401,33 +429,66 @@ pub fn d_optimal(
     sep: Option<&Separation>,
 ) -> Result<Design, Error> {
     check_count(rows, options.poses)?;
-    let mut best: Option<Design> = None;
     let mut lds = Vec::with_capacity(options.starts.max(1));
-    let mut greedy_ld = f64::NEG_INFINITY;
-    for s in 0..options.starts.max(1) {
-        let start = if s == 0 {
-            let g = greedy(rows, options.poses, sep)?;
-            greedy_ld = log_det(&rows.information(&g)).unwrap_or(f64::NEG_INFINITY);
-            g
-        } else {
-            random_start(rows, options.poses, options.seed, 1000 + s as u64, sep)?
-        };
-        let (indices, exchanges) = exchange(rows, &start, sep, options.max_exchanges)?;
-        let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
+    let greedy_ld;
+    let mut best: Option<Design>;
+    // Start 0: the greedy design over all candidates, improved by exchanges over all.
+    let g = greedy(rows, options.poses, sep)?;
+    greedy_ld = log_det(&rows.information(&g)).unwrap_or(f64::NEG_INFINITY);
+    let (indices, exchanges) = exchange(rows, &g, sep, options.max_exchanges)?;
+    let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
+    lds.push(ld);
+    best = Some(Design {
+        indices,
+        log_det: ld,
+        exchanges,
+        start: 0,
+        start_log_dets: Vec::new(),
+        greedy_log_det: greedy_ld,
+    });
+    // Random starts. For a large candidate set they are exchanged on a pool of [`POOL`]
+    // candidates spread evenly over it (cheap passes), and only the best of them is then
+    // polished by exchanges over all candidates.
+    let pool: Option<Vec<usize>> =
+        (rows.len() > POOL + POOL / 2).then(|| (0..POOL).map(|i| i * rows.len() / POOL).collect());
+    let pooled = pool
+        .as_ref()
+        .map(|idx| (rows.subset(idx), sep.map(|s| s.subset(idx))));
+    let (r0, s0) = match &pooled {
+        Some((r, s)) => (r, s.as_ref()),
+        None => (rows, sep),
+    };
+    let mut best_random: Option<(f64, Vec<usize>, usize, usize)> = None;
+    for s in 1..options.starts.max(1) {
+        let start = random_start(r0, options.poses, options.seed, 1000 + s as u64, s0)?;
+        let (d, made) = exchange(r0, &start, s0, options.max_exchanges)?;
+        let ld = log_det(&r0.information(&d)).unwrap_or(f64::NEG_INFINITY);
         lds.push(ld);
+        if best_random.as_ref().is_none_or(|b| ld > b.0) {
+            best_random = Some((ld, d, made, s));
+        }
+    }
+    if let Some((_, d, made, s)) = best_random {
+        let (indices, more) = match &pool {
+            Some(idx) => {
+                let full: Vec<usize> = d.iter().map(|&i| idx[i]).collect();
+                exchange(rows, &full, sep, options.max_exchanges)?
+            }
+            None => (d, 0),
+        };
+        let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
         if best.as_ref().is_none_or(|b| ld > b.log_det) {
             best = Some(Design {
                 indices,
                 log_det: ld,
-                exchanges,
+                exchanges: made + more,
                 start: s,
                 start_log_dets: Vec::new(),
-                greedy_log_det: f64::NEG_INFINITY,
+                greedy_log_det: greedy_ld,
             });
         }
     }
-    let mut d = best.expect("at least one start");
+    let mut d = best.expect("the greedy start");
     d.start_log_dets = lds;
-    d.greedy_log_det = greedy_ld;
     Ok(d)
 }

@@ -98,6 +98,8 @@ pub struct Plan<R: ErrorModel> {
     pub candidates: (usize, usize),
     /// The unknowns' names.
     pub names: Vec<String>,
+    /// Whether each unknown is a rotation (rad) rather than a translation (m).
+    pub rotational: Vec<bool>,
     /// Rows per pose.
     pub rows: usize,
     /// The criterion values of the plan.
@@ -181,6 +183,10 @@ pub fn plan<R: ErrorModel>(
         names: R::kept(obs)
             .iter()
             .map(|id| id.name().to_string())
+            .collect(),
+        rotational: R::kept(obs)
+            .iter()
+            .map(|id| id.component.is_rotation())
             .collect(),
         rows: rows.rows(),
         values,

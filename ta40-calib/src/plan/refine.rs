@@ -58,11 +58,11 @@ fn gains(
             let vmax = eig.eigenvectors.column(imax).into_owned();
             (0..n)
                 .map(|j| {
-                    let x = rows.view(j);
-                    let a = (&x * &vmin).norm_squared();
+                    let xt = rows.view_t(j);
+                    let a = xt.tr_mul(&vmin).norm_squared();
                     if c == Criterion::O4 {
                         a / lmax.sqrt()
-                            - lmin * (&x * &vmax).norm_squared() / (2.0 * lmax.powf(1.5))
+                            - lmin * xt.tr_mul(&vmax).norm_squared() / (2.0 * lmax.powf(1.5))
                     } else {
                         a
                     }
@@ -77,8 +77,8 @@ fn gains(
             let b = &minv * &t.matrix * &minv;
             (0..n)
                 .map(|j| {
-                    let x = rows.view(j);
-                    (&x * &b).component_mul(&x).sum()
+                    let xt = rows.view_t(j);
+                    (&b * &xt).component_mul(&xt).sum()
                 })
                 .collect()
         }
@@ -119,18 +119,18 @@ pub fn refine(
         order.sort_unstable_by(|&a, &b| g[b].total_cmp(&g[a]).then(a.cmp(&b)));
         let mut best: Option<(f64, usize, usize)> = None;
         for &a in &order {
-            let xa = rows.view(a);
+            let xa = rows.view_t(a);
             let mut plus = m.clone();
-            plus.gemm_tr(1.0, &xa, &xa, 1.0);
+            plus.gemm(1.0, &xa, &xa.transpose(), 1.0);
             for (pos, &r) in design.iter().enumerate() {
                 if let Some(s) = sep {
                     if design.iter().any(|&d| d != r && s.near(a, d)) {
                         continue;
                     }
                 }
-                let xr = rows.view(r);
+                let xr = rows.view_t(r);
                 let mut trial = plus.clone();
-                trial.gemm_tr(-1.0, &xr, &xr, 1.0);
+                trial.gemm(-1.0, &xr, &xr.transpose(), 1.0);
                 let v = score(&trial, c, test);
                 if best.is_none_or(|(b, _, _)| v > b) {
                     best = Some((v, a, pos));

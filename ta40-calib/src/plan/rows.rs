@@ -10,8 +10,9 @@
 //! E-optimal and O4 criteria. The information matrix of a design is `M = Σ X_jᵀX_j` and the
 //! covariance of the unknowns `Cov(ε*) = S⁻¹·M⁻¹·S⁻¹`.
 //!
-//! Blocks are stored column-major (`k` rows, then the next column), candidate after candidate,
-//! so that one pass over all candidates reads memory in order.
+//! Blocks are stored as `X_jᵀ` (`p × k`, column-major: each of the `k` rows of `X_j` is
+//! contiguous), candidate after candidate, so that one pass over all candidates reads memory in
+//! order and the products `X_j·U` are dot products of contiguous rows.
 
 use crate::data::Sample;
 use crate::measure::MeasurementKind;
@@ -19,6 +20,7 @@ use crate::simulate::NoiseModel;
 use crate::system::Weights;
 use crate::Error;
 use nalgebra::{Const, DMatrix, DMatrixView, Dyn, MatrixView, Vector3};
+
 use ta40_model::{ErrorModel, FixedMatrix, Measurement};
 
 /// The tracker noise model a plan is made for: σ of every row at a configuration.
@@ -125,14 +127,22 @@ impl CandidateRows {
         let k = kind.rows();
         let p = R::independent_count(kind.observation());
         let mut x = Vec::with_capacity(qs.len() * k * p);
+        let mut block = Vec::with_capacity(k * p);
         for q in qs {
-            weighted_rows::<R>(q, kind, noise, &mut x);
+            block.clear();
+            weighted_rows::<R>(q, kind, noise, &mut block);
+            // k × p column-major → p × k column-major (X_jᵀ).
+            for r in 0..k {
+                x.extend((0..p).map(|c| block[c * k + r]));
+            }
         }
         let n = qs.len();
         let mut scale = vec![0.0; p];
         for block in x.chunks_exact(k * p) {
-            for (c, s) in scale.iter_mut().enumerate() {
-                *s += block[c * k..(c + 1) * k].iter().map(|v| v * v).sum::<f64>();
+            for row in block.chunks_exact(p) {
+                for (s, v) in scale.iter_mut().zip(row) {
+                    *s += v * v;
+                }
             }
         }
         let names = R::kept(kind.observation());
@@ -149,12 +159,27 @@ impl CandidateRows {
                 ));
             }
         }
-        for block in x.chunks_exact_mut(k * p) {
-            for (c, s) in scale.iter().enumerate() {
-                block[c * k..(c + 1) * k].iter_mut().for_each(|v| *v /= s);
+        for row in x.chunks_exact_mut(p) {
+            for (v, s) in row.iter_mut().zip(&scale) {
+                *v /= s;
             }
         }
         Ok(CandidateRows { k, p, n, x, scale })
+    }
+
+    /// The candidates `idx` (in that order), with this set's column scale.
+    pub fn subset(&self, idx: &[usize]) -> CandidateRows {
+        let mut x = Vec::with_capacity(idx.len() * self.k * self.p);
+        for &j in idx {
+            x.extend_from_slice(self.block(j));
+        }
+        CandidateRows {
+            k: self.k,
+            p: self.p,
+            n: idx.len(),
+            x,
+            scale: self.scale.clone(),
+        }
     }
 
     /// Number of candidates.
@@ -182,29 +207,29 @@ impl CandidateRows {
         &self.scale
     }
 
-    /// Candidate `j`'s block `X_j` (`k × p`, column-major).
+    /// Candidate `j`'s block `X_jᵀ` (`p × k`, column-major: the rows of `X_j` one after the other).
     pub fn block(&self, j: usize) -> &[f64] {
         let s = self.k * self.p;
         &self.x[j * s..(j + 1) * s]
     }
 
-    /// `X_j` as a matrix view.
-    pub fn view(&self, j: usize) -> DMatrixView<'_, f64> {
-        DMatrixView::from_slice(self.block(j), self.k, self.p)
+    /// `X_jᵀ` (`p × k`) as a matrix view.
+    pub fn view_t(&self, j: usize) -> DMatrixView<'_, f64> {
+        DMatrixView::from_slice(self.block(j), self.p, self.k)
     }
 
-    /// `X_j` as a view with the row count known at compile time (the exchange's hot loops).
-    pub fn fixed<const K: usize>(&self, j: usize) -> MatrixView<'_, f64, Const<K>, Dyn> {
+    /// `X_jᵀ` as a view with the row count `k` known at compile time (the hot loops).
+    pub fn fixed<const K: usize>(&self, j: usize) -> MatrixView<'_, f64, Dyn, Const<K>> {
         debug_assert_eq!(K, self.k);
-        MatrixView::from_slice_generic(self.block(j), Const::<K>, Dyn(self.p))
+        MatrixView::from_slice_generic(self.block(j), Dyn(self.p), Const::<K>)
     }
 
     /// The information matrix `M = Σ X_jᵀX_j` of a design (candidate indices, repeats count).
     pub fn information(&self, design: &[usize]) -> DMatrix<f64> {
         let mut m = DMatrix::zeros(self.p, self.p);
         for &j in design {
-            let x = self.view(j);
-            m.gemm_tr(1.0, &x, &x, 1.0);
+            let xt = self.view_t(j);
+            m.gemm(1.0, &xt, &xt.transpose(), 1.0);
         }
         m
     }
