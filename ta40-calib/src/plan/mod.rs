@@ -10,6 +10,7 @@
 //! | the criteria (D, E, O4, test-pose) | `criteria.rs` |
 //! | D-optimal exchange (Fedorov 1972, Mitchell 1974 DETMAX) with Woodbury updates | `detmax.rs` |
 //! | exchanges for E, O4 and test-pose | `refine.rs` |
+//! | the recompute-from-scratch reference of the exchange (tests, benchmark) | `naive.rs` |
 //! | the predicted σ, model error and held-out RMS | `predict.rs` |
 //! | the report page | `report.rs` |
 //!
@@ -30,6 +31,7 @@ pub mod check;
 pub mod constraints;
 pub mod criteria;
 pub mod detmax;
+pub mod naive;
 pub mod predict;
 pub mod refine;
 pub mod report;
