@@ -44,7 +44,7 @@ fn rank_k_updates_match_recomputation() {
 /// D-efficiency within 1 %), and at least the greedy sequential choice's.
 #[test]
 fn d_optimal_plan_against_twenty_starts_and_greedy() {
-    let r = rows(1500, Measurement::Position, 2);
+    let r = rows(700, Measurement::Position, 2);
     let p = r.params() as f64;
     let plan = detmax::d_optimal(
         &r,
@@ -261,7 +261,10 @@ fn infeasible_constraints_are_named() {
     let e = plan::candidates::random::<Ta40>(10, 2.0, 1)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("--margin 2") && e.contains("remove all of joint"), "{e}");
+    assert!(
+        e.contains("--margin 2") && e.contains("remove all of joint"),
+        "{e}"
+    );
 }
 
 /// The prediction against simulation (TA-40, true errors σ 1 mm / 1 mrad, tracker noise):

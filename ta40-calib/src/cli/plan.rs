@@ -88,12 +88,11 @@ pub struct PlanArgs {
         long = "box",
         value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
         value_delimiter = ',',
-        num_args = 6,
         allow_negative_numbers = true
     )]
     pub workspace: Option<Vec<f64>>,
     /// The tracker's position in the world (m): noise model, range and incidence
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', num_args = 3, default_values_t = [2.5, 0.0, 0.5], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [2.5, 0.0, 0.5], allow_negative_numbers = true)]
     pub tracker: Vec<f64>,
     /// Largest tracker-to-tool distance (m)
     #[arg(long, value_name = "M")]
@@ -102,7 +101,7 @@ pub struct PlanArgs {
     #[arg(long, value_name = "RAD")]
     pub max_incidence: Option<f64>,
     /// The SMR normal in the tool frame (normalised)
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', num_args = 3, default_values_t = [0.0, 0.0, 1.0], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [0.0, 0.0, 1.0], allow_negative_numbers = true)]
     pub smr_axis: Vec<f64>,
     /// Smallest joint-space (Euclidean) distance between two chosen configurations (rad)
     #[arg(long, default_value_t = 0.0, value_name = "RAD")]
@@ -124,6 +123,19 @@ fn options(a: &PlanArgs) -> Result<PlanOptions, CliError> {
     }
     if a.starts == 0 {
         return Err(CliError::Usage("--starts must be at least 1".into()));
+    }
+    for (name, v, n) in [("--tracker", &a.tracker, 3), ("--smr-axis", &a.smr_axis, 3)] {
+        if v.len() != n {
+            return Err(CliError::Usage(format!(
+                "{name} takes {n} comma-separated numbers, not {}",
+                v.len()
+            )));
+        }
+    }
+    if a.workspace.as_ref().is_some_and(|b| b.len() != 6) {
+        return Err(CliError::Usage(
+            "--box takes 6 comma-separated numbers: xmin,xmax,ymin,ymax,zmin,zmax".into(),
+        ));
     }
     let tracker = Vector3::new(a.tracker[0], a.tracker[1], a.tracker[2]);
     let axis = Vector3::new(a.smr_axis[0], a.smr_axis[1], a.smr_axis[2]);

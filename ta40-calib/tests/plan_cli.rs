@@ -1,0 +1,219 @@
+//! `ta40-calib plan` end to end: the configurations CSV (the measurement CSV's joint columns),
+//! the report page, determinism, and errors that name the file, line or constraint.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Exit status, stdout, stderr (never a panic).
+fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs");
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
+    (o.status.code().unwrap_or(-1), out, err)
+}
+
+#[test]
+fn plan_writes_configurations_and_report() {
+    let d = tempfile::tempdir().unwrap();
+    let args = [
+        "plan",
+        "--poses",
+        "12",
+        "--candidates",
+        "400",
+        "--out",
+        "p.csv",
+        "-q",
+    ];
+    let (code, out, err) = run(&args, d.path());
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(
+        out.contains("12 position poses planned (criterion d)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("predicted model error over 1000 random poses"),
+        "{out}"
+    );
+    let csv = std::fs::read_to_string(d.path().join("p.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "q1,q2,q3,q4,q5,q6");
+    assert_eq!(lines.len(), 13);
+    // The file is a configuration CSV the planner reads back (as candidates or working poses).
+    let back =
+        ta40_calib::plan::candidates::read::<ta40_model::Ta40>(&d.path().join("p.csv")).unwrap();
+    assert_eq!(back.len(), 12);
+    let html = std::fs::read_to_string(d.path().join("p.report.html")).unwrap();
+    assert!(
+        html.contains("Predicted σ per parameter") && html.contains("εx0"),
+        "{html}"
+    );
+    // Same seed, same plan; existing outputs are refused.
+    let (code, _, _) = run(
+        &[
+            "plan",
+            "--poses",
+            "12",
+            "--candidates",
+            "400",
+            "--out",
+            "q.csv",
+            "-q",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 0);
+    assert_eq!(
+        std::fs::read_to_string(d.path().join("q.csv")).unwrap(),
+        csv
+    );
+    let (code, _, err) = run(&args, d.path());
+    assert_eq!(code, 1);
+    assert!(err.contains("p.csv: already exists"), "{err}");
+}
+
+#[test]
+fn plan_from_a_candidate_file_with_test_pose_and_pose_kind() {
+    let d = tempfile::tempdir().unwrap();
+    let (code, out, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "40",
+            "--candidates",
+            "300",
+            "--seed",
+            "3",
+            "--out",
+            "cands.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "12",
+            "--candidates",
+            "60",
+            "--seed",
+            "4",
+            "--out",
+            "work.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "10",
+            "--candidates-csv",
+            "cands.csv",
+            "--kind",
+            "pose",
+            "--criterion",
+            "test-pose",
+            "--working",
+            "work.csv",
+            "--out",
+            "p.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains(
+            "10 pose poses planned (criterion test-pose) from the configurations of cands.csv"
+        ),
+        "{out}"
+    );
+    assert!(
+        out.contains("test-pose RMS position error") && out.contains("over the working poses"),
+        "{out}"
+    );
+    assert!(out.contains("held-out RMS ‖δφ‖"), "{out}");
+}
+
+#[test]
+fn plan_errors_name_file_line_option_and_constraint() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("c.csv"),
+        "# allowed\nq1,q2,q3,q4,q5,q6,x\n0,0,0,0,0,0,1\n0,abc,0,0,0,0,1\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "2",
+            "--candidates-csv",
+            "c.csv",
+            "--out",
+            "p.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("c.csv: line 4: column `q2`: `abc` is not a number"),
+        "{err}"
+    );
+    let (code, _, err) = run(
+        &["plan", "--criterion", "test-pose", "--out", "p.csv"],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("--working"), "{err}");
+    let (code, _, err) = run(
+        &[
+            "plan",
+            "--candidates",
+            "300",
+            "--max-range",
+            "0.3",
+            "--out",
+            "p.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("tracker range (--max-range) removed every remaining candidate"),
+        "{err}"
+    );
+    let (code, _, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "5",
+            "--candidates",
+            "300",
+            "--out",
+            "p.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("5 poses give 15 rows for 25 parameters: plan at least 9 poses"),
+        "{err}"
+    );
+    let (code, _, err) = run(
+        &["plan", "--box", "1,0,0,1,0,1", "--out", "p.csv"],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("box"), "{err}");
+    assert!(!d.path().join("p.csv").exists());
+}
