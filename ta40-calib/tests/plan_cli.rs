@@ -217,3 +217,52 @@ fn plan_errors_name_file_line_option_and_constraint() {
     assert!(err.contains("box"), "{err}");
     assert!(!d.path().join("p.csv").exists());
 }
+
+/// `demo --planned N` calibrates from N planned poses and prints them against N random ones.
+#[test]
+fn demo_planned_prints_random_and_planned_side_by_side() {
+    let d = tempfile::tempdir().unwrap();
+    let args = [
+        "demo",
+        "--planned",
+        "30",
+        "--position-only",
+        "--holdout",
+        "50",
+        "--out",
+        "d",
+        "-q",
+    ];
+    let (code, out, err) = run(&args, d.path());
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("30 identification + 50 held-out poses"),
+        "{out}"
+    );
+    let row = |name: &str| -> Vec<f64> {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(name))
+            .unwrap_or_else(|| panic!("{name}: {out}"));
+        line[16..]
+            .split_whitespace()
+            .filter_map(|v| v.parse().ok())
+            .collect()
+    };
+    let (r, p) = (row("random"), row("planned (D-opt)"));
+    assert_eq!((r.len(), p.len()), (5, 5), "{out}");
+    // Seed 1: the planned poses give the more accurate model (and its prediction is close).
+    assert!(p[1] < r[1], "{out}");
+    assert!((p[2] / p[1] - 1.0).abs() < 0.3, "{out}");
+    let csv = std::fs::read_to_string(d.path().join("d/identification.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 31);
+    let (code, _, err) = run(
+        &["demo", "--planned", "30", "--tracker-frame", "--out", "e"],
+        d.path(),
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--planned needs the tracker in the world frame"),
+        "{err}"
+    );
+}

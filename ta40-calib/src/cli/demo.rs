@@ -92,12 +92,18 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     // Check everything that can fail on the arguments before any work.
     let sim = Simulator::<R>::new(config)?;
     let kind = config.kind;
-    if a.poses == 0 {
+    let poses = a.planned.unwrap_or(a.poses);
+    if poses == 0 {
         return Err(CliError::Usage("--poses must be at least 1".into()));
     }
     let p = R::kept(kind).len();
-    if let Err(e) = crate::redundancy::check(kind, a.poses, a.poses * kind.rows(), p) {
-        return Err(CliError::Usage(format!("--poses {}: {e}", a.poses)));
+    if let Err(e) = crate::redundancy::check(kind, poses, poses * kind.rows(), p) {
+        let option = if a.planned.is_some() {
+            "--planned"
+        } else {
+            "--poses"
+        };
+        return Err(CliError::Usage(format!("{option} {poses}: {e}")));
     }
     let identify = identify_options(kind, &a.solver)?;
     if a.solver.max_iterations == 0 {
@@ -116,7 +122,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         "{} calibration demo (simulated arm, seed {}): {} identification + {} held-out poses, {}",
         R::NAME,
         config.seed,
-        a.poses,
+        poses,
         a.holdout,
         match kind {
             ta40_model::Measurement::Pose => "full pose measured",
@@ -135,7 +141,14 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
             ""
         }
     );
-    let train = simulate_set(&sim, a.poses, 0, "identification", progress)?;
+    let planned = a
+        .planned
+        .map(|n| super::demo_planned::plan_for::<R>(&sim, n))
+        .transpose()?;
+    let train = match &planned {
+        Some(pl) => sim.measure(&pl.configurations, 0)?,
+        None => simulate_set(&sim, a.poses, 0, "identification", progress)?,
+    };
     let holdout = (a.holdout > 0)
         .then(|| simulate_set(&sim, a.holdout, 1, "held-out", progress))
         .transpose()?;
@@ -146,7 +159,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         register: registered,
         exclude_outliers: a.solver.exclude_outliers,
         // identification.csv: a header, then one line per pose.
-        lines: (2..).take(a.poses).collect(),
+        lines: (2..).take(poses).collect(),
         holdout_lines: (2..).take(a.holdout).collect(),
         ..CalibrationOptions::default()
     };
@@ -212,7 +225,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
                 "data".into(),
                 format!(
                     "{} identification poses, {} held-out poses (other stream of the same arm)",
-                    a.poses, a.holdout
+                    poses, a.holdout
                 ),
             ),
         ],
@@ -246,6 +259,13 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     let dir = staging.commit()?;
     let files: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
 
+    if let Some(pl) = &planned {
+        text.push_str(&super::demo_planned::comparison(
+            &sim,
+            pl,
+            holdout.as_ref().map(|h| &h.data),
+        )?);
+    }
     super::console::out(format_args!("{text}"));
     print_files(&dir, &files);
     Ok(DemoOutcome {

@@ -35,6 +35,7 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+mod demo_planned;
 pub mod plan;
 mod progress;
 
@@ -311,6 +312,10 @@ pub struct DemoArgs {
     /// Poses of the held-out validation set
     #[arg(long, default_value_t = 100, value_name = "N")]
     pub holdout: usize,
+    /// Calibrate from N planned (D-optimal) poses instead of --poses random ones, and print
+    /// them side by side with N random poses
+    #[arg(long, value_name = "N")]
+    pub planned: Option<usize>,
     /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
