@@ -35,7 +35,9 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+mod demo_planned;
 mod generalized;
+pub mod plan;
 mod progress;
 mod reach;
 
@@ -91,6 +93,9 @@ pub enum Command {
     /// Joint commands with which the calibrated arm reaches target poses (nominal analytic IK,
     /// then Newton steps on the calibrated model)
     Compensate(compensate::CompensateArgs),
+    /// Choose the configurations to measure (D/E/O4/test-pose optimal among candidates, with
+    /// the cell's constraints) and predict the accuracy they give
+    Plan(plan::PlanArgs),
 }
 
 /// How the simulated arm and its measurements are made.
@@ -310,6 +315,10 @@ pub struct DemoArgs {
     /// Poses of the held-out validation set
     #[arg(long, default_value_t = 100, value_name = "N")]
     pub holdout: usize,
+    /// Calibrate from N planned (D-optimal) poses instead of --poses random ones, and print
+    /// them side by side with N random poses
+    #[arg(long, value_name = "N")]
+    pub planned: Option<usize>,
     /// Simulation options.
     #[command(flatten)]
     pub sim: SimArgs,
@@ -570,6 +579,7 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
         Command::Validate(a) => commands::validate::<R>(a),
         Command::Export(a) => commands::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
+        Command::Plan(a) => plan::plan::<R>(a),
     }
 }
 
