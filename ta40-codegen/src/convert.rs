@@ -24,22 +24,21 @@
 //! # Nearly parallel axes
 //! Consecutive axes at a small angle β whose common normal lies far away — farther than
 //! [`FAR_RTOL`]·L from frame i−1 (in standard DH `d_i ≈ offset/β`: a vendor's π written with 9
-//! digits puts it 1e9 m away and the FK then rounds to 1e-7 m) — are *snapped*: the DH table
-//! takes them as exactly parallel (anti-parallel), with the common normal through `o_{i−1}`
+//! digits puts it 1e9 m away and the FK then rounds to 1e-7 m) — are *snapped*: the DH row takes
+//! them as exactly parallel (anti-parallel), with the common normal through `o_{i−1}`
 //! (`d_i = 0`, `α_i = 0` or π), and the residual — the constant rigid displacement `K_i` from the
 //! snapped frame i to the frame on the true axis i+1, a rotation by β plus a translation of order
-//! β² — becomes a *nominal frame error* `E_i = K_i` of the DH error model (DESIGN §3), returned in
-//! [`Conversion::residual`]. So `T(q, ε_res) = B·A_1·E_1⋯A_n·T_tool` equals the URDF chain to
-//! rounding (checked at [`CHECK_RTOL`]), while the nominal table `T(q, 0)` differs from it by at
-//! most about `2β` rad and `2β·reach` m (recorded in [`Conversion::nominal_deviation`]). The
-//! angle between consecutive axes is an invariant of the FK (it is `|α_i|` in any exact table),
-//! so no standard-DH table with frames near the arm can do better; a calibration identifies the
-//! residual like any other geometric error (ε_s, ε_p, … of frame i are kept by DESIGN §4).
+//! β²·L — is kept in the row as [`DhJoint::post`]: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i`
+//! (Hayati's extra rotation for nearly parallel axes, generalised to the exact rigid residual).
+//! DH frame i is the frame *after* `K_i` (on axis i+1, so `A_{i+1}` is a plain DH step from it),
+//! and `E_i` sits there. So the generated `fk`, `frames`, `fk_with_errors` and `J_e` equal the
+//! URDF chain to rounding for any β (checked at [`CHECK_RTOL`]); the elimination carries frame
+//! i−1's folded errors through `K_i` (`crate::analysis::eliminate`) and the rank proof checks
+//! the result. A `K_i` equal to the identity to rounding (β below 1e-15) is dropped.
 //!
 //! Tolerances are relative to the chain's length scale L ([`chain_scale`]): a TA-40 scaled by 3e5
 //! or 1e-9 converts to the same table, scaled.
 
-use crate::analysis::fk_with_errors;
 use crate::chain::{AxisLine, Chain};
 use crate::dh::{DhJoint, DhModel};
 use crate::error::{show, DescError};
@@ -64,7 +63,7 @@ pub const CHECK_RTOL: f64 = 1e-10;
 pub struct SnappedPair {
     /// The two joints, in chain order.
     pub joints: (String, String),
-    /// The DH frame (1…n−1) whose nominal error holds the residual.
+    /// The DH frame (1…n−1) whose row (joint `frame`, 1-based) carries `K_i` as its `post`.
     pub frame: usize,
     /// Angle between the axes (from parallel, or from anti-parallel), radians.
     pub angle: f64,
@@ -72,20 +71,14 @@ pub struct SnappedPair {
     pub residual: Isometry3<f64>,
 }
 
-/// The converted model and what the conversion had to put outside the standard DH table.
+/// The converted model and the pairs of axes the conversion took as parallel.
 #[derive(Debug, Clone)]
 pub struct Conversion {
-    /// The standard DH model.
+    /// The DH model (rows of snapped pairs carry their `K_i` in [`DhJoint::post`]); its FK
+    /// equals the URDF chain to [`CHECK_RTOL`].
     pub model: DhModel,
-    /// Full error vector (6(n+1), frame-major, DESIGN §3 order) of the nominal frame errors that
-    /// make the model exact: zero except in the frames of [`Conversion::snapped`].
-    /// `analysis::fk_with_errors(model, q, residual)` equals the URDF chain to [`CHECK_RTOL`].
-    pub residual: Vec<f64>,
     /// Pairs of axes taken as parallel.
     pub snapped: Vec<SnappedPair>,
-    /// Largest difference (m, rad) between the nominal table and the URDF over the check's
-    /// configurations: rounding (≲ 1e-15·L) unless a pair was snapped.
-    pub nominal_deviation: (f64, f64),
     /// The chain's length scale L (m) the tolerances refer to.
     pub scale: f64,
 }
@@ -144,12 +137,12 @@ pub fn chain_scale(chain: &Chain) -> f64 {
 }
 
 /// Converts a chain into a DH model whose FK equals the chain's for every q, then checks it.
-/// Nearly parallel pairs are snapped (module docs); use [`chain_to_dh_exact`] for the residual.
+/// Nearly parallel pairs are snapped (module docs); [`chain_to_dh_exact`] also lists them.
 pub fn chain_to_dh(file: &str, chain: &Chain) -> Result<DhModel, DescError> {
     chain_to_dh_exact(file, chain).map(|c| c.model)
 }
 
-/// [`chain_to_dh`] with the nominal frame errors of snapped pairs and the deviation they cause.
+/// [`chain_to_dh`] with the pairs of axes that were snapped.
 pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescError> {
     let n = chain.joints.len();
     if n == 0 {
@@ -208,6 +201,11 @@ pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescEr
     let mut joints = Vec::with_capacity(n);
     for (i, cj) in chain.joints.iter().enumerate() {
         let (f0, f1) = (depart[i], arrive[i + 1]);
+        let post = snapped
+            .iter()
+            .find(|s| s.frame == i + 1)
+            .map(|s| s.residual)
+            .filter(|k| !is_rounding_identity(k, scale));
         let theta = snap_angle(f0.x.cross(&f1.x).dot(&f0.z).atan2(f0.x.dot(&f1.x)));
         let alpha = snap_angle(f0.z.cross(&f1.z).dot(&f1.x).atan2(f0.z.dot(&f1.z)));
         let delta = f1.o - f0.o;
@@ -221,6 +219,7 @@ pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescEr
             a,
             alpha,
             limits: cj.limits,
+            post,
         });
     }
     let base = head * first.iso();
@@ -231,17 +230,11 @@ pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescEr
         base,
         tool,
     };
-    let mut residual = vec![0.0; 6 * (n + 1)];
-    for s in &snapped {
-        residual[6 * s.frame..6 * s.frame + 6].copy_from_slice(&frame_error(&s.residual));
-    }
-    check_finite(file, &model, &residual)?;
-    let nominal_deviation = check_equivalence(file, chain, &model, &residual, scale)?;
+    check_finite(file, &model)?;
+    check_equivalence(file, chain, &model, scale)?;
     Ok(Conversion {
         model,
-        residual,
         snapped,
-        nominal_deviation,
         scale,
     })
 }
@@ -319,24 +312,22 @@ fn pair_frames(
     (arrive, true_frame, Some((angle, k)))
 }
 
-/// `(x, y, z, s, r, p)` of the exact error transform equal to `k` (DESIGN §3:
-/// `E = Trans(x, y, z)·Rot(exp([ω]×))`, ω = (p, s, r)).
-fn frame_error(k: &Isometry3<f64>) -> [f64; 6] {
-    let t = k.translation.vector;
-    let w = k.rotation.scaled_axis();
-    [t.x, t.y, t.z, w.y, w.z, w.x]
+/// A `K_i` that is the identity to rounding (β ≲ 1e-15 rad, translation ≲ 1e-15·L): dropped,
+/// so that such a row is a plain DH row (the FK changes by less than the rounding).
+fn is_rounding_identity(k: &Isometry3<f64>, scale: f64) -> bool {
+    k.rotation.angle() <= 4.0 * f64::EPSILON
+        && k.translation.vector.norm() <= 4.0 * f64::EPSILON * scale
 }
 
 /// Every number of the model must be finite; a non-finite one names the joint (or B / T_tool).
-fn check_finite(file: &str, model: &DhModel, residual: &[f64]) -> Result<(), DescError> {
+fn check_finite(file: &str, model: &DhModel) -> Result<(), DescError> {
     let iso_ok = |t: &Isometry3<f64>| {
         t.translation.vector.iter().all(|v| v.is_finite())
             && t.rotation.coords.iter().all(|v| v.is_finite())
     };
     for (i, j) in model.joints.iter().enumerate() {
         let vals = [j.theta, j.d, j.a, j.alpha];
-        let res = &residual[6 * (i + 1)..6 * (i + 2)];
-        if !vals.iter().chain(res).all(|v| v.is_finite()) {
+        if !vals.iter().all(|v| v.is_finite()) || !j.post.as_ref().is_none_or(iso_ok) {
             let next = model
                 .joints
                 .get(i + 1)
@@ -367,22 +358,20 @@ fn check_finite(file: &str, model: &DhModel, residual: &[f64]) -> Result<(), Des
     Ok(())
 }
 
-/// The model with its residual must equal the URDF chain (a mismatch is reported, never
-/// emitted; `NaN` fails too). Returns the nominal model's largest deviation (m, rad).
+/// The model must equal the URDF chain (a mismatch is reported, never emitted; `NaN` fails
+/// too).
 fn check_equivalence(
     file: &str,
     chain: &Chain,
     model: &DhModel,
-    residual: &[f64],
     scale: f64,
-) -> Result<(f64, f64), DescError> {
+) -> Result<(), DescError> {
     let reach = scale + chain.joints[0].origin.translation.vector.norm();
     let tol_p = CHECK_RTOL * scale + 64.0 * f64::EPSILON * reach;
-    let mut nominal: (f64, f64) = (0.0, 0.0);
     for k in 0..64 {
         let q = model.sample_q(k);
         let a = chain.fk(&q);
-        let b = fk_with_errors(model, &q, residual);
+        let b = model.fk(&q);
         let dp = (a.translation.vector - b.translation.vector).norm();
         let dr = a.rotation.angle_to(&b.rotation);
         if !(dp <= tol_p && dr <= CHECK_RTOL) {
@@ -395,13 +384,8 @@ fn check_equivalence(
                 ),
             ));
         }
-        let c = model.fk(&q);
-        nominal.0 = nominal
-            .0
-            .max((a.translation.vector - c.translation.vector).norm());
-        nominal.1 = nominal.1.max(a.rotation.angle_to(&c.rotation));
     }
-    Ok(nominal)
+    Ok(())
 }
 
 /// Foot of the perpendicular from `p` onto the line.

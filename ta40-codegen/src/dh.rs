@@ -4,8 +4,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 pub use ta40_core::JointKind;
 use ta40_core::SplitMix64;
 
-/// One row of the standard DH table: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (Eq. 2.3.2),
-/// with `θ_i = q_i + theta` (revolute) or `d_i = q_i + d` (prismatic).
+/// One row of the standard DH table: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2),
+/// with `θ_i = q_i + theta` (revolute) or `d_i = q_i + d` (prismatic), and `K_i` the constant
+/// [`DhJoint::post`] (identity for every row but the first of a snapped nearly parallel pair).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhJoint {
     /// The joint's name.
@@ -22,6 +23,10 @@ pub struct DhJoint {
     pub alpha: f64,
     /// `[lower, upper]` in radians or metres; `None` = unlimited (continuous revolute).
     pub limits: Option<(f64, f64)>,
+    /// `K_i`: a constant rigid transform after `Rx(α_i)`, from the snapped frame i to the frame
+    /// on the true axis i+1 of a nearly parallel pair ([`crate::convert`], module docs);
+    /// `None` for a plain DH row (every row of a DH table).
+    pub post: Option<Isometry3<f64>>,
 }
 
 /// `T(q) = B · A_1(q_1) ⋯ A_n(q_n) · T_tool`.
@@ -43,10 +48,15 @@ impl DhJoint {
         self.kind.split(self.theta, self.d, q)
     }
 
-    /// The link transform `A_i(q)` (Eq. 2.3.3, corrected as in DESIGN.md §5).
+    /// The link transform `A_i(q)` (Eq. 2.3.3, corrected as in DESIGN.md §5), times `K_i`
+    /// when the row has one.
     pub fn transform(&self, q: f64) -> Isometry3<f64> {
         let (theta, d) = self.theta_d(q);
-        dh_transform(theta, d, self.a, self.alpha)
+        let a = dh_transform(theta, d, self.a, self.alpha);
+        match &self.post {
+            Some(k) => a * k,
+            None => a,
+        }
     }
 }
 

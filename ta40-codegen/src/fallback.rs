@@ -43,13 +43,11 @@ pub fn with_fallback(
         pose: eliminate(&model, Measurement::Pose, relative_to_base),
         position: eliminate(&model, Measurement::Position, relative_to_base),
     };
-    let residual = vec![0.0; 6 * (n + 1)];
     let loaded = Loaded {
         model,
         chain: None,
         abs_path: file.unwrap_or_default(),
         snapped: Vec::new(),
-        residual,
     };
     out.extend(crate::expand::expand_robot(ident, &attr, &loaded, &proven));
     out
@@ -66,6 +64,7 @@ fn placeholder(n: usize) -> DhModel {
             a: 0.1,
             alpha: if i % 2 == 0 { 1.0 } else { -1.0 },
             limits: None,
+            post: None,
         })
         .collect();
     DhModel {

@@ -17,12 +17,9 @@ pub struct Loaded {
     pub chain: Option<Chain>,
     /// Absolute path, for `include_str!` so that cargo rebuilds when the file changes.
     pub abs_path: PathBuf,
-    /// Consecutive URDF axes the conversion took as parallel ([`crate::convert`]); empty for a
-    /// DH table.
+    /// Consecutive URDF axes the conversion took as parallel ([`crate::convert`]; their
+    /// residual `K_i` is in the model's rows); empty for a DH table.
     pub snapped: Vec<SnappedPair>,
-    /// The nominal frame errors that make `model` equal the URDF exactly
-    /// (`analysis::fk_with_errors(&model, q, &residual)`); all zero unless a pair was snapped.
-    pub residual: Vec<f64>,
 }
 
 /// Loads `source` with paths taken relative to `manifest_dir`.
@@ -54,18 +51,15 @@ pub fn load_text(source: &Source, text: &str, abs_path: PathBuf) -> Result<Loade
                 chain: Some(chain),
                 abs_path,
                 snapped: conv.snapped,
-                residual: conv.residual,
             })
         }
         Source::Dh { .. } => {
             let model = parse_dh_yaml(file, text)?;
-            let residual = vec![0.0; 6 * (model.dof() + 1)];
             Ok(Loaded {
                 model,
                 chain: None,
                 abs_path,
                 snapped: Vec::new(),
-                residual,
             })
         }
     }

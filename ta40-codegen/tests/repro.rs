@@ -3,42 +3,33 @@
 
 mod common;
 use common::*;
-use ta40_codegen::analysis::fk_with_errors;
 
-/// Compiles, the exact model (table + residual) equals the independent URDF chain to 1e-10, the
-/// nominal table within `nominal` (m, rad), and both counts equal the independent rank.
-fn compiles_exactly(name: &str, base: &str, tip: &str, nominal: f64) -> ta40_codegen::load::Loaded {
+/// Compiles, the model (its generated `fk`: the DH table with the rows' constant `K_i`) equals
+/// the independent URDF chain to 1e-10 m / rad, and both counts equal the independent rank.
+fn compiles_exactly(name: &str, base: &str, tip: &str) -> ta40_codegen::load::Loaded {
     let (file, text) = fixture(name);
     let (l, v) = compile(&file, &text, None, None).unwrap_or_else(|e| panic!("{name}: {e}"));
     let oracle = Oracle::new(&text, base, tip);
     assert_eq!(oracle.dof, l.model.dof());
     let m = &l.model;
-    let exact = max_diff(m, |q| oracle.fk(q), |q| fk_with_errors(m, q, &l.residual));
+    let exact = max_diff(m, |q| oracle.fk(q), |q| m.fk(q));
     assert!(
         exact.0 <= 1e-10 && exact.1 <= 1e-10,
-        "{name}: exact model off by {exact:?}"
+        "{name}: model off by {exact:?}"
     );
-    let nom = max_diff(m, |q| oracle.fk(q), |q| m.fk(q));
-    assert!(
-        nom.0 <= nominal && nom.1 <= nominal,
-        "{name}: nominal off by {nom:?}"
-    );
-    assert_eq!(
-        v.pose.count(),
-        fd_rank(m, &l.residual, 6),
-        "{name}: pose count"
-    );
+    let zero = vec![0.0; 6 * (m.dof() + 1)];
+    assert_eq!(v.pose.count(), fd_rank(m, &zero, 6), "{name}: pose count");
     assert_eq!(
         v.position.count(),
-        fd_rank(m, &l.residual, 3),
+        fd_rank(m, &zero, 3),
         "{name}: position count"
     );
     l
 }
 
 #[test]
-fn near_antiparallel_1e9_compiles_with_the_residual_in_frame_2() {
-    let l = compiles_exactly("near_antiparallel_1e-9.urdf", "base", "tool", 3e-9);
+fn near_antiparallel_1e9_compiles_with_the_residual_after_row_2() {
+    let l = compiles_exactly("near_antiparallel_1e-9.urdf", "base", "tool");
     assert_eq!(l.snapped.len(), 1, "{:?}", l.snapped);
     let s = &l.snapped[0];
     assert_eq!(s.joints, ("j2".to_owned(), "j3".to_owned()));
@@ -47,15 +38,18 @@ fn near_antiparallel_1e9_compiles_with_the_residual_in_frame_2() {
     let j2 = &l.model.joints[1];
     assert_eq!(j2.alpha.abs(), std::f64::consts::PI);
     assert!(j2.d.abs() < 1.0 && j2.a.abs() < 1.0, "{j2:?}");
-    // The residual is a rotation of 1e-9 rad about y_2 (and a tiny translation), in frame 2.
-    let e = &l.residual[12..18];
-    assert!((e[3].abs() - 1e-9).abs() < 1e-15, "{e:?}");
-    assert!(e[0].abs() + e[1].abs() + e[2].abs() < 1e-15, "{e:?}");
+    // The residual K_2 is a rotation of 1e-9 rad about y (and a tiny translation).
+    let k = j2.post.expect("row 2 carries K_2");
+    let w = k.rotation.scaled_axis();
+    assert!((w.y.abs() - 1e-9).abs() < 1e-15, "{w:?}");
+    assert!(k.translation.vector.norm() < 1e-15, "{k:?}");
+    assert!(l.model.joints.iter().filter(|j| j.post.is_some()).count() == 1);
 }
 
 #[test]
-fn near_parallel_1e10_compiles_with_the_residual_in_frame_2() {
-    let l = compiles_exactly("near_parallel_1e-10.urdf", "base", "tool", 3e-10);
+fn near_parallel_1e10_compiles_with_the_residual_after_row_2() {
+    let l = compiles_exactly("near_parallel_1e-10.urdf", "base", "tool");
+    assert!(l.model.joints[1].post.is_some());
     assert_eq!(l.snapped.len(), 1);
     assert_eq!(l.model.joints[1].alpha, 0.0);
     assert!(l
@@ -68,9 +62,9 @@ fn near_parallel_1e10_compiles_with_the_residual_in_frame_2() {
 #[test]
 fn near_intersecting_skew_compiles_exactly_without_snapping() {
     // Nothing is nearly parallel here: the table itself is exact.
-    let l = compiles_exactly("near_intersecting_skew.urdf", "base", "tool", 1e-12);
+    let l = compiles_exactly("near_intersecting_skew.urdf", "base", "tool");
     assert!(l.snapped.is_empty());
-    assert!(l.residual.iter().all(|&v| v == 0.0));
+    assert!(l.model.joints.iter().all(|j| j.post.is_none()));
 }
 
 #[test]

@@ -6,7 +6,6 @@
 mod common;
 use common::*;
 use std::f64::consts::{FRAC_PI_2, PI};
-use ta40_codegen::analysis::fk_with_errors;
 
 /// A 4R arm whose axes 2 and 3 are related by `rpy3` (axis 3's joint origin), 0.4 m apart along
 /// x_2: `rpy3 = (0, β, 0)` tilts axis 3 in the plane of the two axes, `(β, 0, 0)` out of it.
@@ -29,7 +28,9 @@ fn arm(rpy3: [f64; 3], xyz3: [f64; 3]) -> String {
     )
 }
 
-fn exact_and_counted(what: &str, text: &str, nominal_bound: f64) {
+/// Compiles; the model (DH table with the rows' `K_i`) equals the independent URDF chain to
+/// 1e-10 m / rad, and both counts equal the independent rank.
+fn exact_and_counted(what: &str, text: &str) {
     let (l, v) = compile(what, text, None, None).unwrap_or_else(|e| panic!("{what}: {e}"));
     let oracle = Oracle::new(text, "base", "tool");
     let m = &l.model;
@@ -38,24 +39,16 @@ fn exact_and_counted(what: &str, text: &str, nominal_bound: f64) {
         "{what}: {:?}",
         m.joints
     );
-    let exact = max_diff(m, |q| oracle.fk(q), |q| fk_with_errors(m, q, &l.residual));
+    let exact = max_diff(m, |q| oracle.fk(q), |q| m.fk(q));
     assert!(
         exact.0 <= 1e-10 && exact.1 <= 1e-10,
-        "{what}: exact model off by {exact:?}"
-    );
-    let nom = max_diff(m, |q| oracle.fk(q), |q| m.fk(q));
-    assert!(
-        nom.0 <= nominal_bound && nom.1 <= nominal_bound,
-        "{what}: nominal off by {nom:?} (bound {nominal_bound:e}), snapped {:?}",
+        "{what}: model off by {exact:?}, snapped {:?}",
         l.snapped
     );
+    let zero = vec![0.0; 6 * (m.dof() + 1)];
     assert_eq!(v.pose.count(), 22, "{what}");
-    assert_eq!(v.pose.count(), fd_rank(m, &l.residual, 6), "{what}: pose");
-    assert_eq!(
-        v.position.count(),
-        fd_rank(m, &l.residual, 3),
-        "{what}: position"
-    );
+    assert_eq!(v.pose.count(), fd_rank(m, &zero, 6), "{what}: pose");
+    assert_eq!(v.position.count(), fd_rank(m, &zero, 3), "{what}: position");
 }
 
 #[test]
@@ -77,8 +70,7 @@ fn near_parallel_sweep_compiles_exactly_with_the_independent_counts() {
         for (name, rpy) in tilts {
             let what = format!("{name}, β = {b:e}");
             let text = arm(rpy, [0.4, 0.0, 0.05]);
-            // Nominal table: exact, or off by the snapped angle (≤ 2β rad, 2β·reach m).
-            exact_and_counted(&what, &text, 1e-10 + 4.0 * b);
+            exact_and_counted(&what, &text);
             let l = load_urdf(&what, &text, None, None).unwrap();
             snapped_some |= !l.snapped.is_empty();
             // Far common normals are snapped, near ones are not: exactly parallel never is (rpy
@@ -98,7 +90,7 @@ fn nearly_intersecting_skew_axes_compile_exactly() {
         for tilt in [0.0, 4e-6, -4e-6] {
             let text = arm([FRAC_PI_2 + tilt, 0.0, 0.0], [0.0, gap, 0.3]);
             let what = format!("gap {gap:e}, tilt {tilt:e}");
-            exact_and_counted(&what, &text, 1e-12);
+            exact_and_counted(&what, &text);
             let l = load_urdf(&what, &text, None, None).unwrap();
             assert!(l.snapped.is_empty(), "{what}");
         }
@@ -203,6 +195,7 @@ fn chains_with_22_and_more_joints_are_proven() {
         let text = long_chain(n);
         let (l, v) = compile("long.urdf", &text, None, None).unwrap_or_else(|e| panic!("{n}: {e}"));
         assert_eq!(v.pose.count(), 4 * n + 6);
-        assert_eq!(v.position.count(), fd_rank(&l.model, &l.residual, 3), "{n}");
+        let zero = vec![0.0; 6 * (n + 1)];
+        assert_eq!(v.position.count(), fd_rank(&l.model, &zero, 3), "{n}");
     }
 }

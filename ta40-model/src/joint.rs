@@ -26,8 +26,11 @@ impl JointSpec {
     }
 }
 
-/// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (Eq. 2.3.2).
-/// `theta` and `d` are the constant parts θ⁰ and d⁰.
+/// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2).
+/// `theta` and `d` are the constant parts θ⁰ and d⁰; `K_i` ([`DhRow::post`]) is the identity
+/// except after the first joint of a nearly parallel pair of URDF axes, which the compiler takes
+/// as exactly parallel and keeps exact with the constant residual `K_i` (README, "Nearly
+/// parallel axes").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DhRow {
     /// Revolute or prismatic.
@@ -40,6 +43,9 @@ pub struct DhRow {
     pub a: f64,
     /// α (rad), about x_i.
     pub alpha: f64,
+    /// `K_i`: the constant rigid transform after `Rx(α_i)`; `None` = identity (every row of a
+    /// DH table, and of a URDF without nearly parallel axes).
+    pub post: Option<nalgebra::Isometry3<f64>>,
 }
 
 impl DhRow {
@@ -48,10 +54,15 @@ impl DhRow {
         self.kind.split(self.theta, self.d, q)
     }
 
-    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3, corrected rows of DESIGN.md §5).
+    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3, corrected rows of DESIGN.md §5), times
+    /// `K_i` when the row has one.
     pub fn matrix(&self, q: f64) -> nalgebra::Matrix4<f64> {
         let (theta, d) = self.theta_d(q);
-        crate::spatial::dh_matrix(theta, d, self.a, self.alpha)
+        let a = crate::spatial::dh_matrix(theta, d, self.a, self.alpha);
+        match &self.post {
+            Some(k) => a * k.to_homogeneous(),
+            None => a,
+        }
     }
 }
 

@@ -113,6 +113,7 @@ fn dh_matrix_is_the_product_of_eq_2_3_2() {
             d,
             a,
             alpha,
+            post: None,
         };
         assert_eq!(
             row(JointKind::Revolute).matrix(q),

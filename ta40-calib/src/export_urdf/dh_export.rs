@@ -85,10 +85,11 @@ pub(super) fn dh_urdf<R: ErrorModel>(eps: &R::Errors, note: &str) -> CalibratedU
             },
             origin_tag(&origin),
         );
+        // Tx(a)·Rx(α)·K_i (K_i: the row's constant residual, identity in a DH table).
         let tx_rx = Isometry3::from_parts(
             Translation3::new(row.a, 0.0, 0.0),
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), row.alpha),
-        );
+        ) * row.post.unwrap_or(ident);
         fixed(
             &mut body,
             &format!("{}_dh", spec.name),

@@ -12,6 +12,14 @@
 //! * prismatic joint i (θ_i constant): `x_{i−1} = cθ·x_i − sθ·c·y_i + sθ·s·z_i` and
 //!   `y_{i−1} = sθ·x_i + cθ·c·y_i − cθ·s·z_i`, hence the same for the translation columns.
 //!
+//! A row with a constant `K_i = (R, t)` after `Rx(α_i)` (a snapped nearly parallel pair,
+//! [`crate::dh::DhJoint::post`]): the identities above give frame i−1's columns in terms of the
+//! frame *before* `K_i` (call it frame i′), and frame i′'s columns are those of frame i through the
+//! adjoint of `K_i⁻¹`: an error `(v, ω)` of frame i′ is the error `(Rᵀ(v + ω × t), Rᵀω)` of frame
+//! i (`F_i′·E·K = F_i′·K·(K⁻¹·E·K)`), so `J_c,i′ = Σ_k R_jk J_k,i` for a translation along
+//! axis j, plus `Σ_k (Rᵀ(e_j × t))_k J_{translation k},i` for a rotation about axis j. The walk
+//! back below maps the point through `K_i` likewise.
+//!
 //! Position only, measured point `P` (tool origin, `p_tool` in frame n):
 //! * rotation column of frame n, position rows: `R_n (e_j × p_tool)`, i.e. `t*_n += ω_n × p_tool`;
 //! * while joint i is revolute and `P` — constant in frame i — is on joint i's axis, `P = h·z_{i−1}`
@@ -19,7 +27,7 @@
 
 use super::{ErrorComponent, ErrorSpace, Measurement, Reduction};
 use crate::dh::{DhModel, JointKind};
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Vector3};
 use std::collections::BTreeMap;
 
 /// Distance, as a fraction of the arm's [`super::characteristic_length`] L (so: metres for an
@@ -106,30 +114,32 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
     let mut rows = Rows::new(&space);
     use ErrorComponent::{P, R, S, X, Y, Z};
 
-    // Full-pose sweep, base to tip: fold frame i−1 into frame i.
+    // Full-pose sweep, base to tip: fold frame i−1 into frame i (through K_i when the row has
+    // one).
     for (idx, joint) in model.joints.iter().enumerate() {
         let (prev, cur) = (idx, idx + 1);
         let (s, c) = sin_cos(joint.alpha);
         let a = joint.a;
-        let at = |comp: ErrorComponent| comp.at(cur);
-        rows.fold(Z.at(prev), &[(at(Y), s), (at(Z), c)]);
-        rows.fold(
+        let fold = |rows: &mut Rows, from: usize, to: &[(ErrorComponent, f64)]| {
+            let to: Vec<(usize, f64)> = through_post(joint.post.as_ref(), to)
+                .into_iter()
+                .map(|(comp, v)| (comp.at(cur), v))
+                .collect();
+            rows.fold(from, &to);
+        };
+        fold(&mut rows, Z.at(prev), &[(Y, s), (Z, c)]);
+        fold(
+            &mut rows,
             R.at(prev),
-            &[(at(Y), a * c), (at(Z), -a * s), (at(S), s), (at(R), c)],
+            &[(Y, a * c), (Z, -a * s), (S, s), (R, c)],
         );
         match joint.kind {
             JointKind::Revolute => {}
             // A slide also absorbs frame i−1's translations across its axis (DESIGN §4).
             JointKind::Prismatic => {
                 let (st, ct) = sin_cos(joint.theta);
-                rows.fold(
-                    X.at(prev),
-                    &[(at(X), ct), (at(Y), -st * c), (at(Z), st * s)],
-                );
-                rows.fold(
-                    Y.at(prev),
-                    &[(at(X), st), (at(Y), ct * c), (at(Z), -ct * s)],
-                );
+                fold(&mut rows, X.at(prev), &[(X, ct), (Y, -st * c), (Z, st * s)]);
+                fold(&mut rows, Y.at(prev), &[(X, st), (Y, ct * c), (Z, -ct * s)]);
             }
         }
     }
@@ -159,6 +169,38 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
     rows.into_reduction(kind)
 }
 
+/// Columns of the frame before `K` (module docs), given as `(component, coefficient)`, in terms
+/// of the frame after it: unchanged without `K`.
+fn through_post(
+    post: Option<&Isometry3<f64>>,
+    targets: &[(ErrorComponent, f64)],
+) -> Vec<(ErrorComponent, f64)> {
+    let Some(k) = post else {
+        return targets.to_vec();
+    };
+    let r = k.rotation.to_rotation_matrix().into_inner();
+    let t = k.translation.vector;
+    // Coefficients by axis: translations (v) and rotations (ω) of the frame after K.
+    let (mut v, mut w) = (Vector3::zeros(), Vector3::zeros());
+    for &(comp, coef) in targets {
+        let e = Vector3::ith(comp.axis(), 1.0);
+        if comp.is_rotation() {
+            w += r.transpose() * e * coef;
+            v += r.transpose() * e.cross(&t) * coef;
+        } else {
+            v += r.transpose() * e * coef;
+        }
+    }
+    ErrorComponent::ALL
+        .into_iter()
+        .map(|comp| {
+            let c = if comp.is_rotation() { w } else { v };
+            (comp, c[comp.axis()])
+        })
+        .filter(|&(_, c)| c != 0.0)
+        .collect()
+}
+
 /// For a revolute joint i and a point `p` fixed in frame i: if the point lies on joint i's axis
 /// (z_{i−1} through o_{i−1}) within `tol` ([`ON_AXIS_TOL`]·L), its coordinate h along that axis
 /// from o_{i−1}.
@@ -168,7 +210,13 @@ fn on_axis_height(joint: &crate::dh::DhJoint, p: &Vector3<f64>, tol: f64) -> Opt
         // A slide moves the point along its axis: the walk stops.
         JointKind::Prismatic => return None,
     }
-    // Frame i−1 coordinates at θ = 0: Tz(d)·Tx(a)·Rx(α)·p; the axis test does not depend on θ.
+    // Frame i−1 coordinates at θ = 0: Tz(d)·Tx(a)·Rx(α)·K_i·p; the axis test does not depend
+    // on θ.
+    let p = &match &joint.post {
+        Some(k) => k * nalgebra::Point3::from(*p),
+        None => nalgebra::Point3::from(*p),
+    }
+    .coords;
     let (s, c) = sin_cos(joint.alpha);
     let v = Vector3::new(
         joint.a + p.x,

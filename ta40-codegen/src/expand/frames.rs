@@ -1,4 +1,5 @@
-//! Symbolic frames: the DH chain `B·A_1⋯A_n·T_tool` unrolled into `let` statements.
+//! Symbolic frames: the DH chain `B·A_1⋯A_n·T_tool` unrolled into `let` statements (each
+//! `A_i` with its constant `K_i` when the row has one).
 
 use super::symbolic::{lit, Emitter, Lin};
 use crate::dh::{DhJoint, JointKind};
@@ -90,7 +91,8 @@ impl SymFrame {
         }
     }
 
-    /// `self · A_i(q_i)` (Eq. 2.3.2), `q` naming the local that holds q_i.
+    /// `self · A_i(q_i)` (Eq. 2.3.2), `q` naming the local that holds q_i; a row with a
+    /// constant `K_i` ([`DhJoint::post`], a snapped nearly parallel pair) ends with `· K_i`.
     pub fn dh_step(&self, e: &mut Emitter, j: &DhJoint, q: &str, index: usize) -> SymFrame {
         let (c, s) = match j.kind {
             JointKind::Revolute => {
@@ -117,7 +119,11 @@ impl SymFrame {
         };
         let f = f.translate(e, &[Lin::constant(j.a), Lin::constant(0.0), d]);
         let (ca, sa) = exact_cos_sin(j.alpha);
-        f.rot_x(e, ca, sa)
+        let f = f.rot_x(e, ca, sa);
+        match &j.post {
+            Some(k) => f.then_const(e, k),
+            None => f,
+        }
     }
 
     /// `self · T` for a constant transform.

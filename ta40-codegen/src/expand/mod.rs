@@ -55,23 +55,38 @@ pub fn expand_robot(
     let rows = m.joints.iter().map(|j| {
         let kind = kind_tokens(j.kind);
         let (t, d, a, al) = (lit(j.theta), lit(j.d), lit(j.a), lit(j.alpha));
-        quote!(::ta40_model::DhRow { kind: #kind, theta: #t, d: #d, a: #a, alpha: #al })
+        let post = match &j.post {
+            Some(k) => {
+                let k = iso_tokens(k);
+                quote!(::core::option::Option::Some(#k))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        quote!(::ta40_model::DhRow { kind: #kind, theta: #t, d: #d, a: #a, alpha: #al, post: #post })
     });
     let base = iso_tokens(&m.base);
     let tool = iso_tokens(&m.tool);
     let mut table_doc = dh_table_doc(m, &loaded.abs_path.to_string_lossy());
     // Say so wherever the table is not the URDF exactly (see crate::convert's snapping).
     for s in &loaded.snapped {
+        let kept = match m.joints.get(s.frame - 1).and_then(|j| j.post) {
+            Some(k) => format!(
+                "the row of `{}` ends with the constant residual K_{} (a rotation of {:.3e} rad \
+                 and {:.3e} m), so `fk`, `frames` and the error model equal the URDF exactly; \
+                 DH frame {} is the frame after it, on the axis of `{}`",
+                s.joints.0,
+                s.frame,
+                k.rotation.angle(),
+                k.translation.vector.norm(),
+                s.frame,
+                s.joints.1
+            ),
+            None => "the residual is the identity to rounding".to_string(),
+        };
         table_doc.push_str(&format!(
             "\n**Nearly parallel axes:** joints `{}` and `{}` are parallel within {:.3e} rad; the \
-             DH table takes them as exactly parallel, so `fk` differs from the URDF by at most \
-             about {:.1e} rad (and that times the reach in metres). The residual is a nominal \
-             error of DH frame {}; a calibration identifies it like any geometric error.\n",
-            s.joints.0,
-            s.joints.1,
-            s.angle,
-            2.0 * s.angle,
-            s.frame
+             DH table takes them as exactly parallel and {kept}.\n",
+            s.joints.0, s.joints.1, s.angle
         ));
     }
 
@@ -109,7 +124,8 @@ pub fn expand_robot(
             pub const URDF_FRAMES: [::ta40_model::UrdfFrame; #n_urdf] = [#(#urdf_frames),*];
             /// Joint names, kinds and limits, base to tip.
             pub const JOINTS: [::ta40_model::JointSpec; #n] = [#(#joints),*];
-            /// The standard DH table (θ⁰, d⁰, a, α in metres and radians).
+            /// The standard DH table (θ⁰, d⁰, a, α in metres and radians; `post` = the constant
+            /// residual `K_i` of a nearly parallel pair, else `None`).
             pub const DH: [::ta40_model::DhRow; #n] = [#(#rows),*];
             /// Base transform B: world → DH frame 0.
             pub const BASE: ::ta40_model::nalgebra::Isometry3<f64> = #base;

@@ -276,7 +276,22 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
         /// Why the arm is in [`Self::IK_FAMILY`] (the axes and DH values that decided it).
         pub const IK_FAMILY_REASON: &'static str = #reason;
     };
+    // A closed form assumes the table's exact parallels; a row with a residual K_i (a nearly
+    // parallel pair, crate::convert) would make its solutions off by about β·reach.
+    let nearly = m.joints.iter().position(|j| j.post.is_some());
     let solver = match c.family {
+        _ if nearly.is_some() => {
+            let i = nearly.unwrap_or_default();
+            Err(format!(
+                "the axes of joints `{}` and `{}` are parallel only to within {:.1e} rad (a \
+                 constant K_{} follows A_{}); the closed form would assume them exactly parallel",
+                m.joints[i].name,
+                m.joints.get(i + 1).map_or("", |j| j.name.as_str()),
+                m.joints[i].post.map_or(0.0, |k| k.rotation.angle()),
+                i + 1,
+                i + 1
+            ))
+        }
         IkFamily::SphericalWristEnd => pieper(m).map(|p| pieper_solver(&p)),
         IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
         f => Err(format!(

@@ -156,6 +156,7 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
             a: j.a,
             alpha: j.alpha * scale,
             limits,
+            post: None,
         });
     }
     Ok(DhModel {

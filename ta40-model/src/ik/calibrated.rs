@@ -29,7 +29,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 struct Link {
     kind: JointKind,
     theta0: f64,
-    /// `Tz(d⁰)·Tx(a)·Rx(α)·E_i` (d⁰ = d for a revolute joint).
+    /// `Tz(d⁰)·Tx(a)·Rx(α)·K_i·E_i` (d⁰ = d for a revolute joint; `K_i` = [`crate::DhRow::post`]).
     tail: Rigid,
 }
 
@@ -163,6 +163,9 @@ impl<R: ErrorModel> CalibratedChain<R> {
                 r: [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]],
                 p: [row.a, 0.0, row.d],
             };
+            if let Some(k) = &row.post {
+                tail = tail.then(&rigid(k));
+            }
             if let Some(ei) = frame_err(i + 1) {
                 tail = tail.then(&ei);
             }

@@ -5,7 +5,8 @@ use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
 use ta40_model::{DhRow, JointKind};
 
 /// `B · A_1(q_1) ⋯ A_n(q_n) · T_tool` with each `A_i` the product of its four elementary factors
-/// (the oracle: no closed-form link matrix, no nalgebra rotations).
+/// (the oracle: no closed-form link matrix, no nalgebra rotations), times the row's constant
+/// `K_i` when it has one.
 pub fn dh_product(
     rows: &[DhRow],
     base: &Matrix4<f64>,
@@ -23,6 +24,9 @@ pub fn dh_frames(rows: &[DhRow], base: &Matrix4<f64>, q: &[f64]) -> Vec<Matrix4<
     for (r, &qi) in rows.iter().zip(q) {
         let (theta, d) = theta_d(r, qi);
         t *= mat::dh_link(theta, d, r.a, r.alpha);
+        if let Some(k) = &r.post {
+            t *= k.to_homogeneous();
+        }
         out.push(t);
     }
     out
@@ -52,6 +56,9 @@ pub fn dh_loop_isometry(
         let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), r.alpha);
         let p = rz * Vector3::new(r.a, 0.0, d);
         t *= Isometry3::from_parts(Translation3::from(p), rz * rx);
+        if let Some(k) = &r.post {
+            t *= k;
+        }
     }
     t * tool
 }

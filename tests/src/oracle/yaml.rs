@@ -76,6 +76,7 @@ impl YamlDh {
                 d: j.d,
                 a: j.a,
                 alpha: j.alpha * unit,
+                post: None,
             });
             joints.push(OracleJoint {
                 name: j.name.clone(),

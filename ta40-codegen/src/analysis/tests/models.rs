@@ -26,6 +26,7 @@ pub fn joint(
         a,
         alpha: alpha_deg * DEG,
         limits,
+        post: None,
     }
 }
 

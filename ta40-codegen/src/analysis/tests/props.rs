@@ -92,6 +92,7 @@ fn build(rows: &[Row], tool: Vector3<f64>, base: Isometry3<f64>) -> DhModel {
                 a: r.a,
                 alpha: r.alpha,
                 limits: None,
+                post: None,
             })
             .collect(),
         base,
