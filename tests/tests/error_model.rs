@@ -50,7 +50,11 @@ fn oracle_fk_with_errors<M: ErrorModel>(q: &[f64], eps: &[f64]) -> Matrix4<f64> 
     let mut t = M::base().to_homogeneous() * e(0);
     for (i, row) in M::dh().iter().enumerate() {
         let (theta, d) = row.theta_d(q[i]);
-        t = t * dh_link(theta, d, row.a, row.alpha) * e(i + 1);
+        t *= dh_link(theta, d, row.a, row.alpha);
+        if let Some(k) = &row.post {
+            t *= k.to_homogeneous(); // K_i of a nearly parallel pair
+        }
+        t *= e(i + 1);
     }
     t * M::tool().to_homogeneous()
 }
