@@ -1,7 +1,8 @@
 //! The ta40 model compiler, as a library so that its stages can be tested and reused:
 //! `attr` (the attribute) → `load` (parse a URDF or DH YAML into a [`chain::Chain`] and convert
 //! it to a [`dh::DhModel`]) → `prove` (redundancy elimination and its numerical proof) →
-//! `expand` (straight-line Rust tokens).
+//! `expand` (straight-line Rust tokens); [`check`] runs the first stages alone (what
+//! `ta40-calib new` prints).
 //!
 //! `ta40-macros` is a thin proc-macro wrapper around [`derive_robot`].
 
@@ -10,6 +11,7 @@
 pub mod analysis;
 pub mod attr;
 pub mod chain;
+pub mod check;
 pub mod convert;
 pub mod dh;
 pub mod error;

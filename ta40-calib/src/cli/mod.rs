@@ -20,6 +20,7 @@
 //! | `calibrate` | identify from a CSV, diagnose, validate, write the report and the calibrated YAML and URDF |
 //! | `validate` | before/after statistics of a calibrated model on a CSV |
 //! | `export` | a calibrated model as URDF |
+//! | `new` | a ready calibration crate for another arm's URDF or DH table ([`new`]) |
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
 //! must be new or empty. Outputs are all or nothing: files are written under temporary names
@@ -35,6 +36,7 @@ mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
+pub mod new;
 mod progress;
 
 pub use progress::Progress;
@@ -88,6 +90,13 @@ pub enum Command {
     /// Joint commands with which the calibrated arm reaches target poses (nominal analytic IK,
     /// then Newton steps on the calibrated model)
     Compensate(compensate::CompensateArgs),
+    /// Create a calibration crate for your own arm from its URDF or DH table
+    ///
+    /// Checks the description with the model compiler first (prints the chain, DH table and
+    /// identifiable counts, or the error the build would give), then writes DIR: Cargo.toml
+    /// (path dependencies on this ta40 checkout), src/main.rs (the derive and this command
+    /// line), the description and a README. Then: cd DIR && cargo run --release -- demo
+    New(new::NewArgs),
 }
 
 /// How the simulated arm and its measurements are made.
@@ -496,6 +505,7 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
         Command::Validate(a) => commands::validate::<R>(a),
         Command::Export(a) => commands::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
+        Command::New(a) => new::new_crate(a),
     }
 }
 
