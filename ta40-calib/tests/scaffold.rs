@@ -1,0 +1,239 @@
+//! `ta40-calib new` end to end (issue 9, "one command from a vendor file to a calibration
+//! tool"): for the real-style descriptions of `urdf/` and the reproductions of issue 9, scaffold
+//! a crate into a temporary folder, check what `new` printed against the derived models of
+//! `ta40-tests`, build the crate with cargo and run its `demo`; a description that does not
+//! compile gets the build's own error and no folder.
+//!
+//! The builds share the workspace's target folder (`CARGO_TARGET_DIR`), and the scaffold copies
+//! the workspace's `Cargo.lock`, so only the ta40 crates (once) and each small `main.rs` are
+//! compiled: the first build takes a minute or two, each further one a few seconds.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use ta40_model::{ErrorModel, Measurement};
+use ta40_tests::models::{
+    Cobot7, Continuous6, GripperTree, LiftTree, OffsetWrist6, PiRounded, Puma560Tool, Ur5,
+};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace().join("target"))
+}
+
+/// `ta40-calib new` with `args`: (status, stdout, stderr).
+fn new(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+        .arg("new")
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        err,
+    )
+}
+
+/// Builds the scaffolded crate and runs `demo`; returns the demo's output.
+fn build_and_demo(dir: &Path) -> String {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let o = Command::new(&cargo)
+        .args(["run", "--quiet", "--", "--quiet", "demo"])
+        .args(["--poses", "60", "--holdout", "30", "--out", "demo-out"])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", target_dir())
+        .output()
+        .expect("cargo runs");
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert!(
+        o.status.success(),
+        "{}: cargo run -- demo failed:\n{out}\n{err}",
+        dir.display()
+    );
+    assert!(dir.join("demo-out/calibrated.urdf").is_file());
+    out
+}
+
+/// The held-out RMS position error before and after, from the demo's last line.
+fn improvement(demo: &str) -> (f64, f64) {
+    let line = demo
+        .lines()
+        .find(|l| l.starts_with("held-out RMS position error"))
+        .unwrap_or_else(|| panic!("no held-out line in\n{demo}"));
+    let nums: Vec<f64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    (nums[0], nums[1])
+}
+
+struct Case {
+    file: &'static str,
+    tip: Option<&'static str>,
+    /// (full pose, position only) as the derived model of ta40-tests has them; `None` for the
+    /// reproductions (their counts are checked against a numerical rank in ta40-codegen).
+    counts: Option<(usize, usize)>,
+}
+
+fn counts<M: ErrorModel>() -> Option<(usize, usize)> {
+    Some((
+        M::kept(Measurement::Pose).len(),
+        M::kept(Measurement::Position).len(),
+    ))
+}
+
+#[test]
+fn new_then_demo_works_for_real_arms_and_the_reproductions() {
+    let repro = |f: &'static str| Case {
+        file: f,
+        tip: None,
+        counts: None,
+    };
+    let cases = [
+        Case {
+            file: "urdf/cobot7.urdf",
+            tip: None,
+            counts: counts::<Cobot7>(),
+        },
+        Case {
+            file: "urdf/offset_wrist6.urdf",
+            tip: None,
+            counts: counts::<OffsetWrist6>(),
+        },
+        Case {
+            file: "urdf/lift_tree.urdf",
+            tip: Some("tool0"),
+            counts: counts::<LiftTree>(),
+        },
+        Case {
+            file: "urdf/continuous6.urdf",
+            tip: None,
+            counts: counts::<Continuous6>(),
+        },
+        Case {
+            file: "urdf/pi_rounded.urdf",
+            tip: None,
+            counts: counts::<PiRounded>(),
+        },
+        Case {
+            file: "urdf/gripper_tree.urdf",
+            tip: Some("tool0"),
+            counts: counts::<GripperTree>(),
+        },
+        Case {
+            file: "urdf/ur5.urdf",
+            tip: Some("tool0"),
+            counts: counts::<Ur5>(),
+        },
+        Case {
+            file: "urdf/puma560_tool.dh.yaml",
+            tip: None,
+            counts: counts::<Puma560Tool>(),
+        },
+        repro("ta40-codegen/tests/fixtures/repro/near_antiparallel_1e-9.urdf"),
+        repro("ta40-codegen/tests/fixtures/repro/near_parallel_1e-10.urdf"),
+        repro("ta40-codegen/tests/fixtures/repro/near_intersecting_skew.urdf"),
+        repro("ta40-codegen/tests/fixtures/repro/texture_without_filename.urdf"),
+        repro("ta40-codegen/tests/fixtures/repro/limit_without_effort.urdf"),
+    ];
+    let tmp = tempfile::tempdir().unwrap();
+    for (k, c) in cases.iter().enumerate() {
+        let dir = tmp.path().join(format!("arm{k}"));
+        let file = workspace().join(c.file);
+        let flag = if c.file.ends_with(".urdf") {
+            "--urdf"
+        } else {
+            "--dh"
+        };
+        let mut args = vec![
+            dir.to_str().unwrap(),
+            flag,
+            file.to_str().unwrap(),
+            "--ta40",
+        ];
+        let ws = workspace();
+        args.push(ws.to_str().unwrap());
+        if let Some(t) = c.tip {
+            args.extend(["--tip", t]);
+        }
+        let (code, out, err) = new(&args);
+        assert_eq!(code, 0, "{}: {out}\n{err}", c.file);
+        let name = Path::new(c.file).file_name().unwrap();
+        for f in ["Cargo.toml", "Cargo.lock", "src/main.rs", "README.md"] {
+            assert!(dir.join(f).is_file(), "{}: no {f}", c.file);
+        }
+        assert!(
+            dir.join(name).is_file(),
+            "{}: description not copied",
+            c.file
+        );
+        if let Some((p, q)) = c.counts {
+            let want = format!("identifiable errors: {p} (full pose), {q} (position only)");
+            assert!(
+                out.contains(&want),
+                "{}: expected `{want}` in\n{out}",
+                c.file
+            );
+        }
+        assert!(out.contains("cargo run --release -- demo"), "{out}");
+        let demo = build_and_demo(&dir);
+        let (before, after) = improvement(&demo);
+        assert!(
+            after < before / 20.0 && after < 100.0,
+            "{}: held-out {before} µm → {after} µm\n{demo}",
+            c.file
+        );
+        eprintln!("{}: held-out {before} µm → {after} µm", c.file);
+    }
+}
+
+#[test]
+fn a_description_that_does_not_compile_gets_the_builds_error_and_no_crate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("cyclic");
+    let file = workspace().join("ta40-codegen/tests/fixtures/repro/cycle_beside_root.urdf");
+    let ws = workspace();
+    let (code, out, err) = new(&[
+        dir.to_str().unwrap(),
+        "--urdf",
+        file.to_str().unwrap(),
+        "--tip",
+        "c",
+        "--ta40",
+        ws.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    // The same message as the derive's compile error (file as the attribute would name it).
+    let build = ta40_codegen::load::load(
+        &ta40_codegen::attr::Source::Urdf {
+            path: "cycle_beside_root.urdf".into(),
+            base: None,
+            tip: Some("c".into()),
+        },
+        file.parent().unwrap(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains(&build), "{err}\nvs the build's\n{build}");
+    assert!(err.contains("cycle"), "{err}");
+    assert!(!dir.exists());
+    // Usage (clap, status 2): neither or both descriptions; a bad type name (status 1).
+    let d = dir.to_str().unwrap();
+    assert_eq!(new(&[d]).0, 2);
+    assert_eq!(new(&[d, "--urdf", "a.urdf", "--dh", "b.yaml"]).0, 2);
+    let ta40 = workspace().join("urdf/ta40.urdf");
+    let (code, _, err) = new(&[d, "--urdf", ta40.to_str().unwrap(), "--name", "1x"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--name"), "{err}");
+    assert!(!dir.exists());
+}
