@@ -142,16 +142,16 @@ fn check<M: ErrorModel>(file: &str, beta: f64, snapped: bool) -> String {
         let sp = M::reduce_pose(&eps);
         let gq = M::independent_jacobian_position(&q);
         let sq = M::reduce_position(&eps);
-        for i in 0..6 {
+        for (i, &f) in full.iter().enumerate() {
             let vp: f64 = (0..sp.as_ref().len())
                 .map(|c| gp.as_slice()[6 * c + i] * sp.as_ref()[c])
                 .sum();
-            worst_red = worst_red.max((vp - full[i]).abs() / big);
+            worst_red = worst_red.max((vp - f).abs() / big);
             if i < 3 {
                 let vq: f64 = (0..sq.as_ref().len())
                     .map(|c| gq.as_slice()[3 * c + i] * sq.as_ref()[c])
                     .sum();
-                worst_red = worst_red.max((vq - full[i]).abs() / big);
+                worst_red = worst_red.max((vq - f).abs() / big);
             }
         }
     }

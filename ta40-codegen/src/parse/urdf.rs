@@ -56,7 +56,16 @@ struct RawJoint {
     axis: [f64; 3],
     /// `(lower, upper)` of `<limit>`, each defaulting to 0 as the URDF spec says.
     limit: Option<(f64, f64)>,
-    mimic: Option<String>,
+    mimic: Option<RawMimic>,
+}
+
+/// A `<mimic joint multiplier offset>`: this joint's value is `multiplier·q_leader + offset`.
+#[derive(Debug, Clone)]
+struct RawMimic {
+    leader: String,
+    multiplier: f64,
+    offset: f64,
+    line: usize,
 }
 
 #[derive(Debug, Clone)]
@@ -172,6 +181,26 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
                         Some((num("lower")?, num("upper")?))
                     }
                 };
+                let mimic = match child("mimic") {
+                    None => None,
+                    Some(c) => {
+                        let leader = c.attribute("joint").ok_or_else(|| {
+                            jerr(c, "<mimic> without a `joint` attribute (the leader's name)".into())
+                        })?;
+                        let num = |attr: &str, default: f64| match c.attribute(attr) {
+                            None => Ok(default),
+                            Some(v) => parse_f64(v).filter(|x| x.is_finite()).ok_or_else(|| {
+                                jerr(c, format!("<mimic {attr}=\"{}\"> is not a finite number", show(v)))
+                            }),
+                        };
+                        Some(RawMimic {
+                            leader: leader.to_owned(),
+                            multiplier: num("multiplier", 1.0)?,
+                            offset: num("offset", 0.0)?,
+                            line: line(c),
+                        })
+                    }
+                };
                 joints.push(RawJoint {
                     line: line(n),
                     kind,
@@ -181,7 +210,7 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
                     child: link_of("child")?,
                     axis: triple("axis", "xyz", [1.0, 0.0, 0.0])?,
                     limit,
-                    mimic: child("mimic").map(|m| m.attribute("joint").unwrap_or("").to_owned()),
+                    mimic,
                     name,
                 });
             }
@@ -394,10 +423,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             }
         };
         if let Some(m) = &j.mimic {
-            return Err(bad(format!(
-                "mimics joint `{}`; mimic joints are not supported inside the calibrated chain",
-                show(m)
-            )));
+            return Err(mimic_error(file, &robot, &path, j, m, (base.as_str(), tip.as_str())));
         }
         let axis = Vector3::from(j.axis);
         if !axis.iter().all(|v| v.is_finite()) {
@@ -461,6 +487,42 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
         tip: pending,
         links: chain_links,
     })
+}
+
+/// The error for a moving chain joint with `<mimic>` (at the `<mimic>` tag's line): its leader
+/// missing from the file, fixed, or off the chain — or, with the leader on the chain, that coupled
+/// joints inside the calibrated chain are not supported yet (issue 9, item 7).
+fn mimic_error(
+    file: &str,
+    robot: &RawRobot,
+    path: &[usize],
+    j: &RawJoint,
+    m: &RawMimic,
+    (base, tip): (&str, &str),
+) -> DescError {
+    let me = show(&j.name);
+    let leader = show(&m.leader);
+    let found = robot.joints.iter().position(|o| o.name == m.leader);
+    let msg = match found {
+        None => format!(
+            "joint `{me}` mimics joint `{leader}`, which is not in the file (<mimic joint=\"…\"> names the leading joint)"
+        ),
+        Some(k) if robot.joints[k].kind == JointType::Fixed => format!(
+            "joint `{me}` mimics joint `{leader}` (line {}), which is fixed: a mimic joint follows a moving joint",
+            robot.joints[k].line
+        ),
+        Some(k) if !path.contains(&k) => format!(
+            "joint `{me}` mimics joint `{leader}` (line {}), which is not on the chain from `{}` to `{}`: the chain's motion would depend on a joint outside it (choose `base`/`tip` so that the leader is on the chain, or end the chain before `{me}`)",
+            robot.joints[k].line,
+            show(base),
+            show(tip)
+        ),
+        Some(k) => format!(
+            "joint `{me}` mimics joint `{leader}` (line {}) on the chain (q = {}·q + {}); coupled joints inside the calibrated chain are not supported yet: end the chain before `{me}` with `tip`",
+            robot.joints[k].line, m.multiplier, m.offset
+        ),
+    };
+    DescError::new(file, msg).at_line(Some(m.line))
 }
 
 /// With at most one parent per link (checked before), the graph is a forest unless following
