@@ -518,7 +518,7 @@ fn mimic_error(
             show(tip)
         ),
         Some(k) => format!(
-            "joint `{me}` mimics joint `{leader}` (line {}) on the chain (q = {}·q + {}); coupled joints inside the calibrated chain are not supported yet: end the chain before `{me}` with `tip`",
+            "joint `{me}` mimics joint `{leader}` (line {}) on the chain (q_{me} = {}·q_{leader} + {}); coupled joints inside the calibrated chain are not supported yet: end the chain before `{me}` with `tip`",
             robot.joints[k].line, m.multiplier, m.offset
         ),
     };
