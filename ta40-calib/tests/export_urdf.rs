@@ -201,3 +201,20 @@ fn dh_table_robot_is_written_as_a_urdf_of_its_chain() {
     assert!(u.text.contains("<link name=\"dh_frame_6\"/>"));
     assert!(u.text.contains("Written from the DH table"));
 }
+
+/// Axes 2 and 3 anti-parallel to within 1e-9 rad (a snapped pair: row 2 carries its constant
+/// `K_2`), and parallel to within 1e-6 rad: the export of the URDF, with frame 2 after `K_2`.
+#[derive(ta40_model::Robot, Debug, Clone, Copy)]
+#[robot(urdf = "../tests/near_parallel/antiparallel_1e-9.urdf")]
+struct NearAntiParallel;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy)]
+#[robot(urdf = "../tests/near_parallel/parallel_1e-6.urdf")]
+struct NearParallel;
+
+#[test]
+fn nearly_parallel_axes_export_exactly() {
+    assert!(NearAntiParallel::DH[1].post.is_some() && NearParallel::DH[1].post.is_some());
+    check::<NearAntiParallel>(&random_errors::<NearAntiParallel>(91), None, None, 92);
+    check::<NearParallel>(&random_errors::<NearParallel>(93), None, None, 94);
+}
