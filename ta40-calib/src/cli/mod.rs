@@ -20,6 +20,7 @@
 //! | `calibrate` | identify from a CSV, diagnose, validate, write the report and the calibrated YAML and URDF |
 //! | `validate` | before/after statistics of a calibrated model on a CSV |
 //! | `export` | a calibrated model as URDF |
+//! | `new` | a ready calibration crate for another arm's URDF or DH table ([`new`]) |
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
 //! must be new or empty. Outputs are all or nothing: files are written under temporary names
@@ -37,6 +38,7 @@ pub(crate) mod console;
 mod demo;
 mod demo_planned;
 mod generalized;
+pub mod new;
 pub mod plan;
 mod progress;
 mod reach;
@@ -96,6 +98,13 @@ pub enum Command {
     /// Choose the configurations to measure (D/E/O4/test-pose optimal among candidates, with
     /// the cell's constraints) and predict the accuracy they give
     Plan(plan::PlanArgs),
+    /// Create a calibration crate for your own arm from its URDF or DH table
+    ///
+    /// Checks the description with the model compiler first (prints the chain, DH table and
+    /// identifiable counts, or the error the build would give), then writes DIR: Cargo.toml
+    /// (path dependencies on this ta40 checkout), src/main.rs (the derive and this command
+    /// line), the description and a README. Then: cd DIR && cargo run --release -- demo
+    New(new::NewArgs),
 }
 
 /// How the simulated arm and its measurements are made.
@@ -580,6 +589,7 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
         Command::Export(a) => commands::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
         Command::Plan(a) => plan::plan::<R>(a),
+        Command::New(a) => new::new_crate(a),
     }
 }
 
