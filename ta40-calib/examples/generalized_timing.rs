@@ -1,5 +1,5 @@
 //! Timing probe of the generalized identification (issue 13): prints iterations, evaluations
-//! and wall times. `cargo run --release -p ta40-calib --example generalized_timing`
+//! and wall times, and the default TA-40's deflection. `cargo run --release -p ta40-calib --example generalized_timing`
 use std::time::Instant;
 use ta40_calib::generalized::{fit, FitOptions};
 use ta40_calib::identify::{identify_with, IdentifyOptions, Method};
@@ -17,6 +17,26 @@ fn main() {
     .with_elastic(ElasticArm::ta40::<Ta40>().unwrap())
     .unwrap();
     let rated = sim.elastic().unwrap().rated_payload;
+    // Full horizontal reach: upper arm vertical (q2 = 90° is forward-horizontal), forearm
+    // stretched along it (q3 = −90°): the deflection of the default TA-40.
+    let arm = sim.elastic().unwrap();
+    for (q2, q3, what) in [
+        (
+            1.5707963267948966,
+            -1.5707963267948966,
+            "full horizontal reach",
+        ),
+        (0.0, 0.0, "zero pose"),
+    ] {
+        let q = [0.0, q2, q3, 0.0, 0.0, 0.0];
+        for pct in [0.0, 50.0, 100.0] {
+            let load = ta40_calib::data::Load::payload(pct / 100.0 * rated);
+            println!(
+                "{what}, payload {pct} %: tool deflection {:.3} mm",
+                1e3 * arm.tool_deflection::<Ta40>(&q, Some(&load))
+            );
+        }
+    }
     let data = sim
         .sample_loaded(1_000, 0, &[0.0, 0.5 * rated, rated])
         .unwrap()

@@ -159,6 +159,20 @@ fn summary<R: ErrorModel>(
     }
     let r: Vec<(&str, &ErrorStats)> = rows.iter().map(|(n, s)| (n.as_str(), s)).collect();
     let _ = write!(t, "{}", stats_table(&r));
+    if let Some(h) = holdout.filter(|h| h.iter().all(|s| s.sigma_position.is_some())) {
+        let ss: f64 = h
+            .iter()
+            .map(|s| 3.0 * s.sigma_position.unwrap_or(0.0).powi(2))
+            .sum();
+        let floor = (ss / h.len().max(1) as f64).sqrt();
+        let _ = writeln!(
+            t,
+            "noise floor of the held-out set (RMS of √3·sigma_p): {:.1} µm; geometric {:.1}×, generalized {:.2}×",
+            floor * 1e6,
+            rows[rows.len() - 2].1.position.rms / floor,
+            rows[rows.len() - 1].1.position.rms / floor
+        );
+    }
     if let Some(h) = holdout {
         let _ = writeln!(t, "held-out, generalized model, by payload:");
         let _ = write!(t, "{}", payload_rows(&ev, h));
