@@ -43,6 +43,19 @@ fn main() {
         .data;
     let t = Instant::now();
     let f = fit(&data, &FitOptions::default()).unwrap();
+    // `generalized_timing N`: only N identifications of the selected model (for CPU time with
+    // /usr/bin/time, whatever the machine's load).
+    if let Some(n) = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse::<usize>().ok())
+    {
+        let params = f.selection.parametrisation.clone();
+        let o = IdentifyOptions::pose();
+        for _ in 0..n {
+            identify_with(&data, &Measurement::Pose, &params, &o, &mut |_| {}).unwrap();
+        }
+        return;
+    }
     println!(
         "fit: {:?}, {} terms",
         t.elapsed(),

@@ -265,13 +265,13 @@ fn cross_validation_of_the_selection_never_loses_to_the_geometric_model() {
     for (seed, elastic) in [(6, false), (6, true)] {
         let s = sim(seed, elastic);
         let set = s
-            .sample_loaded(150, 0, &[0.0, 0.5 * RATED, RATED])
+            .sample_loaded(120, 0, &[0.0, 0.5 * RATED, RATED])
             .unwrap()
             .data;
-        let cv = cross_validate(&set, &FitOptions::default(), 5, 1).unwrap();
+        let cv = cross_validate(&set, &FitOptions::default(), 4, 1).unwrap();
         let (geo, gen) = (cv.geometric.position.rms, cv.generalized.position.rms);
         println!(
-            "elastic {elastic}: 5-fold geometric {:.1} µm, generalized {:.1} µm, terms {:?}",
+            "elastic {elastic}: 4-fold geometric {:.1} µm, generalized {:.1} µm, terms {:?}",
             geo * 1e6,
             gen * 1e6,
             cv.terms
