@@ -104,6 +104,9 @@ fn simulate_calibrate_validate_export_compensate() {
     );
     assert!(geo > 10.0 * gen, "{out}");
     assert!(gen < 35.0, "{out}");
+    let html = std::fs::read_to_string(d.join("cal/report.html")).unwrap();
+    assert!(html.contains("Selected terms") && html.contains("against q6"));
+    assert_eq!(html.matches("<svg").count(), 7, "payload + 6 joints");
     let model = CalibratedModel::read_yaml::<Ta40>(d.join("cal/calibrated.yaml")).unwrap();
     let g = model.generalized.as_ref().expect("terms stored");
     assert!(!g.terms.is_empty());

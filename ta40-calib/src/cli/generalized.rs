@@ -291,9 +291,18 @@ pub(super) fn calibrate<R: ErrorModel>(
         crate::output::write_with(&dir.join("summary.txt"), Overwrite::Never, |w| {
             std::io::Write::write_all(w, text.as_bytes())
         })?;
-        Ok(["calibrated.yaml", "calibrated.urdf", "summary.txt"]
-            .map(PathBuf::from)
-            .to_vec())
+        let html = crate::report::generalized::render(&f, &data, holdout.as_ref())?;
+        crate::output::write_with(&dir.join("report.html"), Overwrite::Never, |w| {
+            std::io::Write::write_all(w, html.as_bytes())
+        })?;
+        Ok([
+            "calibrated.yaml",
+            "calibrated.urdf",
+            "summary.txt",
+            "report.html",
+        ]
+        .map(PathBuf::from)
+        .to_vec())
     };
     let files = write().map_err(|e| relabel(&staging, e))?;
     let dir = staging.commit()?;

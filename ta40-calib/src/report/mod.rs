@@ -21,6 +21,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+pub mod generalized;
 mod plots;
 
 use crate::calibrate::Calibration;

@@ -6,8 +6,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
-type PlotResult = Result<(), Box<dyn std::error::Error>>;
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub(super) type PlotResult = Result<(), Box<dyn std::error::Error>>;
 
 const FONT: &str = "sans-serif";
 /// Before calibration.
@@ -19,7 +19,7 @@ const TRUTH: RGBColor = RGBColor(44, 160, 44);
 
 /// An axis label: at most three decimals, trailing zeros dropped; scientific notation for very
 /// small or very large values.
-fn tick(v: &f64) -> String {
+pub(super) fn tick(v: &f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-3..1e6).contains(&a) {
         return format!("{v:.1e}");
@@ -34,7 +34,7 @@ fn tick(v: &f64) -> String {
 }
 
 /// Renders `draw` into an SVG string of `size` pixels.
-fn svg(size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> PlotResult) -> String {
+pub(super) fn svg(size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> PlotResult) -> String {
     let mut text = String::new();
     let result = {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
