@@ -22,6 +22,7 @@
 //! ```
 
 pub mod elastic;
+pub mod inertial;
 
 use crate::data::{Load, MeasurementSet, Sample};
 use crate::kind::serde_kind;

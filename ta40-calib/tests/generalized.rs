@@ -284,3 +284,17 @@ fn cross_validation_of_the_selection_never_loses_to_the_geometric_model() {
         }
     }
 }
+
+#[test]
+fn urdf_inertials_give_the_elastic_arms_masses() {
+    use ta40_tests::models::Cobot7;
+    let arm = ElasticArm::default_for::<Cobot7>().unwrap();
+    assert_eq!(arm.links.len(), 7);
+    assert!(arm.links.iter().all(|l| l.mass > 0.0), "{:?}", arm.links);
+    // The TA-40 URDF has no <inertial>: the stated assumptions.
+    let ta40 = ElasticArm::default_for::<ta40_tests::models::Ta40Urdf>().unwrap();
+    assert_eq!(ta40.links.iter().map(|l| l.mass).sum::<f64>(), 94.0);
+    // An elastic cobot deflects under its own weight.
+    let q = [0.3, 0.5, 0.0, -1.5, 0.0, 1.8, 0.0];
+    assert!(arm.tool_deflection::<Cobot7>(&q, None) > 1e-5);
+}

@@ -110,13 +110,21 @@ impl ElasticArm {
     }
 
     /// The defaults for `R`: [`Self::ta40`] for a 6-joint arm, else 10 kg per link, joints of
-    /// 2·10⁵ N·m/rad, links of 5·10⁻⁷ rad/(N·m) and a 20 kg rated payload.
+    /// 2·10⁵ N·m/rad, links of 5·10⁻⁷ rad/(N·m) and a 20 kg rated payload; the masses and
+    /// centres of mass are the URDF's `<inertial>` ones when it has any
+    /// ([`super::inertial::link_masses`]).
     pub fn default_for<R: ErrorModel>() -> Result<Self, Error> {
-        if R::DOF == 6 {
-            return Self::ta40::<R>();
-        }
         let n = R::DOF;
-        Self::with_values::<R>(&vec![10.0; n], &vec![2e5; n], &vec![5e-7; n], 20.0)
+        let mut arm = if n == 6 {
+            Self::ta40::<R>()?
+        } else {
+            Self::with_values::<R>(&vec![10.0; n], &vec![2e5; n], &vec![5e-7; n], 20.0)?
+        };
+        if let Some(links) = super::inertial::link_masses::<R>()? {
+            arm.links = links;
+        }
+        arm.check::<R>()?;
+        Ok(arm)
     }
 
     /// Checks lengths and values (finite, ≥ 0) and that `R` has the base errors that joint 1's
