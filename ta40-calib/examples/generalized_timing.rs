@@ -22,8 +22,8 @@ fn main() {
     let arm = sim.elastic().unwrap();
     for (q2, q3, what) in [
         (
-            1.5707963267948966,
-            -1.5707963267948966,
+            std::f64::consts::FRAC_PI_2,
+            -std::f64::consts::FRAC_PI_2,
             "full horizontal reach",
         ),
         (0.0, 0.0, "zero pose"),
