@@ -1,5 +1,5 @@
 //! The generalized identification end to end: the geometric fit, the candidates of the chosen
-//! basis families, their redundancy and selection ([`super::select`]), and the identification of
+//! basis families, their redundancy and selection ([`mod@super::select`]), and the identification of
 //! the selected model with [`crate::identify::identify_with`].
 
 use super::basis::{candidates, Family};

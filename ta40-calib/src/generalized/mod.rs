@@ -16,7 +16,7 @@
 //! `ε*` (`c_kj = Σ_t M_{k,e_t}·c_t`), so the redundancy of the geometric model is respected.
 //!
 //! [`Generalized`] is the [`Parametrisation`] (`depends_on_sample` = true): the unknowns are the
-//! geometric `ε*` followed by one coefficient per term; [`select`] removes the terms that
+//! geometric `ε*` followed by one coefficient per term; [`select()`] removes the terms that
 //! duplicate others (numerical rank) and keeps only those the data supports (significance).
 
 pub mod basis;
