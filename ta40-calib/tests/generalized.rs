@@ -298,3 +298,75 @@ fn urdf_inertials_give_the_elastic_arms_masses() {
     let q = [0.3, 0.5, 0.0, -1.5, 0.0, 1.8, 0.0];
     assert!(arm.tool_deflection::<Cobot7>(&q, None) > 1e-5);
 }
+
+#[test]
+fn off_axis_centres_of_mass_need_the_com_family_and_position_only_works() {
+    // COMs 6 cm off the frame-origin segments (motors on the side of the links).
+    let mut arm = ElasticArm::ta40::<Ta40>().unwrap();
+    for l in &mut arm.links {
+        l.com[1] += 0.06;
+    }
+    let s = Simulator::<Ta40>::new(SimConfig {
+        seed: 7,
+        ..SimConfig::default()
+    })
+    .unwrap()
+    .with_elastic(arm)
+    .unwrap();
+    let train = s
+        .sample_loaded(200, 0, &[0.0, 0.5 * RATED, RATED])
+        .unwrap()
+        .data;
+    let test = s
+        .sample_loaded(200, 1, &[0.0, 0.5 * RATED, 0.75 * RATED, RATED])
+        .unwrap()
+        .data;
+    let floor = noise_floor(&test);
+    let mut rms = Vec::new();
+    for families in [
+        vec![Family::Gravity, Family::Load],
+        vec![Family::Gravity, Family::Load, Family::Com],
+    ] {
+        let f = fit(
+            &train,
+            &FitOptions {
+                families: families.clone(),
+                ..FitOptions::default()
+            },
+        )
+        .unwrap();
+        let r = f.evaluator().unwrap().stats(&test).position.rms;
+        println!(
+            "{families:?}: {} terms, held-out {:.1} µm ({:.2}×)",
+            f.selection.selected.len(),
+            r * 1e6,
+            r / floor
+        );
+        rms.push(r);
+    }
+    assert!(
+        rms[1] <= 1.3 * floor && rms[1] < rms[0],
+        "{rms:?} vs {floor}"
+    );
+    // Position-only identification of the same data.
+    let opts = FitOptions {
+        identify: ta40_calib::IdentifyOptions::position(),
+        families: vec![Family::Gravity, Family::Load, Family::Com],
+        ..FitOptions::default()
+    };
+    let f = fit(&train.positions_only(), &opts).unwrap();
+    let r = f
+        .evaluator()
+        .unwrap()
+        .stats(&test.positions_only())
+        .position
+        .rms;
+    println!(
+        "position only: {} terms, held-out {:.1} µm ({:.2}×)",
+        f.selection.selected.len(),
+        r * 1e6,
+        r / floor
+    );
+    // Position-only (3 rows per pose, half the information): not an acceptance figure.
+    assert!(r <= 1.4 * floor, "{r} vs {floor}");
+}
