@@ -54,9 +54,11 @@
 
 pub mod atomic;
 pub mod calibrate;
+pub mod campaign;
 pub mod cli;
 pub mod data;
 pub mod diagnostics;
+pub mod eliminate;
 mod error;
 pub mod export_urdf;
 pub mod generalized;
@@ -75,6 +77,7 @@ pub mod register;
 pub mod report;
 pub mod residual;
 pub mod robust;
+pub mod setup;
 pub mod simulate;
 pub mod system;
 pub mod transform;

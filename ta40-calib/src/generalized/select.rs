@@ -121,7 +121,7 @@ fn stack<R: ErrorModel>(
     let mut b = DVector::zeros(n);
     for (i, s) in set.iter().enumerate() {
         let model = R::fk_with_errors(&s.q, &eps);
-        let sr = MeasurementKind::<R>::sample_rows(&observation, s, &model, weights);
+        let sr = MeasurementKind::<R>::sample_rows(&observation, s, &model, &[], weights);
         let g = R::independent_jacobian_dyn(observation, &s.q, &eps);
         let ctx = Context::<R>::of(s);
         for (t, (term, dir)) in terms.iter().zip(directions).enumerate() {
