@@ -171,6 +171,52 @@ fn simulate_calibrate_validate_export_compensate() {
 }
 
 #[test]
+fn tracker_frame_data_is_registered() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sim = ["--elastic", "--payload", "0,50,100", "--tracker-frame"];
+    let id = [&["simulate", "--poses", "200", "--out", "id.csv"][..], &sim].concat();
+    ok(&id, d);
+    let ho = [
+        &[
+            "simulate", "--poses", "60", "--stream", "1", "--out", "ho.csv",
+        ][..],
+        &sim,
+    ]
+    .concat();
+    ok(&ho, d);
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "id.csv",
+            "--holdout",
+            "ho.csv",
+            "--register",
+            "--model",
+            "generalized",
+            "--out",
+            "cal",
+        ],
+        d,
+    );
+    let gen = rms(&out, "held-out generalized");
+    assert!(gen < 35.0, "{out}");
+    // validate applies the stored registration to tracker-frame data.
+    let v = ok(
+        &[
+            "validate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--data",
+            "ho.csv",
+        ],
+        d,
+    );
+    assert!((rms(&v, "after") - gen).abs() < 0.05, "{v}");
+}
+
+#[test]
 fn bad_generalized_arguments_are_usage_errors() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

@@ -220,9 +220,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     a: &CalibrateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
-    if a.stream || a.register {
+    if a.stream {
         return Err(CliError::Usage(
-            "--model generalized does not support --stream or --register yet".into(),
+            "--model generalized does not support --stream yet".into(),
         ));
     }
     let t = a.model.select_threshold;
@@ -243,6 +243,16 @@ pub(super) fn calibrate<R: ErrorModel>(
     if !a.no_plausibility {
         crate::plausibility::check_before_registration(&data, &lines)?;
     }
+    // Tracker-frame data: registered to the nominal model (rigid fit of the positions), both
+    // sets expressed in the world frame; the base errors absorb what the fit leaves.
+    let registration = a
+        .register
+        .then(|| crate::register::register(&data))
+        .transpose()?;
+    let (data, holdout) = match &registration {
+        Some(r) => (r.to_world(&data), holdout.map(|h| r.to_world(&h))),
+        None => (data, holdout),
+    };
     let kind = if a.position_only {
         Measurement::Position
     } else {
@@ -264,6 +274,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     pb.finish_and_clear();
     let f = f?;
     let mut model = CalibratedModel::from_identification(&f.identification)?;
+    if let Some(r) = &registration {
+        model = model.with_registration(&r.tracker_from_world);
+    }
     model.generalized = Some(f.model.clone());
     let mut text = summary(&f, &data, holdout.as_ref())?;
     if a.model.folds > 0 {
