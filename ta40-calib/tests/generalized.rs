@@ -370,3 +370,33 @@ fn off_axis_centres_of_mass_need_the_com_family_and_position_only_works() {
     // Position-only (3 rows per pose, half the information): not an acceptance figure.
     assert!(r <= 1.4 * floor, "{r} vs {floor}");
 }
+
+#[test]
+fn too_few_poses_for_the_selection_is_an_error_not_a_panic() {
+    use ta40_calib::generalized::{candidates, select, SelectOptions};
+    use ta40_model::Measurement;
+    let s = sim(8, true);
+    let set = s.sample_loaded(3, 0, &[RATED]).unwrap().data;
+    let terms = candidates::<Ta40>(&[Family::Gravity, Family::Load]);
+    let e = select(
+        &set,
+        Measurement::Pose,
+        &terms,
+        &[0.0; 30],
+        &Default::default(),
+        &SelectOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("18 rows for 30 parameters"), "{e}");
+    let empty = MeasurementSet::<Ta40>::empty(Measurement::Pose);
+    assert!(select(
+        &empty,
+        Measurement::Pose,
+        &terms,
+        &[0.0; 30],
+        &Default::default(),
+        &SelectOptions::default()
+    )
+    .is_err());
+}

@@ -175,6 +175,12 @@ pub fn select<R: ErrorModel>(
     if !(options.threshold.is_finite() && options.threshold > 0.0) {
         return Err(Error::invalid("selection threshold", "must be positive"));
     }
+    crate::redundancy::check(
+        observation,
+        set.len(),
+        set.len() * observation.rows(),
+        geometric.len(),
+    )?;
     let all = Generalized::new::<R>(observation, candidates.to_vec())?;
     // The rank is structural: on the nominal chain, where `J_e·e_t = G_e·M·e_t` holds exactly
     // (at the estimate only to first order in ε, which would hide exact duplicates).
@@ -228,7 +234,7 @@ pub fn select<R: ErrorModel>(
         if norm < options.rank_tolerance {
             let tri = r.view((0, 0), (m, m)).upper_triangle();
             let x = tri.solve_upper_triangular(&coef).unwrap_or(coef);
-            let largest = x.amax();
+            let largest = x.amax().max(f64::MIN_POSITIVE);
             let mut combination: Vec<(String, f64)> = x
                 .iter()
                 .enumerate()
