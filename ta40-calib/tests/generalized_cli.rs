@@ -82,6 +82,10 @@ fn simulate_calibrate_validate_export_compensate() {
     let truth = std::fs::read_to_string(d.join("id.truth.yaml")).unwrap();
     assert!(truth.contains("joint_stiffness"));
 
+    // The geometric model hints at the generalized one.
+    let (code, _, err) = run(&["calibrate", "--data", "id.csv", "--out", "geo"], d);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("try --model generalized"), "{err}");
     let out = ok(
         &[
             "calibrate",

@@ -543,6 +543,13 @@ pub(super) fn calibrate<R: ErrorModel>(
 
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
+    let s0 = c.identification.sigma0;
+    if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
+        tell!(
+            "hint: σ̂ = {s0:.1} on data with a load column: configuration- or load-dependent \
+             errors (deflection)? try --model generalized"
+        );
+    }
     let before = c.training.before.stats.position.rms;
     if a.no_plausibility && !a.register && before > SUSPECT_FRAME_RMS {
         tell!(
