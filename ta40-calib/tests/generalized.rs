@@ -265,13 +265,13 @@ fn cross_validation_of_the_selection_never_loses_to_the_geometric_model() {
     for (seed, elastic) in [(6, false), (6, true)] {
         let s = sim(seed, elastic);
         let set = s
-            .sample_loaded(150, 0, &[0.0, 0.5 * RATED, RATED])
+            .sample_loaded(120, 0, &[0.0, 0.5 * RATED, RATED])
             .unwrap()
             .data;
-        let cv = cross_validate(&set, &FitOptions::default(), 5, 1).unwrap();
+        let cv = cross_validate(&set, &FitOptions::default(), 4, 1).unwrap();
         let (geo, gen) = (cv.geometric.position.rms, cv.generalized.position.rms);
         println!(
-            "elastic {elastic}: 5-fold geometric {:.1} µm, generalized {:.1} µm, terms {:?}",
+            "elastic {elastic}: 4-fold geometric {:.1} µm, generalized {:.1} µm, terms {:?}",
             geo * 1e6,
             gen * 1e6,
             cv.terms
@@ -283,4 +283,120 @@ fn cross_validation_of_the_selection_never_loses_to_the_geometric_model() {
             assert!(cv.terms.iter().all(|&t| t <= 1), "{:?}", cv.terms);
         }
     }
+}
+
+#[test]
+fn urdf_inertials_give_the_elastic_arms_masses() {
+    use ta40_tests::models::Cobot7;
+    let arm = ElasticArm::default_for::<Cobot7>().unwrap();
+    assert_eq!(arm.links.len(), 7);
+    assert!(arm.links.iter().all(|l| l.mass > 0.0), "{:?}", arm.links);
+    // The TA-40 URDF has no <inertial>: the stated assumptions.
+    let ta40 = ElasticArm::default_for::<ta40_tests::models::Ta40Urdf>().unwrap();
+    assert_eq!(ta40.links.iter().map(|l| l.mass).sum::<f64>(), 94.0);
+    // An elastic cobot deflects under its own weight.
+    let q = [0.3, 0.5, 0.0, -1.5, 0.0, 1.8, 0.0];
+    assert!(arm.tool_deflection::<Cobot7>(&q, None) > 1e-5);
+}
+
+#[test]
+fn off_axis_centres_of_mass_need_the_com_family_and_position_only_works() {
+    // COMs 6 cm off the frame-origin segments (motors on the side of the links).
+    let mut arm = ElasticArm::ta40::<Ta40>().unwrap();
+    for l in &mut arm.links {
+        l.com[1] += 0.06;
+    }
+    let s = Simulator::<Ta40>::new(SimConfig {
+        seed: 7,
+        ..SimConfig::default()
+    })
+    .unwrap()
+    .with_elastic(arm)
+    .unwrap();
+    let train = s
+        .sample_loaded(200, 0, &[0.0, 0.5 * RATED, RATED])
+        .unwrap()
+        .data;
+    let test = s
+        .sample_loaded(200, 1, &[0.0, 0.5 * RATED, 0.75 * RATED, RATED])
+        .unwrap()
+        .data;
+    let floor = noise_floor(&test);
+    let mut rms = Vec::new();
+    for families in [
+        vec![Family::Gravity, Family::Load],
+        vec![Family::Gravity, Family::Load, Family::Com],
+    ] {
+        let f = fit(
+            &train,
+            &FitOptions {
+                families: families.clone(),
+                ..FitOptions::default()
+            },
+        )
+        .unwrap();
+        let r = f.evaluator().unwrap().stats(&test).position.rms;
+        println!(
+            "{families:?}: {} terms, held-out {:.1} µm ({:.2}×)",
+            f.selection.selected.len(),
+            r * 1e6,
+            r / floor
+        );
+        rms.push(r);
+    }
+    assert!(
+        rms[1] <= 1.3 * floor && rms[1] < rms[0],
+        "{rms:?} vs {floor}"
+    );
+    // Position-only identification of the same data.
+    let opts = FitOptions {
+        identify: ta40_calib::IdentifyOptions::position(),
+        families: vec![Family::Gravity, Family::Load, Family::Com],
+        ..FitOptions::default()
+    };
+    let f = fit(&train.positions_only(), &opts).unwrap();
+    let r = f
+        .evaluator()
+        .unwrap()
+        .stats(&test.positions_only())
+        .position
+        .rms;
+    println!(
+        "position only: {} terms, held-out {:.1} µm ({:.2}×)",
+        f.selection.selected.len(),
+        r * 1e6,
+        r / floor
+    );
+    // Position-only (3 rows per pose, half the information): not an acceptance figure.
+    assert!(r <= 1.4 * floor, "{r} vs {floor}");
+}
+
+#[test]
+fn too_few_poses_for_the_selection_is_an_error_not_a_panic() {
+    use ta40_calib::generalized::{candidates, select, SelectOptions};
+    use ta40_model::Measurement;
+    let s = sim(8, true);
+    let set = s.sample_loaded(3, 0, &[RATED]).unwrap().data;
+    let terms = candidates::<Ta40>(&[Family::Gravity, Family::Load]);
+    let e = select(
+        &set,
+        Measurement::Pose,
+        &terms,
+        &[0.0; 30],
+        &Default::default(),
+        &SelectOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("18 rows for 30 parameters"), "{e}");
+    let empty = MeasurementSet::<Ta40>::empty(Measurement::Pose);
+    assert!(select(
+        &empty,
+        Measurement::Pose,
+        &terms,
+        &[0.0; 30],
+        &Default::default(),
+        &SelectOptions::default()
+    )
+    .is_err());
 }

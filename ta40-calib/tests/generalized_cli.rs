@@ -82,6 +82,10 @@ fn simulate_calibrate_validate_export_compensate() {
     let truth = std::fs::read_to_string(d.join("id.truth.yaml")).unwrap();
     assert!(truth.contains("joint_stiffness"));
 
+    // The geometric model hints at the generalized one.
+    let (code, _, err) = run(&["calibrate", "--data", "id.csv", "--out", "geo"], d);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("try --model generalized"), "{err}");
     let out = ok(
         &[
             "calibrate",
@@ -104,6 +108,9 @@ fn simulate_calibrate_validate_export_compensate() {
     );
     assert!(geo > 10.0 * gen, "{out}");
     assert!(gen < 35.0, "{out}");
+    let html = std::fs::read_to_string(d.join("cal/report.html")).unwrap();
+    assert!(html.contains("Selected terms") && html.contains("against q6"));
+    assert_eq!(html.matches("<svg").count(), 7, "payload + 6 joints");
     let model = CalibratedModel::read_yaml::<Ta40>(d.join("cal/calibrated.yaml")).unwrap();
     let g = model.generalized.as_ref().expect("terms stored");
     assert!(!g.terms.is_empty());
@@ -165,6 +172,52 @@ fn simulate_calibrate_validate_export_compensate() {
     let a = std::fs::read_to_string(d.join("c.csv")).unwrap();
     let b = std::fs::read_to_string(d.join("c0.csv")).unwrap();
     assert_ne!(a, b);
+}
+
+#[test]
+fn tracker_frame_data_is_registered() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sim = ["--elastic", "--payload", "0,50,100", "--tracker-frame"];
+    let id = [&["simulate", "--poses", "200", "--out", "id.csv"][..], &sim].concat();
+    ok(&id, d);
+    let ho = [
+        &[
+            "simulate", "--poses", "60", "--stream", "1", "--out", "ho.csv",
+        ][..],
+        &sim,
+    ]
+    .concat();
+    ok(&ho, d);
+    let out = ok(
+        &[
+            "calibrate",
+            "--data",
+            "id.csv",
+            "--holdout",
+            "ho.csv",
+            "--register",
+            "--model",
+            "generalized",
+            "--out",
+            "cal",
+        ],
+        d,
+    );
+    let gen = rms(&out, "held-out generalized");
+    assert!(gen < 35.0, "{out}");
+    // validate applies the stored registration to tracker-frame data.
+    let v = ok(
+        &[
+            "validate",
+            "--model",
+            "cal/calibrated.yaml",
+            "--data",
+            "ho.csv",
+        ],
+        d,
+    );
+    assert!((rms(&v, "after") - gen).abs() < 0.05, "{v}");
 }
 
 #[test]

@@ -159,6 +159,20 @@ fn summary<R: ErrorModel>(
     }
     let r: Vec<(&str, &ErrorStats)> = rows.iter().map(|(n, s)| (n.as_str(), s)).collect();
     let _ = write!(t, "{}", stats_table(&r));
+    if let Some(h) = holdout.filter(|h| h.iter().all(|s| s.sigma_position.is_some())) {
+        let ss: f64 = h
+            .iter()
+            .map(|s| 3.0 * s.sigma_position.unwrap_or(0.0).powi(2))
+            .sum();
+        let floor = (ss / h.len().max(1) as f64).sqrt();
+        let _ = writeln!(
+            t,
+            "noise floor of the held-out set (RMS of √3·sigma_p): {:.1} µm; geometric {:.1}×, generalized {:.2}×",
+            floor * 1e6,
+            rows[rows.len() - 2].1.position.rms / floor,
+            rows[rows.len() - 1].1.position.rms / floor
+        );
+    }
     if let Some(h) = holdout {
         let _ = writeln!(t, "held-out, generalized model, by payload:");
         let _ = write!(t, "{}", payload_rows(&ev, h));
@@ -206,9 +220,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     a: &CalibrateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
-    if a.stream || a.register {
+    if a.stream {
         return Err(CliError::Usage(
-            "--model generalized does not support --stream or --register yet".into(),
+            "--model generalized does not support --stream yet".into(),
         ));
     }
     let t = a.model.select_threshold;
@@ -229,6 +243,16 @@ pub(super) fn calibrate<R: ErrorModel>(
     if !a.no_plausibility {
         crate::plausibility::check_before_registration(&data, &lines)?;
     }
+    // Tracker-frame data: registered to the nominal model (rigid fit of the positions), both
+    // sets expressed in the world frame; the base errors absorb what the fit leaves.
+    let registration = a
+        .register
+        .then(|| crate::register::register(&data))
+        .transpose()?;
+    let (data, holdout) = match &registration {
+        Some(r) => (r.to_world(&data), holdout.map(|h| r.to_world(&h))),
+        None => (data, holdout),
+    };
     let kind = if a.position_only {
         Measurement::Position
     } else {
@@ -250,6 +274,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     pb.finish_and_clear();
     let f = f?;
     let mut model = CalibratedModel::from_identification(&f.identification)?;
+    if let Some(r) = &registration {
+        model = model.with_registration(&r.tracker_from_world);
+    }
     model.generalized = Some(f.model.clone());
     let mut text = summary(&f, &data, holdout.as_ref())?;
     if a.model.folds > 0 {
@@ -277,9 +304,18 @@ pub(super) fn calibrate<R: ErrorModel>(
         crate::output::write_with(&dir.join("summary.txt"), Overwrite::Never, |w| {
             std::io::Write::write_all(w, text.as_bytes())
         })?;
-        Ok(["calibrated.yaml", "calibrated.urdf", "summary.txt"]
-            .map(PathBuf::from)
-            .to_vec())
+        let html = crate::report::generalized::render(&f, &data, holdout.as_ref())?;
+        crate::output::write_with(&dir.join("report.html"), Overwrite::Never, |w| {
+            std::io::Write::write_all(w, html.as_bytes())
+        })?;
+        Ok([
+            "calibrated.yaml",
+            "calibrated.urdf",
+            "summary.txt",
+            "report.html",
+        ]
+        .map(PathBuf::from)
+        .to_vec())
     };
     let files = write().map_err(|e| relabel(&staging, e))?;
     let dir = staging.commit()?;
