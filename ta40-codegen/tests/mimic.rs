@@ -36,7 +36,10 @@ fn a_mimic_joint_on_the_chain_is_an_error_at_its_mimic_tag_naming_the_leader() {
     // Line 7 holds the <mimic> tag in every case.
     let (m, line) = err(r#"<mimic joint="nowhere" multiplier="2"/>"#, "tool");
     assert_eq!(line, Some(7), "{m}");
-    assert!(m.contains("`j2` mimics joint `nowhere`, which is not in the file"), "{m}");
+    assert!(
+        m.contains("`j2` mimics joint `nowhere`, which is not in the file"),
+        "{m}"
+    );
 
     let (m, line) = err(r#"<mimic joint="fixed_side"/>"#, "tool");
     assert_eq!(line, Some(7), "{m}");
@@ -45,13 +48,21 @@ fn a_mimic_joint_on_the_chain_is_an_error_at_its_mimic_tag_naming_the_leader() {
     let (m, line) = err(r#"<mimic joint="side"/>"#, "tool");
     assert_eq!(line, Some(7), "{m}");
     assert!(
-        m.contains("mimics joint `side` (line 10), which is not on the chain from `base` to `tool`"),
+        m.contains(
+            "mimics joint `side` (line 10), which is not on the chain from `base` to `tool`"
+        ),
         "{m}"
     );
 
-    let (m, line) = err(r#"<mimic joint="j1" multiplier="-0.5" offset="0.1"/>"#, "tool");
+    let (m, line) = err(
+        r#"<mimic joint="j1" multiplier="-0.5" offset="0.1"/>"#,
+        "tool",
+    );
     assert_eq!(line, Some(7), "{m}");
-    assert!(m.contains("mimics joint `j1` (line 3) on the chain (q_j2 = -0.5·q_j1 + 0.1)"), "{m}");
+    assert!(
+        m.contains("mimics joint `j1` (line 3) on the chain (q_j2 = -0.5·q_j1 + 0.1)"),
+        "{m}"
+    );
     assert!(m.contains("not supported yet"), "{m}");
 }
 
@@ -62,7 +73,10 @@ fn malformed_mimic_tags_are_errors_with_their_line() {
     assert!(m.contains("<mimic> without a `joint` attribute"), "{m}");
     let (m, line) = err(r#"<mimic joint="j1" multiplier="two"/>"#, "tool");
     assert_eq!(line, Some(7), "{m}");
-    assert!(m.contains(r#"<mimic multiplier="two"> is not a finite number"#), "{m}");
+    assert!(
+        m.contains(r#"<mimic multiplier="two"> is not a finite number"#),
+        "{m}"
+    );
 }
 
 #[test]
@@ -87,7 +101,8 @@ fn a_mimic_joint_off_the_chain_does_not_matter() {
     let e = load_urdf("g.urdf", &text, None, Some("right_finger")).unwrap_err();
     assert_eq!(e.line, Some(98), "{e}");
     assert!(
-        e.message.contains("mimics joint `left_finger_joint` (line 84), which is not on the chain"),
+        e.message
+            .contains("mimics joint `left_finger_joint` (line 84), which is not on the chain"),
         "{e}"
     );
 }

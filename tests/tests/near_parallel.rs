@@ -5,7 +5,9 @@
 //! - `fk` against the URDF's own chain (urdf-rs, `ta40_tests::oracle`): ≤ 1e-10 m / rad;
 //! - `fk_with_errors` against central finite differences for `J_e`;
 //! - `J_e ε = G_e ε*` (Eq. 2.5.6) for both kinds on random ε: the elimination through `K_i`;
-//! - the kept counts against the numerical rank of the stacked `J_e` (SVD).
+//! - the kept counts against the numerical rank of the stacked `J_e` (SVD);
+//! - the IK's precomputed calibrated chain (which reads the DH rows at run time) against the
+//!   generated `fk_with_errors`.
 
 use nalgebra::{DMatrix, Isometry3};
 use rand::RngExt;
@@ -154,6 +156,24 @@ fn check<M: ErrorModel>(file: &str, beta: f64, snapped: bool) -> String {
                 worst_red = worst_red.max((vq - f).abs() / big);
             }
         }
+    }
+    // The runtime DH loop of the calibrated IK chain, with random errors.
+    let mut eps = M::Errors::zeros();
+    for v in eps.as_mut() {
+        *v = 1e-3 * r.random_range(-1.0..1.0);
+    }
+    let chain = ta40_model::ik::CalibratedChain::<M>::new(&eps).unwrap();
+    for _ in 0..100 {
+        let q = random_q::<M>(&mut r);
+        let (dp, dr) = pose_error(
+            &matrix(&chain.fk(&q)),
+            &matrix(&M::fk_with_errors(&q, &eps)),
+        );
+        // (1e-10: at 1e-4 rad the exact table has d ≈ 4 km and rounds to ~1e-12 m.)
+        assert!(
+            dp <= 1e-10 && dr <= 1e-12,
+            "{file}: calibrated chain off by {dp:e} m, {dr:e} rad"
+        );
     }
     assert!(
         worst.0 <= 1e-10 && worst.1 <= 1e-10,

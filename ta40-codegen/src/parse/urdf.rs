@@ -185,12 +185,21 @@ fn read(file: &str, text: &str) -> Result<RawRobot, DescError> {
                     None => None,
                     Some(c) => {
                         let leader = c.attribute("joint").ok_or_else(|| {
-                            jerr(c, "<mimic> without a `joint` attribute (the leader's name)".into())
+                            jerr(
+                                c,
+                                "<mimic> without a `joint` attribute (the leader's name)".into(),
+                            )
                         })?;
                         let num = |attr: &str, default: f64| match c.attribute(attr) {
                             None => Ok(default),
                             Some(v) => parse_f64(v).filter(|x| x.is_finite()).ok_or_else(|| {
-                                jerr(c, format!("<mimic {attr}=\"{}\"> is not a finite number", show(v)))
+                                jerr(
+                                    c,
+                                    format!(
+                                        "<mimic {attr}=\"{}\"> is not a finite number",
+                                        show(v)
+                                    ),
+                                )
                             }),
                         };
                         Some(RawMimic {
@@ -423,7 +432,14 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             }
         };
         if let Some(m) = &j.mimic {
-            return Err(mimic_error(file, &robot, &path, j, m, (base.as_str(), tip.as_str())));
+            return Err(mimic_error(
+                file,
+                &robot,
+                &path,
+                j,
+                m,
+                (base.as_str(), tip.as_str()),
+            ));
         }
         let axis = Vector3::from(j.axis);
         if !axis.iter().all(|v| v.is_finite()) {
