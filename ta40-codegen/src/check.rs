@@ -6,7 +6,7 @@
 use crate::attr::Source;
 use crate::convert::SnappedPair;
 use crate::dh::{DhModel, JointKind};
-use crate::error::DescError;
+use crate::error::{show, DescError};
 use std::fmt;
 use std::path::Path;
 
@@ -53,11 +53,12 @@ pub fn check(
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let m = &self.model;
-        writeln!(f, "robot `{}`: {} moving joints", m.name, m.dof())?;
+        // Names as messages show them: control characters escaped, long ones capped.
+        writeln!(f, "robot `{}`: {} moving joints", show(&m.name), m.dof())?;
         if !self.links.is_empty() {
-            let mut chain = self.links[0].clone();
+            let mut chain = show(&self.links[0]);
             for (j, l) in m.joints.iter().zip(&self.links[1..]) {
-                chain += &format!(" —{}→ {l}", j.name);
+                chain += &format!(" —{}→ {}", show(&j.name), show(l));
             }
             writeln!(f, "chain: {chain}")?;
         }
@@ -75,7 +76,7 @@ impl fmt::Display for Report {
             writeln!(
                 f,
                 "{:<20} {:>4} {:>12.6} {:>12.6} {:>12.6} {:>12.6}{}",
-                j.name,
+                show(&j.name),
                 kind,
                 j.theta.to_degrees(),
                 j.d,
@@ -92,7 +93,10 @@ impl fmt::Display for Report {
             writeln!(
                 f,
                 "nearly parallel: `{}` and `{}` within {:.3e} rad (taken as parallel, exact with K_{})",
-                s.joints.0, s.joints.1, s.angle, s.frame
+                show(&s.joints.0),
+                show(&s.joints.1),
+                s.angle,
+                s.frame
             )?;
         }
         writeln!(

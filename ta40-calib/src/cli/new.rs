@@ -181,6 +181,10 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
         .name
         .clone()
         .unwrap_or_else(|| type_name(&report.model.name));
+    // Names echoed into comments and text: control characters escaped (a newline would end a
+    // TOML or Rust comment), long ones capped.
+    let robot = ta40_codegen::error::show(&report.model.name);
+    let shown_file = ta40_codegen::error::show(&file_name);
     let package = package_name(&a.dir);
     let staging = crate::atomic::StagingDir::new(&a.dir)?;
     let root = staging.path().to_path_buf();
@@ -202,7 +206,7 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     write(
         "Cargo.toml",
         &format!(
-            "# Scaffolded by `ta40-calib new` for the arm `{robot}` ({file_name}).\n\
+            "# Scaffolded by `ta40-calib new` for the arm `{robot}` ({shown_file}).\n\
              [package]\nname = {pkg}\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n\
              # The ta40 crates from the checkout at {co}. Without a checkout, a git dependency on\n\
              # the ta40 repository works the same: ta40-model = {{ git = \"…\" }} (and ta40-calib).\n\
@@ -211,7 +215,6 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              # As in the ta40 workspace: optimised dependencies and model compiler in dev builds.\n\
              [profile.dev.package.\"*\"]\nopt-level = 2\n\n\
              [profile.dev.package.ta40-codegen]\nopt-level = 2\n",
-            robot = report.model.name,
             pkg = toml_str(&package),
             co = checkout.display(),
             m = dep("ta40-model"),
@@ -238,7 +241,7 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     write(
         "src/main.rs",
         &format!(
-            "//! Calibration tool for the arm `{robot}`, compiled from `{file_name}` at build time\n\
+            "//! Calibration tool for the arm `{robot}`, compiled from `{shown_file}` at build time\n\
              //! (scaffolded by `ta40-calib new`; `cargo run --release -- --help` lists the commands).\n\n\
              /// The arm: forward kinematics, error model and identifiability proof generated from\n\
              /// the description (the path is relative to this crate's Cargo.toml).\n\
@@ -246,8 +249,6 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              #[robot({attr})]\n\
              pub struct {ty};\n\n\
              fn main() -> std::process::ExitCode {{\n    ta40_calib::cli::run::<{ty}>()\n}}\n",
-            robot = report.model.name.replace(['\n', '\r'], " "),
-            file_name = file_name.replace(['\n', '\r'], " "),
         ),
     )?;
     write(".gitignore", "/target\n")?;
@@ -255,7 +256,7 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
         "README.md",
         &format!(
             "# {package}: calibration of the arm `{robot}`\n\n\
-             Scaffolded by `ta40-calib new` from `{file_name}`. The model is compiled from that file\n\
+             Scaffolded by `ta40-calib new` from `{shown_file}`. The model is compiled from that file\n\
              at build time (edit it and rebuild to change the arm).\n\n\
              ```text\n{report}\n```\n\n\
              ## Next commands\n\n\
@@ -265,7 +266,6 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              cargo run --release -- calibrate --data m.csv --out cal   # your measurements: q1…q{n},x,y,z[,qw,qx,qy,qz]\n\
              cargo run --release -- --help                   # every command\n\
              ```\n",
-            robot = report.model.name,
             n = report.model.dof(),
         ),
     )?;
