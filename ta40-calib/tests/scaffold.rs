@@ -4,9 +4,11 @@
 //! `ta40-tests`, build the crate with cargo and run its `demo`; a description that does not
 //! compile gets the build's own error and no folder.
 //!
-//! The builds share the workspace's target folder (`CARGO_TARGET_DIR`), and the scaffold copies
-//! the workspace's `Cargo.lock`, so only the ta40 crates (once) and each small `main.rs` are
-//! compiled: the first build takes a minute or two, each further one a few seconds.
+//! The builds share one target folder of their own, `<target>/scaffold` (not the workspace's
+//! `<target>/debug`: a second `ta40_model` built there under another workspace root would make
+//! the doctests' crate lookup ambiguous, E0460), kept between runs; the scaffold copies the
+//! workspace's `Cargo.lock`. So the first run compiles the dependencies once (minutes), and
+//! every later build only its small `main.rs` (a few seconds).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -19,10 +21,12 @@ fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// `<workspace target>/scaffold`.
 fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| workspace().join("target"))
+        .join("scaffold")
 }
 
 /// `ta40-calib new` with `args`: (status, stdout, stderr).
