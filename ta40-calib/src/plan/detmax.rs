@@ -430,15 +430,13 @@ pub fn d_optimal(
 ) -> Result<Design, Error> {
     check_count(rows, options.poses)?;
     let mut lds = Vec::with_capacity(options.starts.max(1));
-    let greedy_ld;
-    let mut best: Option<Design>;
     // Start 0: the greedy design over all candidates, improved by exchanges over all.
     let g = greedy(rows, options.poses, sep)?;
-    greedy_ld = log_det(&rows.information(&g)).unwrap_or(f64::NEG_INFINITY);
+    let greedy_ld = log_det(&rows.information(&g)).unwrap_or(f64::NEG_INFINITY);
     let (indices, exchanges) = exchange(rows, &g, sep, options.max_exchanges)?;
     let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
     lds.push(ld);
-    best = Some(Design {
+    let mut best = Some(Design {
         indices,
         log_det: ld,
         exchanges,

@@ -78,7 +78,7 @@ fn gains(
             (0..n)
                 .map(|j| {
                     let xt = rows.view_t(j);
-                    (&b * &xt).component_mul(&xt).sum()
+                    (&b * xt).component_mul(&xt).sum()
                 })
                 .collect()
         }
