@@ -33,6 +33,9 @@ pub const REFRESH: usize = 25;
 /// evenly spread over the set, then polished over all.
 pub const POOL: usize = 10_000;
 
+/// Candidates per matrix product when every `Q_j` is recomputed.
+const CHUNK: usize = 2048;
+
 /// Smallest improvement of `log det M` an exchange must bring.
 pub const MIN_GAIN: f64 = 1e-10;
 
@@ -161,14 +164,22 @@ impl<'a, const K: usize> State<'a, K> {
             Error::Numerical("the design's information matrix is singular".into())
         })?;
         self.minv = chol.inverse();
-        let l = chol.l();
+        // Q_j = Z_jᵀZ_j with Z = L⁻¹·[X_1ᵀ … X_nᵀ]: one matrix product per chunk of
+        // candidates (their blocks are adjacent columns of the buffer).
+        let linv = chol
+            .l()
+            .solve_lower_triangular(&DMatrix::identity(p, p))
+            .ok_or_else(|| Error::Numerical("singular Cholesky factor".into()))?;
         self.q.clear();
         self.q.reserve(self.rows.len());
-        let mut z = Tall::<K>::zeros(p);
-        for j in 0..self.rows.len() {
-            z.copy_from(&self.rows.fixed::<K>(j));
-            l.solve_lower_triangular_mut(&mut z);
-            self.q.push(z.tr_mul(&z));
+        let n = self.rows.len();
+        for start in (0..n).step_by(CHUNK) {
+            let len = CHUNK.min(n - start);
+            let z = &linv * self.rows.chunk_t(start, len);
+            for i in 0..len {
+                let zj = z.fixed_columns::<K>(i * K);
+                self.q.push(zj.tr_mul(&zj));
+            }
         }
         Ok(())
     }
@@ -213,13 +224,32 @@ impl<'a, const K: usize> State<'a, K> {
         }
     }
 
-    /// Every `Q_j` after `M⁻¹ += Σ sign·U S Uᵀ`.
-    fn update_all(&mut self, terms: &[(&Tall<K>, &Block<K>, f64)]) {
+    /// Every `Q_j` after `M⁻¹ += Σ sign·U S Uᵀ`: `Y = X_j U` from the single-precision copy
+    /// of the rows (half the memory traffic of the pass; `Q_j` itself accumulates in double
+    /// precision and is recomputed from the double rows every [`REFRESH`] exchanges), or from
+    /// the double rows while `M` is still dominated by the greedy start's ridge (`precise`),
+    /// where the updates cancel by many orders of magnitude.
+    fn update_all(&mut self, terms: &[(&Tall<K>, &Block<K>, f64)], precise: bool) {
+        if precise {
+            for (j, q) in self.q.iter_mut().enumerate() {
+                let xt = self.rows.fixed::<K>(j);
+                for &(u, s, sign) in terms {
+                    let y = Block::<K>::from_fn(|a, b| xt.column(a).dot(&u.column(b)));
+                    *q += (y * s * y.transpose()) * sign;
+                }
+            }
+            return;
+        }
+        let t32: Vec<(OMatrix<f32, Dyn, Const<K>>, Block<K>, f64)> = terms
+            .iter()
+            .map(|&(u, s, sign)| (u.clone().cast::<f32>(), *s, sign))
+            .collect();
         for (j, q) in self.q.iter_mut().enumerate() {
-            let xt = self.rows.fixed::<K>(j);
-            for &(u, s, sign) in terms {
-                let y = Block::<K>::from_fn(|a, b| xt.column(a).dot(&u.column(b)));
-                *q += (y * s * y.transpose()) * sign;
+            let xt = self.rows.fixed32::<K>(j);
+            for (u, s, sign) in &t32 {
+                let y: Block<K> =
+                    SMatrix::<f32, K, K>::from_fn(|a, b| xt.column(a).dot(&u.column(b))).cast();
+                *q += (y * s * y.transpose()) * *sign;
             }
         }
     }
@@ -264,7 +294,7 @@ impl<'a, const K: usize> State<'a, K> {
             if made % REFRESH == 0 {
                 self.refresh()?;
             } else {
-                self.update_all(&[(&ua, &sa, -1.0), (&ur, &sr, 1.0)]);
+                self.update_all(&[(&ua, &sa, -1.0), (&ur, &sr, 1.0)], false);
             }
         }
         Ok(made)
@@ -274,12 +304,20 @@ impl<'a, const K: usize> State<'a, K> {
     /// `M = δI` (a lazy evaluation after Minoux 1978 re-evaluates nearly every candidate per
     /// step here, as every gain shrinks by a similar factor; the full pass is faster).
     fn greedy(&mut self, n: usize) -> Result<(), Error> {
+        // Once the rows determine every parameter (with a margin), M⁻¹ and Q_j are
+        // recomputed without the ridge's large terms and the passes use the single rows.
+        let full_rank = self.rows.params().div_ceil(K) + 2;
         while self.design.len() < n {
             let Some((a, _)) = self.best_add() else {
                 return Err(separation_error(self.sep, self.design.len(), n));
             };
             let (u, s) = self.add(a, self.q[a]);
-            self.update_all(&[(&u, &s, -1.0)]);
+            let precise = self.design.len() < full_rank;
+            if self.design.len() == full_rank {
+                self.refresh()?;
+            } else {
+                self.update_all(&[(&u, &s, -1.0)], precise);
+            }
         }
         Ok(())
     }

@@ -58,6 +58,7 @@ pub struct CandidateRows {
     p: usize,
     n: usize,
     x: Vec<f64>,
+    x32: Vec<f32>,
     scale: Vec<f64>,
 }
 
@@ -164,7 +165,15 @@ impl CandidateRows {
                 *v /= s;
             }
         }
-        Ok(CandidateRows { k, p, n, x, scale })
+        let x32 = x.iter().map(|&v| v as f32).collect();
+        Ok(CandidateRows {
+            k,
+            p,
+            n,
+            x,
+            x32,
+            scale,
+        })
     }
 
     /// The candidates `idx` (in that order), with this set's column scale.
@@ -177,6 +186,7 @@ impl CandidateRows {
             k: self.k,
             p: self.p,
             n: idx.len(),
+            x32: x.iter().map(|&v| v as f32).collect(),
             x,
             scale: self.scale.clone(),
         }
@@ -222,6 +232,18 @@ impl CandidateRows {
     pub fn fixed<const K: usize>(&self, j: usize) -> MatrixView<'_, f64, Dyn, Const<K>> {
         debug_assert_eq!(K, self.k);
         MatrixView::from_slice_generic(self.block(j), Dyn(self.p), Const::<K>)
+    }
+
+    /// `[X_jᵀ … X_{j+len−1}ᵀ]` (`p × k·len`): adjacent candidates' blocks as one matrix.
+    pub fn chunk_t(&self, j: usize, len: usize) -> DMatrixView<'_, f64> {
+        let s = self.k * self.p;
+        DMatrixView::from_slice(&self.x[j * s..(j + len) * s], self.p, self.k * len)
+    }
+
+    /// `X_jᵀ` in single precision (the exchange's update passes).
+    pub fn fixed32<const K: usize>(&self, j: usize) -> MatrixView<'_, f32, Dyn, Const<K>> {
+        let s = self.k * self.p;
+        MatrixView::from_slice_generic(&self.x32[j * s..(j + 1) * s], Dyn(self.p), Const::<K>)
     }
 
     /// The information matrix `M = Σ X_jᵀX_j` of a design (candidate indices, repeats count).
