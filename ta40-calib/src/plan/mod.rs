@@ -13,6 +13,7 @@
 //! | the recompute-from-scratch reference of the exchange (tests, benchmark) | `naive.rs` |
 //! | the predicted σ, model error and held-out RMS | `predict.rs` |
 //! | the report page | `report.rs` |
+//! | checking a plan by simulation (calibrated model against the truth) | `check.rs` |
 //!
 //! ```
 //! use ta40_calib::plan::{self, PlanOptions};
