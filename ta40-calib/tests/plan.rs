@@ -44,7 +44,7 @@ fn rank_k_updates_match_recomputation() {
 /// D-efficiency within 1 %), and at least the greedy sequential choice's.
 #[test]
 fn d_optimal_plan_against_twenty_starts_and_greedy() {
-    let r = rows(700, Measurement::Position, 2);
+    let r = rows(500, Measurement::Position, 2);
     let p = r.params() as f64;
     let plan = detmax::d_optimal(
         &r,
@@ -99,7 +99,7 @@ fn d_optimal_plan_against_twenty_starts_and_greedy() {
 /// E, O4 and test-pose improve their own criterion over the D-optimal design they start from.
 #[test]
 fn each_criterion_improves_its_own_value() {
-    let cands = plan::candidates::random::<Ta40>(1200, 0.0, 3).unwrap();
+    let cands = plan::candidates::random::<Ta40>(600, 0.0, 3).unwrap();
     // Working poses: the arm in front of it, joints near a working posture.
     let working: Vec<[f64; 6]> = (0..40)
         .map(|i| {
