@@ -65,7 +65,7 @@ fn main() -> Result<(), ta40_calib::Error> {
         for (i, &n) in randoms.iter().enumerate() {
             let data = sim.sample(n, 0)?.data;
             let qs: Vec<_> = data.samples().iter().map(|s| s.q).collect();
-            let eps = check::calibrate_at(&sim, &qs, 0, kind)?;
+            let eps = check::calibrate_data(&data, kind)?;
             acc_rand[i] += check::model_error(&sim, &eps, &fresh) / seeds as f64;
             ho_rand[i].0 += holdout_rms(&heldout, &eps, kind)? / seeds as f64;
             let rows = CandidateRows::build::<Ta40>(&qs, &kind, &options.noise)?;

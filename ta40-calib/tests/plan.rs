@@ -307,7 +307,7 @@ fn prediction_checked_by_simulation() {
         // 30 random poses of the same arm.
         let data = sim.sample(30, 0).unwrap().data;
         let qs: Vec<[f64; 6]> = data.samples().iter().map(|s| s.q).collect();
-        let eps = check::calibrate_at(&sim, &qs, 0, kind).unwrap();
+        let eps = check::calibrate_data(&data, kind).unwrap();
         sim_r += check::model_error(&sim, &eps, &fresh);
         let r = CandidateRows::build::<Ta40>(&qs, &kind, &o.noise).unwrap();
         let all: Vec<usize> = (0..30).collect();

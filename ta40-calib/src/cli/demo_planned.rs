@@ -45,13 +45,8 @@ pub(super) fn comparison<R: ErrorModel>(
     let kind = config.kind;
     let n = planned.configurations.len();
     let fresh = check::fresh::<R>(1000, config.seed);
-    let random: Vec<R::Joints> = sim
-        .sample(n, 0)?
-        .data
-        .samples()
-        .iter()
-        .map(|s| s.q)
-        .collect();
+    let random_data = sim.sample(n, 0)?.data;
+    let random: Vec<R::Joints> = random_data.samples().iter().map(|s| s.q).collect();
     let noise = plan::NoiseSpec {
         noise: config.noise,
         tracker: sim.tracker_origin(),
@@ -78,7 +73,12 @@ pub(super) fn comparison<R: ErrorModel>(
             &planned.prediction,
         ),
     ] {
-        let eps = check::calibrate_at(sim, qs, 0, kind)?;
+        // The random set as sampled (its noise follows its configurations in the stream).
+        let eps = if name == "random" {
+            check::calibrate_data(&random_data, kind)?
+        } else {
+            check::calibrate_at(sim, qs, 0, kind)?
+        };
         let acc = check::model_error(sim, &eps, &fresh);
         let ho = match holdout {
             Some(h) => format!(

@@ -2,6 +2,7 @@
 //! free, over fresh configurations (the accuracy the prediction claims; held-out residuals
 //! are dominated by the tracker's noise and say little about the model).
 
+use crate::data::MeasurementSet;
 use crate::identify::{identify, IdentifyOptions};
 use crate::simulate::{random_configuration, rng, Simulator};
 use crate::Error;
@@ -31,16 +32,28 @@ pub fn model_error<R: ErrorModel>(sim: &Simulator<R>, model: &R::Errors, qs: &[R
 
 /// Measures `qs` with the simulator (data set `stream`), identifies `kind`'s errors and
 /// returns the calibrated full error vector.
+///
+/// `qs` must not come from [`Simulator::sample`] with the same `stream`: `measure` draws its
+/// noise from the start of the stream, which is where `sample` drew those configurations, so
+/// the noise would be a function of the configurations. Calibrate such a set with
+/// [`calibrate_data`] on the sampled data instead.
 pub fn calibrate_at<R: ErrorModel>(
     sim: &Simulator<R>,
     qs: &[R::Joints],
     stream: u64,
     kind: Measurement,
 ) -> Result<R::Errors, Error> {
-    let data = sim.measure(qs, stream)?.data;
+    calibrate_data(&sim.measure(qs, stream)?.data, kind)
+}
+
+/// Identifies `kind`'s errors from measured data; the calibrated full error vector.
+pub fn calibrate_data<R: ErrorModel>(
+    data: &MeasurementSet<R>,
+    kind: Measurement,
+) -> Result<R::Errors, Error> {
     let options = match kind {
         Measurement::Pose => IdentifyOptions::pose(),
         Measurement::Position => IdentifyOptions::position(),
     };
-    identify(&data, &options)?.errors()
+    identify(data, &options)?.errors()
 }
