@@ -133,7 +133,7 @@ fn plan_from_a_candidate_file_with_test_pose_and_pose_kind() {
     assert_eq!(code, 0, "{out}{err}");
     assert!(
         out.contains(
-            "10 pose poses planned (criterion test-pose) from the configurations of cands.csv"
+            "10 pose poses planned (criterion test-pose) from the 40 configurations of cands.csv"
         ),
         "{out}"
     );

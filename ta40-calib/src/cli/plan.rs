@@ -235,10 +235,11 @@ pub fn plan<R: ErrorModel>(a: &PlanArgs) -> Result<(), CliError> {
         KindArg::Position => Measurement::Position,
     };
     let (candidates, source) = match &a.candidates_csv {
-        Some(f) => (
-            plan::candidates::read::<R>(f)?,
-            format!("{} configurations of {}", "the", f.display()),
-        ),
+        Some(f) => {
+            let qs = plan::candidates::read::<R>(f)?;
+            let source = format!("the {} configurations of {}", qs.len(), f.display());
+            (qs, source)
+        }
         None => {
             if a.candidates == 0 {
                 return Err(CliError::Usage("--candidates must be at least 1".into()));
