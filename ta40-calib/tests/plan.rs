@@ -332,3 +332,84 @@ fn prediction_checked_by_simulation() {
         sim_r / 6e-6
     );
 }
+
+/// A truth the error model did not make: the TA-40's DH table with every θ⁰, d, a and α
+/// perturbed (σ 1 mm / 1 mrad), the base and tool offset perturbed, evaluated by the tests
+/// crate's plain product of elementary DH factors. 30 planned position poses "measured" on it
+/// with the tracker noise model; the calibrated model against that truth over 1,000 fresh
+/// noise-free poses matches the prediction within 15 % (mean over seeds).
+#[test]
+fn prediction_holds_for_a_perturbed_dh_truth() {
+    use rand_distr::{Distribution, StandardNormal};
+    use ta40_calib::data::Sample;
+    use ta40_calib::MeasurementSet;
+    use ta40_tests::oracle::{dh::dh_product, mat};
+    let noise = NoiseSpec::tracker_default();
+    let (mut sim, mut pred) = (0.0, 0.0);
+    let seeds = 12;
+    for seed in 1..=seeds {
+        let mut r = ta40_calib::simulate::rng(seed, 77);
+        let mut n = || -> f64 { 1e-3 * Distribution::<f64>::sample(&StandardNormal, &mut r) };
+        let rows: Vec<_> = Ta40::dh()
+            .iter()
+            .map(|row| {
+                let mut row = *row;
+                row.theta += n();
+                row.d += n();
+                row.a += n();
+                row.alpha += n();
+                row
+            })
+            .collect();
+        let base = Ta40::base().to_homogeneous()
+            * mat::translation(n(), n(), n())
+            * mat::rx(n())
+            * mat::ry(n())
+            * mat::rz(n());
+        let tool = Ta40::tool().to_homogeneous() * mat::translation(n(), n(), n());
+        let truth = |q: &[f64; 6]| -> Vector3<f64> {
+            dh_product(&rows, &base, &tool, q)
+                .fixed_view::<3, 1>(0, 3)
+                .into_owned()
+        };
+        let cands = plan::candidates::random::<Ta40>(2000, 0.0, seed).unwrap();
+        let o = PlanOptions {
+            poses: 30,
+            seed,
+            starts: 1,
+            ..PlanOptions::default()
+        };
+        let p = plan::plan::<Ta40>(cands, &Measurement::Position, None, &o).unwrap();
+        let mut noise_rng = ta40_calib::simulate::rng(seed, 78);
+        let samples: Vec<Sample<Ta40>> = p
+            .configurations
+            .iter()
+            .map(|q| {
+                let t = truth(q);
+                let (sp, _) = noise.sigmas(&t);
+                let e = Vector3::from_fn(|_, _| {
+                    sp * Distribution::<f64>::sample(&StandardNormal, &mut noise_rng)
+                });
+                let mut s = Sample::position(*q, t + e);
+                s.sigma_position = Some(sp);
+                s
+            })
+            .collect();
+        let data = MeasurementSet::new(Measurement::Position, samples).unwrap();
+        let eps = check::calibrate_data(&data, Measurement::Position).unwrap();
+        let fresh = check::fresh::<Ta40>(1000, seed);
+        let ss: f64 = fresh
+            .iter()
+            .map(|q| (truth(q) - Ta40::fk_with_errors(q, &eps).translation.vector).norm_squared())
+            .sum();
+        sim += (ss / 1000.0).sqrt();
+        pred += p.prediction.random_rms;
+    }
+    let ratio = pred / sim;
+    eprintln!("perturbed DH truth: predicted/simulated = {ratio:.3} over {seeds} seeds");
+    assert!(
+        (0.85..=1.15).contains(&ratio),
+        "predicted/simulated = {ratio} ({} µm simulated)",
+        sim / seeds as f64 * 1e6
+    );
+}
