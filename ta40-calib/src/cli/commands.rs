@@ -355,8 +355,13 @@ pub(super) fn simulate<R: ErrorModel>(
             return Err(Error::OutputExists(p.clone()).into());
         }
     }
-    let sim = Simulator::<R>::new(a.sim.config())?;
-    let s = simulate_set(&sim, a.poses, a.stream, "", progress)?;
+    let (sim, payloads) =
+        super::generalized::simulator(Simulator::<R>::new(a.sim.config())?, &a.elastic)?;
+    let s = if a.elastic.elastic || !payloads.is_empty() {
+        super::generalized::sample(&sim, a.poses, a.stream, &payloads)?
+    } else {
+        simulate_set(&sim, a.poses, a.stream, "", progress)?
+    };
     let truth = ground_truth(&sim, &s, progress)?;
     // Both or neither: each file is written atomically, and the CSV is removed again when the
     // ground truth cannot be written.
@@ -424,16 +429,19 @@ fn calibrate_streamed<R: ErrorModel>(
         .map(|h| open_source::<R>(h, &a.units))
         .transpose()?;
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
-    if !a.no_plausibility {
+    if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
         }
     }
+    let (campaign, params) = a.setup.build()?;
     let options = CalibrationOptions {
         identify: IdentifyOptions { kind, ..identify },
         register: a.register,
         exclude_outliers: a.solver.exclude_outliers,
         plausibility: !a.no_plausibility,
+        campaign,
+        params,
         ..CalibrationOptions::default()
     };
     let pb = progress.iterations(options.identify.max_iterations);
@@ -476,6 +484,9 @@ pub(super) fn calibrate<R: ErrorModel>(
     progress: Progress,
 ) -> Result<(), CliError> {
     check_out_dir(&a.out)?;
+    if a.model.model == super::ModelKind::Generalized {
+        return super::generalized::calibrate::<R>(a, progress);
+    }
     if streams(a) {
         let identify = identify_options(Measurement::Pose, &a.solver)?;
         return calibrate_streamed::<R>(a, identify, progress);
@@ -490,8 +501,9 @@ pub(super) fn calibrate<R: ErrorModel>(
         None => (None, Vec::new()),
     };
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
+    let (campaign, params) = a.setup.build()?;
     check_out_dir(&a.out)?;
-    if !a.no_plausibility {
+    if !a.no_plausibility && campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &holdout_lines)
@@ -505,6 +517,8 @@ pub(super) fn calibrate<R: ErrorModel>(
         plausibility: !a.no_plausibility,
         lines,
         holdout_lines,
+        campaign,
+        params,
     };
     let c =
         calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
@@ -544,6 +558,14 @@ pub(super) fn calibrate<R: ErrorModel>(
     Ok(())
 }
 
+/// A model with a run-time setup used on data its campaign gives no kind for.
+fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
+    CliError::Input(format!(
+        "the model was calibrated with {} but the data holds no readings of that kind",
+        setup.kind
+    ))
+}
+
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
     let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
@@ -551,11 +573,51 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         // The model was identified from tracker data registered with this transform.
         set = set.transformed(&reg.to_isometry().inverse());
     }
-    let kind = match (model.kind, set.kind()) {
-        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+    let kind = match (model.kind, set.kind(), &model.setup) {
+        (Measurement::Pose, Measurement::Pose, None) => Measurement::Pose,
         _ => Measurement::Position,
     };
-    let c = compare(&set, kind, &model.full_errors::<R>()?)?;
+    if model.generalized.is_some() {
+        let table = super::generalized::validate::<R>(&model, &set)?;
+        say!(
+            "{}: {} model with {} generalized terms on {} ({} poses)",
+            R::NAME,
+            crate::kind::kind_name(model.kind),
+            model.generalized.as_ref().map_or(0, |g| g.terms.len()),
+            a.data.display(),
+            set.len()
+        );
+        super::console::out(format_args!("{table}"));
+        return Ok(());
+    }
+    let eps = model.full_errors::<R>()?;
+    let c = match &model.setup {
+        None => compare(&set, kind, &eps)?,
+        Some(setup) => {
+            // Before: the nominal arm with the campaign as given; after: both calibrated.
+            let kinds = [&setup.nominal, &setup.calibrated]
+                .map(|c| c.kind::<R>(&set).map(|k| k.ok_or_else(|| no_setup(setup))));
+            let [before, after] = kinds;
+            let (before, after) = (before??, after??);
+            let zero = <R::Errors as ta40_model::FixedVector>::zeros();
+            let b = crate::validate::compare_kind(
+                &set,
+                before.as_kind::<R>(),
+                (&zero, &[]),
+                (&zero, &[]),
+                true,
+            )?;
+            let mut c = crate::validate::compare_kind(
+                &set,
+                after.as_kind::<R>(),
+                (&eps, &[]),
+                (&eps, &[]),
+                true,
+            )?;
+            c.before = b.before;
+            c
+        }
+    };
     if let Some(p) = &a.residuals {
         c.write_csv(p, Overwrite::Never)?;
     }
@@ -596,6 +658,13 @@ pub(super) fn export<R: ErrorModel>(a: &ExportArgs) -> Result<(), CliError> {
     );
     if let Some(t) = &u.added_tip {
         say!("the calibrated tool frame is the added link {t}");
+    }
+    if let Some(g) = &model.generalized {
+        say!(
+            "the model's {} configuration- and load-dependent terms are not in the URDF (it holds \
+             the geometric part only); evaluate them from the YAML",
+            g.terms.len()
+        );
     }
     Ok(())
 }

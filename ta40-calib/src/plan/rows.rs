@@ -79,7 +79,7 @@ pub fn weighted_rows<R: ErrorModel>(
     };
     s.sigma_position = Some(sp);
     s.sigma_orientation = obs.has_orientation().then_some(sr);
-    let rows = kind.sample_rows(&s, &t, &Weights::default());
+    let rows = kind.sample_rows(&s, &t, &[], &Weights::default());
     let (gp, gq);
     let g: &[f64] = match obs {
         Measurement::Pose => {
