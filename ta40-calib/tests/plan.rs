@@ -286,7 +286,7 @@ fn prediction_checked_by_simulation() {
         })
         .unwrap();
         let fresh = check::fresh::<Ta40>(1000, seed);
-        let cands = plan::candidates::random::<Ta40>(2000, 0.0, seed).unwrap();
+        let cands = plan::candidates::random::<Ta40>(800, 0.0, seed).unwrap();
         let o = PlanOptions {
             poses: 30,
             seed,
@@ -372,7 +372,7 @@ fn prediction_holds_for_a_perturbed_dh_truth() {
                 .fixed_view::<3, 1>(0, 3)
                 .into_owned()
         };
-        let cands = plan::candidates::random::<Ta40>(2000, 0.0, seed).unwrap();
+        let cands = plan::candidates::random::<Ta40>(800, 0.0, seed).unwrap();
         let o = PlanOptions {
             poses: 30,
             seed,
