@@ -12,15 +12,18 @@ use crate::pieper::Rigid;
 pub enum IkFamily {
     /// Axes 4, 5, 6 meet in one point (Pieper; closed form, generated).
     SphericalWristEnd,
-    /// Axes 1, 2, 3 meet in one point (closed form by inverting the chain; not yet generated).
+    /// Axes 1, 2, 3 meet in one point (closed form: Pieper on the chain read backwards; generated).
     SphericalWristStart,
     /// Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR3/5/10/16 type; closed form, generated).
     ThreeParallelUr,
-    /// Three consecutive parallel axes in another arrangement (closed form; not yet generated).
+    /// Three consecutive parallel axes in another arrangement (closed form not yet generated; the
+    /// 1D search when axes 4, 5 or 2, 3 intersect).
     ThreeParallel,
-    /// Two consecutive parallel axes (IK-Geo: a 1D search; not yet generated).
+    /// Two consecutive parallel axes (IK-Geo: a 1D search; generated when axes 4, 5 or 2, 3
+    /// intersect).
     TwoParallel,
-    /// Two consecutive intersecting axes (IK-Geo: a 1D search; not yet generated).
+    /// Two consecutive intersecting axes (IK-Geo: a 1D search; generated when the pair is 4, 5
+    /// or 2, 3).
     TwoIntersecting,
     /// No special axes (IK-Geo: a 2D search; not yet generated).
     General,
@@ -92,4 +95,20 @@ pub struct ThreeParallelParams {
     pub tolerance: f64,
     /// The arm's characteristic length (m): the largest |a_i|, |d_i|.
     pub length: f64,
+}
+
+/// The constants of the 1D-search IK of a 6R arm whose axes 4 and 5 intersect (`a4 = 0`,
+/// `sin α4 ≠ 0`) but whose wrist is not spherical (axis 6 misses the intersection: an offset
+/// wrist, or any two-parallel / two-intersecting arm with that pair), as the compiler decides
+/// them (see `ta40_model`'s `search1d` solver for the method: Elias & Wen's IK-Geo 1D search).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search1dParams {
+    /// DH constants of joints 1–6, `B⁻¹`, `T_tool⁻¹`, Pieper's case of the position sub-problem
+    /// of joints 1–3 (its `wrist_in_6` is unused) and the accepted position residual (m).
+    pub arm: crate::pieper::PieperParams,
+    /// The intersection of axes 4 and 5 (origin of DH frame 4) in DH frame 5:
+    /// `Rx(−α5)·(−a5, 0, −d5)`.
+    pub wrist_in_5: [f64; 3],
+    /// Samples of θ6 over one turn for the sign changes of the residual.
+    pub samples: usize,
 }

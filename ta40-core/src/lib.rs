@@ -33,7 +33,7 @@ pub mod rng;
 
 pub use error_id::{ErrorComponent, ErrorId};
 pub use error_transform::{error_transform, exp_and_left_jacobian, left_jacobian};
-pub use ik_family::{IkFamily, ThreeParallelParams};
+pub use ik_family::{IkFamily, Search1dParams, ThreeParallelParams};
 pub use joint::JointKind;
 pub use measurement::Measurement;
 pub use pieper::{PieperCase, PieperParams, Rigid};

@@ -40,10 +40,13 @@ pub use ta40_core::{
 #[doc(hidden)]
 pub mod __private {
     pub use crate::ik::pieper::solve as pieper_solve;
+    pub use crate::ik::reversed::solve as reversed_pieper_solve;
+    pub use crate::ik::reversed::solve_search1d as search1d_reversed_solve;
+    pub use crate::ik::search1d::solve as search1d_solve;
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
     pub use crate::pose::{pose_from_columns, sin_cos};
     pub use ta40_core::exp_and_left_jacobian;
-    pub use ta40_core::ik_family::ThreeParallelParams;
+    pub use ta40_core::ik_family::{Search1dParams, ThreeParallelParams};
     pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 }
 

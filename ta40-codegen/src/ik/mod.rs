@@ -22,6 +22,8 @@ use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 use ta40_core::ThreeParallelParams;
 
 pub mod family;
+pub mod reversed;
+pub mod search1d;
 pub use family::{classify, Classification, IkFamily};
 
 /// Lengths below this (m) count as zero in Pieper's test.
@@ -252,7 +254,7 @@ fn is_identity(t: &Isometry3<f64>) -> bool {
     t.translation.vector.norm() <= 1e-15 && t.rotation.angle() <= 1e-15
 }
 
-fn arr(v: &[f64]) -> TokenStream {
+pub(crate) fn arr(v: &[f64]) -> TokenStream {
     let v = v.iter().map(|&x| lit(x));
     quote!([#(#v),*])
 }
@@ -278,12 +280,16 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
     };
     let solver = match c.family {
         IkFamily::SphericalWristEnd => pieper(m).map(|p| pieper_solver(&p)),
+        IkFamily::SphericalWristStart => reversed::wrist_start(m),
         IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
-        f => Err(format!(
-            "its IK family is {} ({}); a generated solver for it is not implemented yet",
-            f.name(),
-            c.reason
-        )),
+        IkFamily::NotSixR => Err(c.reason.clone()),
+        f => search1d::solver(m).map_err(|e| {
+            format!(
+                "its IK family is {} ({}); no closed form is generated for it and {e}",
+                f.name(),
+                c.reason
+            )
+        }),
     };
     match solver {
         Ok((doc, params)) => quote! {
@@ -354,41 +360,14 @@ fn family_tokens(f: IkFamily) -> TokenStream {
 
 /// The doc line of `HAS_ANALYTIC_IK` and the `IK_PARAMS` + `ik_all` items of Pieper's solver.
 fn pieper_solver(p: &PieperParams) -> (String, TokenStream) {
-    let case = match p.case {
-        PieperCase::General => quote!(General),
-        PieperCase::A1Zero => quote!(A1Zero),
-        PieperCase::SinAlpha1Zero => quote!(SinAlpha1Zero),
-    };
     let how = p.case.explanation();
     let doc = format!(
         "Analytic IK is generated: the axes of joints 4, 5, 6 meet in one point (spherical wrist, \
          Pieper's condition); {how}; up to 8 solutions from [`Self::ik_all`]."
     );
-    let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
-    let ow = p.orthogonal_wrist;
-    let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
-    let (bid, tid) = (p.base_identity, p.tool_identity);
-    let w6 = arr(&p.wrist_in_6);
-    let tol = lit(p.tolerance);
+    let params = pieper_params_tokens(p);
     let items = quote! {
-        /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`,
-        /// the wrist centre in DH frame 6, Pieper's case).
-        pub const IK_PARAMS: ::ta40_model::__private::PieperParams =
-            ::ta40_model::__private::PieperParams {
-                case: ::ta40_model::__private::PieperCase::#case,
-                theta0: #t0,
-                d: #d,
-                a: #a,
-                ca: #ca,
-                sa: #sa,
-                orthogonal_wrist: #ow,
-                base_inv: #bi,
-                base_identity: #bid,
-                tool_inv: #ti,
-                tool_identity: #tid,
-                wrist_in_6: #w6,
-                tolerance: #tol,
-            };
+        #params
 
         /// All IK solutions for the world tool pose `target` (at most 8): inside the
         /// joint limits (revolute angles shifted by 2π when that fits; the shift
@@ -404,6 +383,49 @@ fn pieper_solver(p: &PieperParams) -> (String, TokenStream) {
         }
     };
     (doc, items)
+}
+
+/// The `IK_PARAMS` const of Pieper's solver (the arm's or, for a wrist at the start, the
+/// reversed arm's constants).
+pub(crate) fn pieper_params_tokens(p: &PieperParams) -> TokenStream {
+    let v = pieper_params_value(p);
+    quote! {
+        /// Constants of the generated analytic IK (DH of joints 1–6, `B⁻¹`, `T_tool⁻¹`,
+        /// the wrist centre in DH frame 6, Pieper's case).
+        pub const IK_PARAMS: ::ta40_model::__private::PieperParams = #v;
+    }
+}
+
+/// A `PieperParams` value expression.
+pub(crate) fn pieper_params_value(p: &PieperParams) -> TokenStream {
+    let case = match p.case {
+        PieperCase::General => quote!(General),
+        PieperCase::A1Zero => quote!(A1Zero),
+        PieperCase::SinAlpha1Zero => quote!(SinAlpha1Zero),
+    };
+    let (t0, d, a, ca, sa) = (arr(&p.theta0), arr(&p.d), arr(&p.a), arr(&p.ca), arr(&p.sa));
+    let ow = p.orthogonal_wrist;
+    let (bi, ti) = (rigid_tokens(&p.base_inv), rigid_tokens(&p.tool_inv));
+    let (bid, tid) = (p.base_identity, p.tool_identity);
+    let w6 = arr(&p.wrist_in_6);
+    let tol = lit(p.tolerance);
+    quote! {
+        ::ta40_model::__private::PieperParams {
+            case: ::ta40_model::__private::PieperCase::#case,
+            theta0: #t0,
+            d: #d,
+            a: #a,
+            ca: #ca,
+            sa: #sa,
+            orthogonal_wrist: #ow,
+            base_inv: #bi,
+            base_identity: #bid,
+            tool_inv: #ti,
+            tool_identity: #tid,
+            wrist_in_6: #w6,
+            tolerance: #tol,
+        }
+    }
 }
 
 /// The doc line of `HAS_ANALYTIC_IK` and the `IK_PARAMS` + `ik_all` items of the UR-type solver.

@@ -35,6 +35,8 @@ mod kernels;
 mod numerical;
 pub(crate) mod pieper;
 pub mod poly;
+pub(crate) mod reversed;
+pub(crate) mod search1d;
 mod solutions;
 pub(crate) mod three_parallel;
 
@@ -42,7 +44,7 @@ pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, Calibr
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
 pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
-pub use ta40_core::ik_family::{IkFamily, ThreeParallelParams};
+pub use ta40_core::ik_family::{IkFamily, Search1dParams, ThreeParallelParams};
 pub use ta40_core::pieper::{PieperCase, PieperParams};
 
 use crate::Robot;

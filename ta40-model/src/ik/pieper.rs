@@ -280,6 +280,105 @@ pub fn solve(
     out
 }
 
+/// The position sub-problem alone (for the 1D-search solver, [`super::search1d`]): the angles
+/// (θ1, θ2, θ3), not joint values, that put the point at DH frame 4's origin at `p′`
+/// (`w − d1 ẑ0`), at most 8; generic poses only (a θ that is free at a singularity, or a
+/// residual above `k.tolerance` after refinement, drops the candidate).
+#[inline(always)]
+pub(crate) fn arm_candidates(k: &PieperParams, pp: &[f64; 3], out: &mut [[f64; 3]; 8]) -> usize {
+    let r2 = pp[0] * pp[0] + pp[1] * pp[1] + pp[2] * pp[2];
+    let z = pp[2];
+    let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
+    let (g, f) = g_coefficients(k);
+    let mut th3 = [(0.0, 1.0, 0.0); super::poly::TRIG_ROOTS];
+    let n3 = match k.case {
+        PieperCase::General => {
+            let l1 = [r2 - f[0], -f[1], -f[2]];
+            let l2 = [z - ca1 * g[2][0], -ca1 * g[2][1], -ca1 * g[2][2]];
+            let g3s = sq(&g[2]);
+            let (s1, s2) = (sq(&l1), sq(&l2));
+            let (wa, wb, wc) = (sa1 * sa1, 4.0 * a1 * a1, 4.0 * a1 * a1 * sa1 * sa1);
+            let h = [f[0] - a1 * a1, f[1], f[2], 0.0, 0.0, 0.0];
+            let mut p = [0.0; 6];
+            for i in 0..6 {
+                p[i] = wa * s1[i] + wb * s2[i] - wc * (h[i] - g3s[i]);
+            }
+            let (r, n) = super::poly::trig_roots_cs(&p);
+            th3 = r;
+            n
+        }
+        PieperCase::A1Zero | PieperCase::SinAlpha1Zero => {
+            let (r, n) = if k.case == PieperCase::A1Zero {
+                super::poly::trig_linear(f[1], f[2], r2 - f[0])
+            } else {
+                super::poly::trig_linear(g[2][1], g[2][2], z / ca1 - g[2][0])
+            };
+            for i in 0..n {
+                let (s, c) = r[i].sin_cos();
+                th3[i] = (r[i], c, s);
+            }
+            n
+        }
+    };
+    let mut n_out = 0;
+    for &(t3, c3, s3) in &th3[..n3] {
+        let g1 = ev(&g[0], c3, s3);
+        let g2 = ev(&g[1], c3, s3);
+        let g3 = ev(&g[2], c3, s3);
+        let mut cs2 = [(1.0, 0.0); 2];
+        let n2 = match k.case {
+            PieperCase::General => {
+                if g1 * g1 + g2 * g2 < TINY2 {
+                    continue;
+                }
+                let aa = (r2 - ev(&f, c3, s3)) / (2.0 * a1);
+                let bz = (z - ca1 * g3) / sa1;
+                cs2[0] = unit(g1 * aa + g2 * bz, g1 * bz - g2 * aa);
+                1
+            }
+            PieperCase::A1Zero | PieperCase::SinAlpha1Zero => {
+                let (ca, cb, rhs) = if k.case == PieperCase::A1Zero {
+                    (g2, g1, (z - ca1 * g3) / sa1)
+                } else {
+                    (g1, -g2, (r2 - ev(&f, c3, s3)) / (2.0 * a1))
+                };
+                if ca * ca + cb * cb < TINY2 {
+                    continue;
+                }
+                let (r, n) = super::poly::trig_linear(ca, cb, rhs);
+                for i in 0..n {
+                    cs2[i] = r[i].sin_cos().swap();
+                }
+                n
+            }
+        };
+        for &(c2, s2) in &cs2[..n2] {
+            let h1 = c2 * g1 - s2 * g2;
+            let h2 = s2 * g1 + c2 * g2;
+            let kx = h1 + a1;
+            let ky = ca1 * h2 - sa1 * g3;
+            if kx * kx + ky * ky < TINY2 {
+                continue;
+            }
+            let (c1, s1) = unit(kx * pp[0] + ky * pp[1], kx * pp[1] - ky * pp[0]);
+            let mut th = [angle(c1, s1), angle(c2, s2), t3];
+            let ex = c1 * kx - s1 * ky - pp[0];
+            let ey = s1 * kx + c1 * ky - pp[1];
+            let ez = sa1 * h2 + ca1 * g3 - pp[2];
+            let mut res = (ex * ex + ey * ey + ez * ez).sqrt();
+            if res > REFINE_ABOVE {
+                res = refine_arm(k, pp, &mut th);
+            }
+            if res.is_nan() || res > k.tolerance || n_out == out.len() {
+                continue;
+            }
+            out[n_out] = th;
+            n_out += 1;
+        }
+    }
+    n_out
+}
+
 /// The value inside the joint's limits nearest to `q` (a revolute angle may shift by 2π).
 fn nearest_in_limits(j: &JointSpec, q: f64) -> f64 {
     let Some((lo, hi)) = j.limits else {

@@ -9,17 +9,17 @@ use ta40_model::nalgebra::Matrix6;
 
 /// Smallest singular value of the 6×6 geometric Jacobian at `q` (m or rad per rad): the
 /// singularity measure of the misses.
-fn sigma_min<R: Robot<Joints = [f64; 6]>>(q: &[f64; 6]) -> f64 {
+pub(super) fn sigma_min<R: Robot<Joints = [f64; 6]>>(q: &[f64; 6]) -> f64 {
     let (_, j) = geometric_jacobian::<R>(q);
     let m = Matrix6::from_fn(|r, c| j.cols[c][r]);
     m.singular_values().min()
 }
 
-struct Stats {
-    poses: usize,
-    solutions: usize,
-    worst: f64,
-    misses: Vec<(usize, f64)>,
+pub(super) struct Stats {
+    pub(super) poses: usize,
+    pub(super) solutions: usize,
+    pub(super) worst: f64,
+    pub(super) misses: Vec<(usize, f64)>,
 }
 
 /// `count` random configurations inside the limits: every solution within the limits and
@@ -67,7 +67,7 @@ fn round_trip<R: AnalyticIk<Joints = [f64; 6]>>(count: usize, seed: u64) -> Stat
     s
 }
 
-fn report<R: AnalyticIk<Joints = [f64; 6]>>(s: &Stats) {
+pub(super) fn report<R: AnalyticIk<Joints = [f64; 6]>>(s: &Stats) {
     println!(
         "{}: {} poses, {:.3} solutions on average, worst FK(IK(x)) {:.2e}, q found in {:.3} %, misses (pose, σ_min): {:?}",
         R::NAME,

@@ -51,6 +51,10 @@ struct Ur10BaseTool;
 #[robot(dh = "tests/ik_three_parallel_skew.dh.yaml")]
 struct ThreeParallelSkew;
 
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_wrist_start.dh.yaml")]
+struct WristStart;
+
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
 
@@ -139,5 +143,8 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 
 mod analytic;
 mod calibrated;
+mod completeness;
 mod families;
 mod numerical;
+mod puma_misses;
+mod wrist_start;

@@ -1,0 +1,279 @@
+//! IK of a 6R arm whose axes 4 and 5 intersect but whose wrist is not spherical (an offset
+//! wrist: axis 6 misses that point), by a 1D search over θ6 in the manner of IK-Geo (Elias &
+//! Wen, "IK-Geo: unified robot inverse kinematics using subproblem decomposition", 2022).
+//!
+//! For a fixed θ6, `T05 = T06·A6(θ6)⁻¹` is known, hence the intersection `w` of axes 4 and 5
+//! (DH frame 4's origin, constant in frame 5: [`Search1dParams::wrist_in_5`]). Its position
+//! depends on θ1…θ3 only, exactly as a spherical wrist's centre does: Pieper's position
+//! sub-problem ([`super::pieper`], Pieper 1968) gives up to four (θ1, θ2, θ3). Axis 5 is then
+//! known twice — from frame 5 (`R05·(0, sin α5, cos α5)`) and as a direction that must make
+//! the constant angle α4 with axis 4 (`z3 = R03·ẑ`) — so `e(θ6) = z3·z4 − cos α4` vanishes at
+//! the solutions (Paden–Kahan subproblem 4's condition). θ6 is sampled over one turn, each
+//! branch followed from sample to sample by continuity (nearest (θ1, θ2, θ3)), each sign
+//! change refined by the Illinois variant of regula falsi, and θ4, θ5 read off as two
+//! subproblem-1 rotations. Every candidate is checked on the full pose before it is returned.
+//!
+//! Limits of the method: a root where `e` touches zero without changing sign (a double root:
+//! two branches merging, i.e. a singular configuration) or two roots closer than one sample
+//! on the same branch are not found; a branch that ends between two samples (the wrist point
+//! leaving the reach of joints 1–3) loses a root near its end.
+
+// Matrix code indexes rows and columns explicitly.
+#![allow(clippy::needless_range_loop)]
+
+use super::kernels::{angle, mul3, rzrx, M3};
+use super::pieper::arm_candidates;
+use super::solutions::{wrap_into_limits, Solutions};
+use crate::JointSpec;
+use core::f64::consts::{PI, TAU};
+use nalgebra::Isometry3;
+pub use ta40_core::ik_family::Search1dParams;
+use ta40_core::pieper::{PieperParams, Rigid};
+
+/// Solutions closer than this (max-abs, rad) are one solution.
+const DUPLICATE: f64 = 1e-6;
+/// A branch is followed to the next sample only within this joint-space step (sum of |Δθ|).
+const MAX_STEP: f64 = 1.0;
+/// Regula-falsi iterations per bracket (each halves the bracket at worst).
+const ITERATIONS: usize = 80;
+/// Accepted orientation residual of a solution (rotation-matrix entries).
+const ROT_TOL: f64 = 1e-11;
+
+/// Arm candidates at one θ6: (θ1, θ2, θ3) and the residual e.
+#[derive(Clone, Copy)]
+struct Sample {
+    th6: f64,
+    n: usize,
+    th: [[f64; 3]; 8],
+    e: [f64; 8],
+}
+
+/// `Σ |Δθ|` with angles compared modulo 2π.
+#[inline(always)]
+fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    let w = |d: f64| {
+        let d = (d + PI).rem_euclid(TAU) - PI;
+        d.abs()
+    };
+    w(a[0] - b[0]) + w(a[1] - b[1]) + w(a[2] - b[2])
+}
+
+#[inline(always)]
+fn r03(k: &PieperParams, th: &[f64; 3]) -> M3 {
+    let m = |i: usize| {
+        let (s, c) = th[i].sin_cos();
+        rzrx(c, s, k.ca[i], k.sa[i])
+    };
+    mul3(&mul3(&m(0), &m(1)), &m(2))
+}
+
+/// `R05`, and the candidates with their residuals, at θ6.
+#[inline(always)]
+fn evaluate(p: &Search1dParams, t: &Rigid, th6: f64) -> (M3, Sample) {
+    let k = &p.arm;
+    let (s6, c6) = th6.sin_cos();
+    let r56 = rzrx(c6, s6, k.ca[5], k.sa[5]);
+    let p56 = [k.a[5] * c6, k.a[5] * s6, k.d[5]];
+    // R05 = R06·R56ᵀ, p05 = p06 − R05·p56, w = p05 + R05·w5.
+    let mut r05 = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r05[i][j] = t.r[i][0] * r56[j][0] + t.r[i][1] * r56[j][1] + t.r[i][2] * r56[j][2];
+        }
+    }
+    let w5 = p.wrist_in_5;
+    let mut pp = [0.0; 3];
+    for i in 0..3 {
+        pp[i] = t.p[i]
+            + r05[i][0] * (w5[0] - p56[0])
+            + r05[i][1] * (w5[1] - p56[1])
+            + r05[i][2] * (w5[2] - p56[2]);
+    }
+    pp[2] -= k.d[0];
+    let mut s = Sample {
+        th6,
+        n: 0,
+        th: [[0.0; 3]; 8],
+        e: [0.0; 8],
+    };
+    s.n = arm_candidates(k, &pp, &mut s.th);
+    // z4 = R05·(0, sin α5, cos α5).
+    let (sa5, ca5) = (k.sa[4], k.ca[4]);
+    let z4 = [0, 1, 2].map(|i| r05[i][1] * sa5 + r05[i][2] * ca5);
+    for c in 0..s.n {
+        let r = r03(k, &s.th[c]);
+        s.e[c] = r[0][2] * z4[0] + r[1][2] * z4[1] + r[2][2] * z4[2] - k.ca[3];
+    }
+    (r05, s)
+}
+
+/// The candidate of `s` nearest to `th` within [`MAX_STEP`].
+#[inline(always)]
+fn follow(s: &Sample, th: &[f64; 3]) -> Option<usize> {
+    let mut best = None;
+    let mut bd = MAX_STEP;
+    for c in 0..s.n {
+        let d = dist(&s.th[c], th);
+        if d < bd {
+            bd = d;
+            best = Some(c);
+        }
+    }
+    best
+}
+
+/// All solutions for the world tool pose `target`; see the module docs.
+pub fn solve(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    target: &Isometry3<f64>,
+    seed: Option<&[f64; 6]>,
+) -> Solutions<[f64; 6]> {
+    let k = &p.arm;
+    let mut out = Solutions::new();
+    let mut t = Rigid::from_isometry(target);
+    if !k.tool_identity {
+        t = t.then(&k.tool_inv);
+    }
+    if !k.base_identity {
+        t = k.base_inv.then(&t);
+    }
+    if !t
+        .p
+        .iter()
+        .chain(t.r.iter().flatten())
+        .all(|v| v.is_finite())
+    {
+        return out;
+    }
+    let n = p.samples.max(8);
+    let step = TAU / n as f64;
+    let first = evaluate(p, &t, -PI).1;
+    let mut prev = first;
+    for i in 1..=n {
+        let cur = if i == n {
+            let mut f = first;
+            f.th6 = PI;
+            f
+        } else {
+            evaluate(p, &t, -PI + step * i as f64).1
+        };
+        for a in 0..prev.n {
+            let Some(b) = follow(&cur, &prev.th[a]) else {
+                continue;
+            };
+            let (ea, eb) = (prev.e[a], cur.e[b]);
+            if ea == 0.0 || (ea > 0.0) != (eb > 0.0) {
+                let root = refine(p, &t, (prev.th6, prev.th[a], ea), (cur.th6, cur.th[b], eb));
+                if let Some((th6, th)) = root {
+                    finish(p, joints, seed, &t, th6, th, &mut out);
+                }
+            }
+        }
+        prev = cur;
+    }
+    if let Some(s) = seed {
+        out.sort_by_distance(s);
+    }
+    out
+}
+
+type End = (f64, [f64; 3], f64);
+
+/// Illinois regula falsi on one branch between two samples of opposite sign.
+fn refine(p: &Search1dParams, t: &Rigid, mut a: End, mut b: End) -> Option<(f64, [f64; 3])> {
+    if a.2 == 0.0 {
+        return Some((a.0, a.1));
+    }
+    let mut side = 0i8;
+    for _ in 0..ITERATIONS {
+        let mut x = (a.0 * b.2 - b.0 * a.2) / (b.2 - a.2);
+        if !(x > a.0.min(b.0) && x < a.0.max(b.0)) {
+            x = 0.5 * (a.0 + b.0);
+        }
+        let s = evaluate(p, t, x).1;
+        let c = follow(&s, &a.1).or_else(|| follow(&s, &b.1))?;
+        let m: End = (x, s.th[c], s.e[c]);
+        if m.2 == 0.0 || (b.0 - a.0).abs() < 1e-15 {
+            return Some((m.0, m.1));
+        }
+        if (m.2 > 0.0) == (a.2 > 0.0) {
+            a = m;
+            if side == -1 {
+                b.2 *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = m;
+            if side == 1 {
+                a.2 *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    let best = if a.2.abs() < b.2.abs() { a } else { b };
+    Some((best.0, best.1))
+}
+
+/// θ4, θ5 for a root, the full-pose check and the joint limits; pushes the solution.
+fn finish(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    th6: f64,
+    arm: [f64; 3],
+    out: &mut Solutions<[f64; 6]>,
+) {
+    let k = &p.arm;
+    let (r05, s) = evaluate(p, t, th6);
+    // Re-read the arm at the final θ6 (the branch nearest the refined one).
+    let Some(c) = follow(&s, &arm) else {
+        return;
+    };
+    let th123 = s.th[c];
+    let r03 = r03(k, &th123);
+    // R35 = R03ᵀ·R05; z4 in frame 3 = R35·(0, sα5, cα5) = (sα4 sin θ4, −sα4 cos θ4, cα4).
+    let mut r35 = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r35[i][j] = r03[0][i] * r05[0][j] + r03[1][i] * r05[1][j] + r03[2][i] * r05[2][j];
+        }
+    }
+    let (sa4, sa5, ca5) = (k.sa[3], k.sa[4], k.ca[4]);
+    let v = [0, 1, 2].map(|i| r35[i][1] * sa5 + r35[i][2] * ca5);
+    let th4 = angle(-v[1] * sa4.signum(), v[0] * sa4.signum());
+    // x5 in frame 4 = R34ᵀ·R35·x̂ = (cos θ5, sin θ5, 0).
+    let (s4, c4) = th4.sin_cos();
+    let r34 = rzrx(c4, s4, k.ca[3], k.sa[3]);
+    let x = [r35[0][0], r35[1][0], r35[2][0]];
+    let xc = r34[0][0] * x[0] + r34[1][0] * x[1] + r34[2][0] * x[2];
+    let xs = r34[0][1] * x[0] + r34[1][1] * x[1] + r34[2][1] * x[2];
+    let th = [th123[0], th123[1], th123[2], th4, angle(xc, xs), th6];
+    // The full pose of DH frame 6.
+    let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let mut o = [0.0; 3];
+    for i in 0..6 {
+        let (s, c) = th[i].sin_cos();
+        let local = [k.a[i] * c, k.a[i] * s, k.d[i]];
+        for j in 0..3 {
+            o[j] += r[j][0] * local[0] + r[j][1] * local[1] + r[j][2] * local[2];
+        }
+        r = mul3(&r, &rzrx(c, s, k.ca[i], k.sa[i]));
+    }
+    let dp = (0..3).map(|i| (o[i] - t.p[i]).abs()).fold(0.0, f64::max);
+    let dr = (0..9)
+        .map(|e| (r[e / 3][e % 3] - t.r[e / 3][e % 3]).abs())
+        .fold(0.0, f64::max);
+    if !(dp <= k.tolerance && dr <= ROT_TOL) {
+        return;
+    }
+    let mut q = [0.0; 6];
+    for i in 0..6 {
+        match wrap_into_limits(&joints[i], th[i] - k.theta0[i], seed.map(|s| s[i])) {
+            Some(v) => q[i] = v,
+            None => return,
+        }
+    }
+    out.push_unique(q, DUPLICATE);
+}
