@@ -23,7 +23,7 @@
 
 use super::kernels::{angle, mul3, rzrx, M3};
 use super::pieper::arm_candidates;
-use super::solutions::{wrap_into_limits, Solutions};
+use super::solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
 use crate::JointSpec;
 use core::f64::consts::{PI, TAU};
 use nalgebra::Isometry3;
@@ -130,7 +130,10 @@ pub fn solve(
     seed: Option<&[f64; 6]>,
 ) -> Solutions<[f64; 6]> {
     let k = &p.arm;
-    let mut out = Solutions::new();
+    let mut out = Found {
+        q: [[0.0; 6]; FOUND],
+        n: 0,
+    };
     let mut t = Rigid::from_isometry(target);
     if !k.tool_identity {
         t = t.then(&k.tool_inv);
@@ -144,7 +147,7 @@ pub fn solve(
         .chain(t.r.iter().flatten())
         .all(|v| v.is_finite())
     {
-        return out;
+        return Solutions::new();
     }
     let n = p.samples.max(8);
     let step = TAU / n as f64;
@@ -164,24 +167,160 @@ pub fn solve(
             };
             let (ea, eb) = (prev.e[a], cur.e[b]);
             if ea == 0.0 || (ea > 0.0) != (eb > 0.0) {
-                let root = refine(p, &t, (prev.th6, prev.th[a], ea), (cur.th6, cur.th[b], eb));
+                let root = refine(
+                    p,
+                    &t,
+                    (prev.th6, prev.th[a], ea),
+                    (cur.th6, cur.th[b], eb),
+                    None,
+                );
                 if let Some((th6, th)) = root {
                     finish(p, joints, seed, &t, th6, th, &mut out);
                 }
             }
         }
+        if cur.n > prev.n {
+            for b in unmatched(&cur, &prev) {
+                // A branch pair born between the samples: its root may lie next to the birth.
+                if let Some(start) = edge(p, &t, (prev.th6, cur.th6), prev.n, &cur.th[b]) {
+                    bracket(
+                        p,
+                        joints,
+                        seed,
+                        &t,
+                        start,
+                        (cur.th6, cur.th[b], cur.e[b]),
+                        cur.th[b],
+                        &mut out,
+                    );
+                }
+            }
+        } else if cur.n < prev.n {
+            for a in unmatched(&prev, &cur) {
+                if let Some(end) = edge(p, &t, (cur.th6, prev.th6), cur.n, &prev.th[a]) {
+                    bracket(
+                        p,
+                        joints,
+                        seed,
+                        &t,
+                        (prev.th6, prev.th[a], prev.e[a]),
+                        end,
+                        prev.th[a],
+                        &mut out,
+                    );
+                }
+            }
+        }
         prev = cur;
     }
-    if let Some(s) = seed {
-        out.sort_by_distance(s);
+    out.nearest(seed)
+}
+
+/// Up to this many distinct solutions are kept before the nearest [`MAX_SOLUTIONS`] are
+/// returned (a 6R arm has at most 16).
+const FOUND: usize = 16;
+
+/// The solutions found by the search, before the nearest ones are chosen.
+struct Found {
+    q: [[f64; 6]; FOUND],
+    n: usize,
+}
+
+impl Found {
+    fn push_unique(&mut self, q: [f64; 6], tol: f64) {
+        let dup = self.q[..self.n]
+            .iter()
+            .any(|p| p.iter().zip(&q).all(|(a, b)| (a - b).abs() <= tol));
+        if !dup && self.n < FOUND {
+            self.q[self.n] = q;
+            self.n += 1;
+        }
     }
-    out
+
+    /// The [`MAX_SOLUTIONS`] nearest to the seed (the first found without one), nearest first.
+    fn nearest(mut self, seed: Option<&[f64; 6]>) -> Solutions<[f64; 6]> {
+        if let Some(s) = seed {
+            let d = |q: &[f64; 6]| -> f64 { q.iter().zip(s).map(|(a, b)| (a - b) * (a - b)).sum() };
+            self.q[..self.n].sort_by(|a, b| d(a).total_cmp(&d(b)));
+        }
+        let mut out = Solutions::new();
+        for q in &self.q[..self.n.min(MAX_SOLUTIONS)] {
+            out.push(*q);
+        }
+        out
+    }
 }
 
 type End = (f64, [f64; 3], f64);
 
+/// The candidates of `s` that have no counterpart in `o` (`s.n − o.n` of them, the farthest
+/// from every candidate of `o`): the branches born or ending between the two samples.
+fn unmatched(s: &Sample, o: &Sample) -> impl Iterator<Item = usize> {
+    let mut far = [(0.0f64, 0usize); 8];
+    for c in 0..s.n {
+        let d = (0..o.n)
+            .map(|k| dist(&s.th[c], &o.th[k]))
+            .fold(f64::INFINITY, f64::min);
+        far[c] = (d, c);
+    }
+    far[..s.n].sort_by(|a, b| b.0.total_cmp(&a.0));
+    let extra = s.n - o.n.min(s.n);
+    (0..extra).map(move |i| far[i].1)
+}
+
+/// Where a branch begins or ends between `absent.0` (fewer than `n_absent + 1` candidates) and
+/// `absent.1` (the branch present, near `th`): bisection on the candidate count, then the
+/// branch's point nearest the edge.
+fn edge(
+    p: &Search1dParams,
+    t: &Rigid,
+    absent: (f64, f64),
+    n_absent: usize,
+    th: &[f64; 3],
+) -> Option<End> {
+    let (mut out, mut inside) = absent;
+    for _ in 0..48 {
+        let mid = 0.5 * (out + inside);
+        if evaluate(p, t, mid).1.n > n_absent {
+            inside = mid;
+        } else {
+            out = mid;
+        }
+    }
+    let s = evaluate(p, t, inside).1;
+    let c = follow(&s, th)?;
+    Some((inside, s.th[c], s.e[c]))
+}
+
+/// Refines and finishes a bracket whose ends differ in sign.
+fn bracket(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    a: End,
+    b: End,
+    anchor: [f64; 3],
+    out: &mut Found,
+) {
+    if a.2 == 0.0 || (a.2 > 0.0) != (b.2 > 0.0) {
+        if let Some((th6, th)) = refine(p, t, a, b, Some(anchor)) {
+            finish(p, joints, seed, t, th6, th, out);
+        }
+    }
+}
+
 /// Illinois regula falsi on one branch between two samples of opposite sign.
-fn refine(p: &Search1dParams, t: &Rigid, mut a: End, mut b: End) -> Option<(f64, [f64; 3])> {
+///
+/// `anchor`: the arm to follow the branch by (the sample end when the other end is a branch's
+/// birth or end, where its two halves meet); otherwise the moving end nearest the new point.
+fn refine(
+    p: &Search1dParams,
+    t: &Rigid,
+    mut a: End,
+    mut b: End,
+    anchor: Option<[f64; 3]>,
+) -> Option<(f64, [f64; 3])> {
     if a.2 == 0.0 {
         return Some((a.0, a.1));
     }
@@ -192,7 +331,10 @@ fn refine(p: &Search1dParams, t: &Rigid, mut a: End, mut b: End) -> Option<(f64,
             x = 0.5 * (a.0 + b.0);
         }
         let s = evaluate(p, t, x).1;
-        let c = follow(&s, &a.1).or_else(|| follow(&s, &b.1))?;
+        let c = match anchor {
+            Some(r) => follow(&s, &r)?,
+            None => follow(&s, &a.1).or_else(|| follow(&s, &b.1))?,
+        };
         let m: End = (x, s.th[c], s.e[c]);
         if m.2 == 0.0 || (b.0 - a.0).abs() < 1e-15 {
             return Some((m.0, m.1));
@@ -223,7 +365,7 @@ fn finish(
     t: &Rigid,
     th6: f64,
     arm: [f64; 3],
-    out: &mut Solutions<[f64; 6]>,
+    out: &mut Found,
 ) {
     let k = &p.arm;
     let (r05, s) = evaluate(p, t, th6);

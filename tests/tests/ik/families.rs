@@ -68,6 +68,16 @@ fn round_trip<R: AnalyticIk<Joints = [f64; 6]>>(count: usize, seed: u64) -> Stat
 }
 
 pub(super) fn report<R: AnalyticIk<Joints = [f64; 6]>>(s: &Stats) {
+    report_within::<R>(s, 0.001, 1e-4);
+}
+
+/// Prints the figures; at most `max_missed` of the poses missed, each within `sigma` (σ_min)
+/// of a singularity.
+pub(super) fn report_within<R: AnalyticIk<Joints = [f64; 6]>>(
+    s: &Stats,
+    max_missed: f64,
+    sigma: f64,
+) {
     println!(
         "{}: {} poses, {:.3} solutions on average, worst FK(IK(x)) {:.2e}, q found in {:.3} %, misses (pose, σ_min): {:?}",
         R::NAME,
@@ -77,16 +87,16 @@ pub(super) fn report<R: AnalyticIk<Joints = [f64; 6]>>(s: &Stats) {
         100.0 * (s.poses - s.misses.len()) as f64 / s.poses as f64,
         s.misses
     );
-    // ≥ 99.9 % found, and a miss only within 1e-4 (σ_min) of a singularity.
+    // ≥ 99.9 % found (closed forms), and a miss only within 1e-4 (σ_min) of a singularity.
     assert!(
-        s.misses.len() * 1000 <= s.poses,
+        s.misses.len() as f64 <= max_missed * s.poses as f64,
         "{}: {} misses",
         R::NAME,
         s.misses.len()
     );
     for &(k, sm) in &s.misses {
         assert!(
-            sm < 1e-4,
+            sm < sigma,
             "{} #{k}: missed away from a singularity (σ_min = {sm:e})",
             R::NAME
         );

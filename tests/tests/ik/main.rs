@@ -147,4 +147,5 @@ mod completeness;
 mod families;
 mod numerical;
 mod puma_misses;
+mod search;
 mod wrist_start;
