@@ -16,7 +16,7 @@ use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
 use rs_opw_kinematics::pose::Pose;
 use std::f64::consts::PI;
 use std::hint::black_box;
-use ta40_model::ik::{self, CalibratedIk, IkOptions, IkTarget};
+use ta40_model::ik::{self, AnalyticIk, CalibratedIk, IkOptions, IkTarget};
 use ta40_model::nalgebra::Isometry3;
 use ta40_model::{ErrorModel, FixedVector, Robot, Ta40};
 
@@ -250,6 +250,58 @@ fn bench_ur5(c: &mut Criterion) {
     g.finish();
 }
 
+/// A spherical wrist at the start (tests/ik_wrist_start.dh.yaml): the reversed arm's Pieper IK.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_wrist_start.dh.yaml")]
+struct WristStart;
+
+/// The offset wrist of `urdf/offset_wrist6.urdf`: the generated 1D-search IK.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(urdf = "../urdf/offset_wrist6.urdf")]
+struct OffsetWrist6;
+
+/// 64 seeded poses of `R` inside its limits, checked (FK(IK(x)) = x, at least one solution).
+fn family_cases<R: AnalyticIk<Joints = [f64; 6]>>(seed: u64) -> Vec<Isometry3<f64>> {
+    let mut r = Rng::new(seed);
+    (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(R::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                *v = lo + (hi - lo) * r.unit();
+            }
+            let x = R::fk(&q);
+            let sols = R::ik_analytic(&x, Some(&q)).expect("analytic IK");
+            assert!(!sols.is_empty());
+            for s in sols.iter() {
+                assert!((R::fk(s).translation.vector - x.translation.vector).norm() < 1e-10);
+            }
+            x
+        })
+        .collect()
+}
+
+fn bench_families(c: &mut Criterion) {
+    let ws = family_cases::<WristStart>(0x5eed_0006);
+    let ow = family_cases::<OffsetWrist6>(0x5eed_0007);
+    let mut g = c.benchmark_group("family_ik");
+    g.bench_function("wrist_start_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(WristStart::ik_all(black_box(&ws[i]), None))
+        })
+    });
+    g.bench_function("offset_wrist_1d_search_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(OffsetWrist6::ik_all(black_box(&ow[i]), None))
+        })
+    });
+    g.finish();
+}
+
 /// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
 fn thread_cpu_ns() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
@@ -289,8 +341,10 @@ fn cpu_time_report(_: &mut Criterion) {
     }
     let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
     let (_, ur5_poses) = ur5_cases();
+    let ws = family_cases::<WristStart>(0x5eed_0006);
+    let ow = family_cases::<OffsetWrist6>(0x5eed_0007);
     let reps = 200_000;
-    let rows: [(&str, Option<f64>); 5] = [
+    let rows: [(&str, Option<f64>); 7] = [
         (
             "analytic_all_solutions",
             cpu_per_call(reps, |i| {
@@ -301,6 +355,18 @@ fn cpu_time_report(_: &mut Criterion) {
             "ur5 analytic_all_solutions (UR type)",
             cpu_per_call(reps, |i| {
                 black_box(Ur5::ik_all(black_box(&ur5_poses[i % N]), None));
+            }),
+        ),
+        (
+            "wrist-start analytic_all_solutions",
+            cpu_per_call(reps, |i| {
+                black_box(WristStart::ik_all(black_box(&ws[i % N]), None));
+            }),
+        ),
+        (
+            "offset-wrist 1D search, all",
+            cpu_per_call(reps / 100, |i| {
+                black_box(OffsetWrist6::ik_all(black_box(&ow[i % N]), None));
             }),
         ),
         (
@@ -341,5 +407,11 @@ fn cpu_time_report(_: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_ik, bench_ur5, cpu_time_report);
+criterion_group!(
+    benches,
+    bench_ik,
+    bench_ur5,
+    bench_families,
+    cpu_time_report
+);
 criterion_main!(benches);

@@ -13,8 +13,9 @@ use quote::quote;
 use ta40_core::pieper::PieperParams;
 use ta40_core::Search1dParams;
 
-/// θ6 samples over one turn (the root spacing the search resolves: 2π/512 ≈ 0.7°; 128 missed
-/// 1.9 % of the offset wrist's configurations, 512 0.2 % with the branch-birth handling).
+/// θ6 samples over one turn (the root spacing the search resolves: 2π/512 ≈ 0.7°). Before the
+/// branch-birth handling 128 samples missed 3.6 % of the offset wrist's configurations and 512
+/// 1.9 %; with it, 512 miss 0.2 % (tests/tests/ik/search.rs).
 pub const SAMPLES: usize = 512;
 
 /// The search constants of an arm whose axes 4 and 5 intersect; `Err` says why not.

@@ -13,10 +13,12 @@
 //! change refined by the Illinois variant of regula falsi, and θ4, θ5 read off as two
 //! subproblem-1 rotations. Every candidate is checked on the full pose before it is returned.
 //!
-//! Limits of the method: a root where `e` touches zero without changing sign (a double root:
-//! two branches merging, i.e. a singular configuration) or two roots closer than one sample
-//! on the same branch are not found; a branch that ends between two samples (the wrist point
-//! leaving the reach of joints 1–3) loses a root near its end.
+//! Where a branch is born or ends between two samples (the axis-4/5 point crossing the reach
+//! boundary of joints 1–3) the edge is found by bisection on the candidate count and the
+//! branch's two halves are searched from it; an interval whose ends are both near zero is
+//! subdivided for a pair of close roots. Limits of the method: a root where `e` touches zero
+//! without changing sign (a double root: a singular configuration) and two roots closer than
+//! one sub-sample are not found.
 
 // Matrix code indexes rows and columns explicitly.
 #![allow(clippy::needless_range_loop)]
@@ -177,6 +179,10 @@ pub fn solve(
                 if let Some((th6, th)) = root {
                     finish(p, joints, seed, &t, th6, th, &mut out);
                 }
+            } else if ea.abs() < NEAR * step && eb.abs() < NEAR * step {
+                // Both ends near zero: two close roots may hide in the interval.
+                let (a, b) = ((prev.th6, prev.th[a], ea), (cur.th6, cur.th[b], eb));
+                subdivide(p, joints, seed, &t, a, b, &mut out);
             }
         }
         if cur.n > prev.n {
@@ -290,6 +296,44 @@ fn edge(
     let s = evaluate(p, t, inside).1;
     let c = follow(&s, th)?;
     Some((inside, s.th[c], s.e[c]))
+}
+
+/// An interval whose ends are both within `NEAR × step` of zero (e is a cosine difference; its
+/// slope is of order 1 per rad) without a sign change is subdivided.
+const NEAR: f64 = 1.0;
+/// Sub-intervals of an interval whose ends are both near zero without a sign change.
+const SUBDIVISIONS: usize = 16;
+
+/// Follows the branch from `a` to `b` over [`SUBDIVISIONS`] sub-samples and refines every sign
+/// change found (a pair of roots closer than one sample).
+fn subdivide(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    a: End,
+    b: End,
+    out: &mut Found,
+) {
+    let mut last = a;
+    for k in 1..=SUBDIVISIONS {
+        let next = if k == SUBDIVISIONS {
+            b
+        } else {
+            let x = a.0 + (b.0 - a.0) * k as f64 / SUBDIVISIONS as f64;
+            let s = evaluate(p, t, x).1;
+            let Some(c) = follow(&s, &last.1) else {
+                return;
+            };
+            (x, s.th[c], s.e[c])
+        };
+        if (last.2 > 0.0) != (next.2 > 0.0) {
+            if let Some((th6, th)) = refine(p, t, last, next, None) {
+                finish(p, joints, seed, t, th6, th, out);
+            }
+        }
+        last = next;
+    }
 }
 
 /// Refines and finishes a bracket whose ends differ in sign.

@@ -13,10 +13,10 @@ use ta40_tests::oracle::Oracle;
 fn offset_wrist(count: usize) {
     let o = Oracle::for_model::<OffsetWrist6>();
     let s = round_trip_oracle::<OffsetWrist6>(&|q| o.fk(q), count, 51);
-    // Measured (seed 51): 1,000 → 2 misses (99.8 %), σ_min 5.4e-4 and 7.6e-4; the 10,000 run
-    // in the module docs. The misses are roots next to where a branch of the position
-    // sub-problem is born (θ6 putting the axis-4/5 point on the reach boundary of joints 1–3).
-    report_within::<OffsetWrist6>(&s, 0.005, 1e-3);
+    // Measured (seed 51, 512 samples): 1,000 → 1 miss (99.9 %, σ_min 7.6e-4); 2,048 samples
+    // find all 1,000, so the miss is a pair of roots of e(θ6) closer than the sampling
+    // resolves (near a singularity, not at one). The 10,000 run: see the module docs.
+    report_within::<OffsetWrist6>(&s, 0.002, 1e-3);
 }
 
 #[test]
