@@ -9,8 +9,11 @@
 //! `B⁻¹`, `T_tool⁻¹`, the wrist centre in frame 6 and Pieper's case, decided here; the generated
 //! `ik_all` passes it to the inlined runtime solver (`ta40_model`'s Pieper solver), so every
 //! constant folds at compile time. The UR type gets [`three_parallel`]'s constants and
-//! `ta40_model`'s three-parallel solver likewise; other descriptions get
-//! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
+//! `ta40_model`'s three-parallel solver likewise. A spherical wrist at the start (axes 1, 2, 3
+//! meeting) is solved as the reversed chain's Pieper problem ([`reversed`]); arms with axes 4
+//! and 5 (or, reversed, 2 and 3) intersecting and no closed form get the 1D-search solver
+//! ([`search1d`], IK-Geo's 1D search). Other descriptions get `HAS_ANALYTIC_IK = false` and docs
+//! that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
 use crate::expand::frames::exact_cos_sin;

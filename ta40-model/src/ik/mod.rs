@@ -6,7 +6,7 @@
 //! |---|---|
 //! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
-//! | analytic, generated for Pieper and UR-type arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`] |
+//! | analytic, generated for Pieper (wrist at the end or, reversed, the start), UR-type and (1D search) offset-wrist arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`], [`Search1dParams`] |
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
 //!
@@ -54,12 +54,14 @@ use nalgebra::Isometry3;
 ///
 /// [`Self::IK_FAMILY`] is the arm's family, classified at compile time from the DH table
 /// (special consecutive axis pairs, scale-aware tolerances). [`Self::HAS_ANALYTIC_IK`] is true
-/// for the families with a generated closed-form solver: six revolute joints whose last three
+/// when a solver returning all branches is generated: six revolute joints whose last three
 /// axes meet in one point (a spherical wrist: `a4 = a5 = 0`, `d5 = 0`, `sin α4 ≠ 0`,
-/// `sin α5 ≠ 0`; Pieper), or whose axes 2, 3, 4 are parallel and axes 5, 6 meet (UR type).
-/// Other descriptions return `None` and use [`solve`].
+/// `sin α5 ≠ 0`; Pieper), whose first three do (the reversed chain's Pieper problem), or whose
+/// axes 2, 3, 4 are parallel and axes 5, 6 meet (UR type) — closed forms — or, by a 1D search
+/// over one joint (IK-Geo), whose axes 4 and 5 (or 2 and 3) intersect without a closed form
+/// (an offset wrist). Other descriptions (the general 6R) return `None` and use [`solve`].
 pub trait AnalyticIk: Robot {
-    /// Whether [`Self::ik_analytic`] solves (a spherical-wrist or UR-type 6R arm).
+    /// Whether [`Self::ik_analytic`] solves (closed form or the 1D search; see the trait docs).
     const HAS_ANALYTIC_IK: bool;
     /// The arm's IK family (decided by the model compiler).
     const IK_FAMILY: IkFamily;

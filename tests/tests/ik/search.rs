@@ -33,3 +33,18 @@ fn offset_wrist_is_solved_by_the_1d_search() {
 fn offset_wrist_10k() {
     offset_wrist(10_000);
 }
+
+/// The other description in `urdf/` that gets the 1D search (continuous6: two parallel axes,
+/// axes 4 and 5 meeting, continuous joints 1, 4, 6), against its URDF oracle.
+#[test]
+fn continuous6_is_solved_by_the_1d_search() {
+    use ta40_tests::models::{Continuous6, SkewTilted};
+    const {
+        assert!(Continuous6::HAS_ANALYTIC_IK);
+        // The general 6R (no special consecutive axes) stays numerical.
+        assert!(!SkewTilted::HAS_ANALYTIC_IK);
+    };
+    let o = Oracle::for_model::<Continuous6>();
+    let s = round_trip_oracle::<Continuous6>(&|q| o.fk(q), 300, 52);
+    report_within::<Continuous6>(&s, 0.01, 1e-3);
+}
