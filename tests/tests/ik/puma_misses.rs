@@ -7,12 +7,26 @@
 
 use super::completeness::round_trip_oracle;
 use super::*;
-use ta40_tests::models::Puma560;
+use ta40_tests::models::{Puma560, Puma560OffsetTool, Puma560Tool};
 use ta40_tests::oracle::Oracle;
 
 #[test]
 #[ignore = "100,000 configurations: run in release (see the module docs)"]
 fn puma_misses() {
+    // The tool variants (d6 = 0.1; a tool off the axis) — no miss either (measured).
+    for (name, s) in [
+        ("PUMA 560 + tool", {
+            let o = Oracle::for_model::<Puma560Tool>();
+            round_trip_oracle::<Puma560Tool>(&|q| o.fk(q), 100_000, 62)
+        }),
+        ("PUMA 560 + offset tool", {
+            let o = Oracle::for_model::<Puma560OffsetTool>();
+            round_trip_oracle::<Puma560OffsetTool>(&|q| o.fk(q), 100_000, 63)
+        }),
+    ] {
+        println!("{name}: {} poses, {} misses", s.poses, s.misses.len());
+        assert!(s.misses.is_empty(), "{name}: {:?}", s.misses);
+    }
     let o = Oracle::for_model::<Puma560>();
     let s = round_trip_oracle::<Puma560>(&|q| o.fk(q), 100_000, 61);
     println!(
