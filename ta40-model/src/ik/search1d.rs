@@ -337,6 +337,7 @@ fn subdivide(
 }
 
 /// Refines and finishes a bracket whose ends differ in sign.
+#[allow(clippy::too_many_arguments)]
 fn bracket(
     p: &Search1dParams,
     joints: &[JointSpec],
