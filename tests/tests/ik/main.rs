@@ -4,7 +4,8 @@
 //! the models (here) are derived once; the shared sampling and comparison helpers are here too.
 //!
 //! Time: the workspace crates build at opt-level 0 in `cargo test`, so counts are scaled to keep
-//! the whole file under ~30 s on the 2-core machine (10,000 poses per arm for FK(IK(x)) = x;
+//! the whole file under ~60 s on the loaded 2-core machine (50 s measured with the 1D search
+//! added; 10,000 poses per closed-form arm for FK(IK(x)) = x, 1,000 for the 1D search;
 //! 200 poses × 50 seeds for "no solution missed").
 
 use std::f64::consts::TAU;
