@@ -4,7 +4,8 @@
 //! the models (here) are derived once; the shared sampling and comparison helpers are here too.
 //!
 //! Time: the workspace crates build at opt-level 0 in `cargo test`, so counts are scaled to keep
-//! the whole file under ~30 s on the 2-core machine (10,000 poses per arm for FK(IK(x)) = x;
+//! the whole file under ~60 s on the loaded 2-core machine (50 s measured with the 1D search
+//! added; 10,000 poses per closed-form arm for FK(IK(x)) = x, 1,000 for the 1D search;
 //! 200 poses × 50 seeds for "no solution missed").
 
 use std::f64::consts::TAU;
@@ -50,6 +51,10 @@ struct Ur10BaseTool;
 #[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
 #[robot(dh = "tests/ik_three_parallel_skew.dh.yaml")]
 struct ThreeParallelSkew;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_wrist_start.dh.yaml")]
+struct WristStart;
 
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
@@ -139,5 +144,9 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 
 mod analytic;
 mod calibrated;
+mod completeness;
 mod families;
 mod numerical;
+mod puma_misses;
+mod search;
+mod wrist_start;
