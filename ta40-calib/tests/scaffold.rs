@@ -96,6 +96,14 @@ fn counts<M: ErrorModel>() -> Option<(usize, usize)> {
     ))
 }
 
+/// The descriptions whose scaffolded crate CI builds and runs (all of them are scaffolded and
+/// checked; see the loop).
+const BUILT_IN_CI: [&str; 3] = [
+    "urdf/cobot7.urdf",
+    "urdf/puma560_tool.dh.yaml",
+    "ta40-codegen/tests/fixtures/repro/near_antiparallel_1e-9.urdf",
+];
+
 #[test]
 fn new_then_demo_works_for_real_arms_and_the_reproductions() {
     let repro = |f: &'static str| Case {
@@ -190,6 +198,13 @@ fn new_then_demo_works_for_real_arms_and_the_reproductions() {
             );
         }
         assert!(out.contains("cargo run --release -- demo"), "{out}");
+        // Building is what costs (a cold `target/scaffold` compiles every dependency once):
+        // CI builds and runs three representatives — a URDF arm, a DH table, a reproduction —
+        // and `TA40_SCAFFOLD_ALL=1` all thirteen.
+        let all = std::env::var_os("TA40_SCAFFOLD_ALL").is_some();
+        if !all && !BUILT_IN_CI.contains(&c.file) {
+            continue;
+        }
         let demo = build_and_demo(&dir);
         let (before, after) = improvement(&demo);
         assert!(

@@ -38,6 +38,8 @@ pub fn reverse(m: &DhModel) -> DhModel {
                 a,
                 alpha,
                 limits: orig.limits.map(|(lo, hi)| (-hi, -lo)),
+                // Rows with a residual K_i get no analytic IK (see `super::generate`).
+                post: None,
             }
         })
         .collect();
@@ -162,6 +164,7 @@ mod tests {
                 a,
                 alpha,
                 limits: Some((-1.0 - i as f64 * 0.1, 2.0)),
+                post: None,
             });
         }
         let r = reverse(&m);
