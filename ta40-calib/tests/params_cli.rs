@@ -4,22 +4,11 @@
 
 mod common;
 
+use common::bin;
 use common::truth::{configurations, TrueArm};
-use std::path::Path;
-use std::process::Command;
 use ta40_calib::output::Overwrite;
 use ta40_calib::CalibratedModel;
 use ta40_model::Ta40;
-
-fn bin(args: &[&str], cwd: &Path) -> (bool, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    let t = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (o.status.success(), t(&o.stdout), t(&o.stderr))
-}
 
 const DQ: [f64; 6] = [1.2e-3, -0.8e-3, 0.5e-3, 2.0e-3, -1.5e-3, 0.7e-3];
 

@@ -5,21 +5,10 @@
 
 mod common;
 
+use common::bin;
 use common::truth::{configurations, TrueArm};
 use nalgebra::Vector3;
-use std::path::Path;
-use std::process::Command;
 use ta40_calib::output::Overwrite;
-
-fn bin(args: &[&str], cwd: &Path) -> (bool, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    let t = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (o.status.success(), t(&o.stdout), t(&o.stderr))
-}
 
 #[test]
 fn calibrate_validate_compensate_with_a_runtime_target() {

@@ -150,16 +150,13 @@ impl<R: ErrorModel> MeasurementKind<R> for Ballbar {
         1
     }
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
-        if set.reading() != Reading::Distance {
-            return Err(Error::KindMismatch {
-                requested: "ballbar",
-                available: set.reading().name(),
-            });
-        }
-        if self.pivots.is_empty() {
-            return Err(Error::invalid("ballbar", "no pivot"));
-        }
-        Ok(())
+        super::accepts_stations(
+            set,
+            Reading::Distance,
+            "ballbar",
+            self.pivots.len(),
+            "pivot",
+        )
     }
     fn setup_names(&self) -> Vec<String> {
         let mut names = self.targets.names();
@@ -174,13 +171,7 @@ impl<R: ErrorModel> MeasurementKind<R> for Ballbar {
     }
     fn check(&self, sample: &Sample<R>) -> Result<(), String> {
         self.targets.check(sample)?;
-        if usize::from(sample.station) >= self.pivots.len() {
-            return Err(format!(
-                "pivot {} does not exist (the campaign has {})",
-                sample.station + 1,
-                self.pivots.len()
-            ));
-        }
+        super::check_station(sample, self.pivots.len(), "pivot")?;
         if sample.distance.is_none() {
             return Err("no distance".into());
         }

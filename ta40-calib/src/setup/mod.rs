@@ -23,3 +23,42 @@ pub use ballbar::{Ballbar, BarLength};
 pub use fixed::FixedSetup;
 pub use plane::{PlaneContacts, PlaneGuess};
 pub use targets::{TargetPositions, TargetSet};
+
+use crate::data::{Reading, Sample, Samples};
+use crate::Error;
+
+/// What a kind with fixed stations (ballbar pivots, planes) accepts: `set` reads `reading`
+/// and the kind has at least one station.
+pub(crate) fn accepts_stations<R: ta40_model::Robot>(
+    set: &dyn Samples<R>,
+    reading: Reading,
+    requested: &'static str,
+    stations: usize,
+    station: &str,
+) -> Result<(), Error> {
+    if set.reading() != reading {
+        return Err(Error::KindMismatch {
+            requested,
+            available: set.reading().name(),
+        });
+    }
+    if stations == 0 {
+        return Err(Error::invalid(requested, format!("no {station}")));
+    }
+    Ok(())
+}
+
+/// `sample`'s station exists among `stations` (named `station` in the message).
+pub(crate) fn check_station<R: ta40_model::Robot>(
+    sample: &Sample<R>,
+    stations: usize,
+    station: &str,
+) -> Result<(), String> {
+    if usize::from(sample.station) >= stations {
+        return Err(format!(
+            "{station} {} does not exist (the campaign has {stations})",
+            sample.station + 1
+        ));
+    }
+    Ok(())
+}

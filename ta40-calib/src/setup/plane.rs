@@ -137,16 +137,13 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
         1
     }
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
-        if set.reading() != Reading::Contact {
-            return Err(Error::KindMismatch {
-                requested: "plane-contact",
-                available: set.reading().name(),
-            });
-        }
-        if self.planes.is_empty() {
-            return Err(Error::invalid("plane contacts", "no plane"));
-        }
-        Ok(())
+        super::accepts_stations(
+            set,
+            Reading::Contact,
+            "plane-contact",
+            self.planes.len(),
+            "plane",
+        )
     }
     fn scale_free(&self) -> bool {
         true
@@ -161,14 +158,7 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
     }
     fn check(&self, sample: &Sample<R>) -> Result<(), String> {
         self.targets.check(sample)?;
-        if usize::from(sample.station) >= self.planes.len() {
-            return Err(format!(
-                "plane {} does not exist (the campaign has {})",
-                sample.station + 1,
-                self.planes.len()
-            ));
-        }
-        Ok(())
+        super::check_station(sample, self.planes.len(), "plane")
     }
     fn sample_rows(
         &self,
