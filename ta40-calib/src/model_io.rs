@@ -280,7 +280,13 @@ impl CalibratedModel {
         if !(self.sigma0.is_finite() && self.sigma0 >= 0.0) {
             return bad(format!("sigma0 = {}", self.sigma0));
         }
-        for p in &self.parameters {
+        let setup = self.setup.as_ref();
+        let records = self
+            .parameters
+            .iter()
+            .chain(self.unknowns.iter().flatten())
+            .chain(setup.into_iter().flat_map(|s| &s.unknowns));
+        for p in records {
             if !(p.value.is_finite() && p.sigma.is_finite() && p.sigma >= 0.0) {
                 return bad(format!(
                     "{} = {} ± {}",
@@ -296,6 +302,22 @@ impl CalibratedModel {
         if let Some(r) = &self.registration {
             if let Err(e) = r.check() {
                 return bad(format!("an invalid registration ({e})"));
+            }
+        }
+        if let Some(s) = setup {
+            let c = &s.calibrated;
+            let finite = c
+                .targets
+                .iter()
+                .chain(&c.pivots)
+                .flatten()
+                .all(|v| v.is_finite())
+                && c.planes
+                    .iter()
+                    .all(|p| p.offset.is_finite() && p.normal.iter().all(|v| v.is_finite()))
+                && s.bar_offset.is_none_or(f64::is_finite);
+            if !finite {
+                return bad("a non-finite calibrated setup".into());
             }
         }
         Ok(())
