@@ -80,11 +80,12 @@ fn bench(c: &mut Criterion) {
         &Vector3::new(0.7, 0.35, 0.25),
         1e-6,
     );
-    let pivot = Ballbar::fit_pivot::<Ta40>(&set, &targets, 0).unwrap();
+    let pivot = Ballbar::fit_pivot::<Ta40>(&set, &targets, 0, 0.0).unwrap();
     let kind = Ballbar {
         targets: targets.clone(),
         pivots: vec![pivot],
         length: BarLength::Known,
+        reading_offset: 0.0,
     };
     cases.push(("ballbar", set, Box::new(kind), &fine, &geometric));
     let t = TrueArm::new(4, 1e-3, 1e-3, &cup, 0.0);

@@ -96,6 +96,7 @@ fn counts<R: ErrorModel>(axis_point: Vector3<f64>) {
         targets: cup.clone(),
         pivots: vec![pivot],
         length: BarLength::Known,
+        reading_offset: 0.0,
     };
     run("ballbar (geometric)", &dist, &ballbar, &geometric);
     // Contacts with the horizontal plane through the point at the zero configuration: joint 2

@@ -14,6 +14,9 @@
 //! pivots:
 //!   - [0.70, 0.35, 0.25]
 //! bar: known
+//! # The reading offset (m, reading = distance + offset): known with `bar: known`, the first
+//! # guess with `bar: identified`; absent: 0.
+//! bar_offset: 0.0
 //! # Plane contacts: first guesses (unit normal and offset, n·x = offset, world frame);
 //! # absent: fitted to the nominal model's contact points.
 //! planes:
@@ -69,6 +72,10 @@ pub struct Campaign {
     /// The ballbar's reading.
     #[serde(default)]
     pub bar: BarSpec,
+    /// The bar's reading offset `b` (m, reading = distance + b): the constant for `bar: known`,
+    /// the first guess for `bar: identified`; absent: 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bar_offset: Option<f64>,
     /// Contact planes' first guesses.
     #[serde(default)]
     pub planes: Vec<PlaneSpec>,
@@ -158,6 +165,7 @@ impl CampaignKind {
                     BarLength::Known => BarSpec::Known,
                     BarLength::Identified => BarSpec::Identified,
                 },
+                bar_offset: Some(b.offset_at(setup)).filter(|&v| v != 0.0),
                 ..Campaign::default()
             },
             CampaignKind::Planes(p) => Campaign {
@@ -215,6 +223,9 @@ impl Campaign {
                 ));
             }
         }
+        if self.bar_offset.is_some_and(|b| !b.is_finite()) {
+            return Err(Error::invalid("bar_offset", "not finite"));
+        }
         for (k, p) in self.planes.iter().enumerate() {
             let n = Vector3::from(p.normal);
             if !(finite(&p.normal) && p.offset.is_finite() && n.norm() > 1e-9) {
@@ -266,7 +277,14 @@ impl Campaign {
                 let n = stations("ballbar")?;
                 let pivots = if self.pivots.is_empty() {
                     (0..n)
-                        .map(|k| Ballbar::fit_pivot::<R>(set, &targets, k))
+                        .map(|k| {
+                            Ballbar::fit_pivot::<R>(
+                                set,
+                                &targets,
+                                k,
+                                self.bar_offset.unwrap_or(0.0),
+                            )
+                        })
                         .collect::<Result<Vec<_>, _>>()?
                 } else {
                     self.pivots.iter().map(|&p| Vector3::from(p)).collect()
@@ -278,6 +296,7 @@ impl Campaign {
                         BarSpec::Known => BarLength::Known,
                         BarSpec::Identified => BarLength::Identified,
                     },
+                    reading_offset: self.bar_offset.unwrap_or(0.0),
                 }))
             }
             Reading::Contact => {

@@ -23,6 +23,7 @@
 
 pub mod elastic;
 pub mod inertial;
+pub mod setup;
 
 use crate::data::{Load, MeasurementSet, Sample};
 use crate::kind::serde_kind;
@@ -559,6 +560,7 @@ impl<R: ErrorModel> Simulator<R> {
             tracker_from_world: self.tracker_from_world.as_ref().map(RigidTransform::from),
             tracker_origin: self.tracker_origin.into(),
             elastic: self.elastic.clone(),
+            setup: None,
         })
     }
 }
@@ -597,6 +599,9 @@ pub struct GroundTruth {
     /// The structural model of an elastic arm (its deflection is not in the errors above).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elastic: Option<elastic::ElasticArm>,
+    /// The true run-time setup (targets, pivots, planes) of a simulated campaign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setup: Option<setup::TrueSetup>,
 }
 
 impl GroundTruth {

@@ -60,11 +60,12 @@ fn within_4_sigma(out: &Eliminated<Ta40>, truth: &[f64]) -> f64 {
 }
 
 fn ballbar(set: &MeasurementSet<Ta40>) -> Ballbar {
-    let pivot = Ballbar::fit_pivot::<Ta40>(set, &tool(), 0).unwrap();
+    let pivot = Ballbar::fit_pivot::<Ta40>(set, &tool(), 0, 0.0).unwrap();
     Ballbar {
         targets: tool(),
         pivots: vec![pivot],
         length: BarLength::Known,
+        reading_offset: 0.0,
     }
 }
 

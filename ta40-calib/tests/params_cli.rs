@@ -91,7 +91,7 @@ fn joint_offsets_priors_and_fixed_values() {
     assert!(!ok && err.contains("expected NAME=VALUE±SIGMA"), "{err}");
     let (ok, _, err) = run(&["--params", "offsets"], "f");
     assert!(
-        !ok && err.contains("expected `all` or `joint-offsets`"),
+        !ok && err.contains("expected `all`, `joint-offsets` or `angular`"),
         "{err}"
     );
 }

@@ -355,14 +355,27 @@ pub(super) fn simulate<R: ErrorModel>(
             return Err(Error::OutputExists(p.clone()).into());
         }
     }
+    let setup = a.setup.true_setup(a.sim.seed)?;
+    if setup.is_some() && !a.elastic.payload.is_empty() {
+        return Err(CliError::Usage(
+            "--payload is simulated for poses and positions of the tool point, not with a campaign"
+                .into(),
+        ));
+    }
     let (sim, payloads) =
         super::generalized::simulator(Simulator::<R>::new(a.sim.config())?, &a.elastic)?;
-    let s = if a.elastic.elastic || !payloads.is_empty() {
+    let s = if let Some(setup) = &setup {
+        let pb = progress.spinner(format!("simulating {} poses of the campaign", a.poses));
+        let s = sim.sample_setup(setup, a.poses, a.stream);
+        pb.finish_and_clear();
+        s?
+    } else if a.elastic.elastic || !payloads.is_empty() {
         super::generalized::sample(&sim, a.poses, a.stream, &payloads)?
     } else {
         simulate_set(&sim, a.poses, a.stream, "", progress)?
     };
-    let truth = ground_truth(&sim, &s, progress)?;
+    let mut truth = ground_truth(&sim, &s, progress)?;
+    truth.setup = setup;
     // Both or neither: each file is written atomically, and the CSV is removed again when the
     // ground truth cannot be written.
     s.data.write_csv(&a.out, Overwrite::Never)?;
@@ -371,11 +384,11 @@ pub(super) fn simulate<R: ErrorModel>(
         return Err(e.into());
     }
     say!(
-        "wrote {} ({} poses of {}, {} data, seed {}, stream {}) and {} (ground truth)",
+        "wrote {} ({} rows of {}, {} data, seed {}, stream {}) and {} (ground truth)",
         a.out.display(),
         s.data.len(),
         R::NAME,
-        crate::kind::kind_name(s.data.kind()),
+        s.data.reading().name(),
         a.sim.seed,
         a.stream,
         truth_path.display()

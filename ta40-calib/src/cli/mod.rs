@@ -42,6 +42,7 @@ pub mod new;
 pub mod plan;
 mod progress;
 mod reach;
+pub mod sim_setup;
 
 pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
@@ -357,6 +358,9 @@ pub struct SimulateArgs {
     /// Elastic arm and payloads.
     #[command(flatten)]
     pub elastic: ElasticArgs,
+    /// Run-time targets, a ballbar or contact planes.
+    #[command(flatten)]
+    pub setup: sim_setup::SimSetupArgs,
 }
 
 /// `calibrate`.
@@ -417,8 +421,8 @@ pub struct SetupArgs {
     /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
-    /// The unknowns: all independent errors, or the joints' zero offsets only
-    #[arg(long, default_value = "all", value_name = "all|joint-offsets")]
+    /// The unknowns: all independent errors, the joints' zero offsets only, or the angular errors only
+    #[arg(long, default_value = "all", value_name = "all|joint-offsets|angular")]
     pub params: String,
     /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
     #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]

@@ -23,7 +23,7 @@ pub use subset::Subset;
 
 use crate::data::Sample;
 use crate::Error;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use ta40_model::{ErrorComponent, ErrorId, ErrorModel, JointKind, Measurement};
 
 /// A Gaussian prior on one unknown: a pseudo-observation `θ_j = value ± sigma`.
@@ -183,6 +183,50 @@ impl Linear {
                 .collect(),
             map,
             offset,
+            priors: Vec::new(),
+        })
+    }
+
+    /// The angular errors only: the rotation components (s, r, p) of the full ε, mapped to `ε*`
+    /// by the generated reduction `ε* = M·ε`, an independent subset of them (in the order of the
+    /// full vector, each kept when it adds to the rank of those before it; SVD, relative
+    /// tolerance 1e-9). Every translation error is zero. The arm's angles are what readings
+    /// without a length, such as plane contacts, can identify.
+    pub fn angular<R: ErrorModel>(observation: Measurement) -> Result<Self, Error> {
+        let p = R::independent_count(observation);
+        let mut columns: Vec<DVector<f64>> = Vec::new();
+        let mut names = Vec::new();
+        for (index, id) in R::error_ids().iter().enumerate() {
+            if !id.component.is_rotation() {
+                continue;
+            }
+            let mut eps = <R::Errors as ta40_model::FixedVector>::zeros();
+            eps.as_mut()[index] = 1.0;
+            let c = DVector::from_vec(R::reduce_dyn(observation, &eps));
+            let mut trial = columns.clone();
+            trial.push(c);
+            let m = DMatrix::from_columns(&trial);
+            let sv = m.svd(false, false).singular_values;
+            let top = sv.max();
+            if top > 0.0 && sv.iter().filter(|&&v| v > 1e-9 * top).count() == trial.len() {
+                columns = trial;
+                names.push(id.to_string());
+            }
+        }
+        if columns.is_empty() {
+            return Err(Error::invalid(
+                "parametrisation",
+                format!(
+                    "{} has no angular errors for {observation} measurements",
+                    R::NAME
+                ),
+            ));
+        }
+        Ok(Linear {
+            observation,
+            names,
+            map: DMatrix::from_columns(&columns),
+            offset: vec![0.0; p],
             priors: Vec::new(),
         })
     }

@@ -13,17 +13,21 @@ pub enum ParamSet {
     All,
     /// The joints' zero offsets only (after a motor or encoder change).
     JointOffsets,
+    /// The angular errors only (rotations εs, εr, εp of `ε*`; the translations held at 0):
+    /// what readings that carry no length, such as plane contacts, can identify.
+    Angular,
 }
 
 impl ParamSet {
-    /// Parses `all` or `joint-offsets`.
+    /// Parses `all`, `joint-offsets` or `angular`.
     pub fn parse(s: &str) -> Result<Self, Error> {
         match s.trim() {
             "all" => Ok(ParamSet::All),
             "joint-offsets" => Ok(ParamSet::JointOffsets),
+            "angular" => Ok(ParamSet::Angular),
             other => Err(Error::invalid(
                 "--params",
-                format!("`{other}`: expected `all` or `joint-offsets`"),
+                format!("`{other}`: expected `all`, `joint-offsets` or `angular`"),
             )),
         }
     }
@@ -57,6 +61,7 @@ impl ParamSpec {
         let mut p = match self.set {
             ParamSet::All => Linear::with_fixed::<R>(observation, &[])?,
             ParamSet::JointOffsets => Linear::joint_offsets::<R>(observation)?,
+            ParamSet::Angular => Linear::angular::<R>(observation)?,
         };
         for (name, value) in &self.fixed {
             p = p.fix(name, *value)?;

@@ -38,6 +38,9 @@ pub struct Ballbar {
     pub pivots: Vec<Vector3<f64>>,
     /// Whether the reading offset is identified.
     pub length: BarLength,
+    /// The reading offset `b₀` (m): the constant for a known length, the first guess of `b`
+    /// for an identified one (a calibrated campaign carries the identified value).
+    pub reading_offset: f64,
 }
 
 impl Ballbar {
@@ -46,7 +49,7 @@ impl Ballbar {
         self.pivot(k, setup)
     }
 
-    /// The reading offset `b` at `setup` (0 for a known length).
+    /// The reading offset `b` at `setup` ([`Self::reading_offset`] for a known length).
     pub fn offset_at(&self, setup: &[f64]) -> f64 {
         self.offset(setup)
     }
@@ -62,11 +65,14 @@ impl Ballbar {
 
     fn offset(&self, setup: &[f64]) -> f64 {
         match self.length {
-            BarLength::Known => 0.0,
-            BarLength::Identified => setup
-                .get(self.targets.unknowns() + 3 * self.pivots.len())
-                .copied()
-                .unwrap_or(0.0),
+            BarLength::Known => self.reading_offset,
+            BarLength::Identified => {
+                self.reading_offset
+                    + setup
+                        .get(self.targets.unknowns() + 3 * self.pivots.len())
+                        .copied()
+                        .unwrap_or(0.0)
+            }
         }
     }
 
@@ -85,18 +91,20 @@ impl Ballbar {
     }
 
     /// A closed-form first guess of pivot `k` from the nominal model: the sphere
-    /// `‖x_i − c‖² = d_i²` through the samples of that pivot, linear in `(c, ‖c‖²)` and
+    /// `‖x_i − c‖² = (d_i − b₀)²` through the samples of that pivot (`b₀` the reading offset), linear in `(c, ‖c‖²)` and
     /// solved by least squares (SVD). Errors with fewer than 4 samples of the pivot or when
     /// their points are coplanar (the sphere's centre is then undetermined).
     pub fn fit_pivot<R: ErrorModel>(
         set: &dyn Samples<R>,
         targets: &TargetSet,
         pivot: u16,
+        reading_offset: f64,
     ) -> Result<Vector3<f64>, Error> {
         let mut rows: Vec<[f64; 5]> = Vec::new();
         set.for_each(&mut |_, _, s| {
             if s.station == pivot {
                 if let Some(d) = s.distance {
+                    let d = d - reading_offset;
                     let x = targets.point(s, &R::fk(&s.q), &[]).position;
                     rows.push([
                         2.0 * x.x,

@@ -1,0 +1,81 @@
+//! `simulate --campaign FILE` / `--target X,Y,Z`: data of a simulated cell with run-time
+//! targets, a ballbar or contact planes ([`crate::simulate::setup`]).
+
+use super::CliError;
+use crate::campaign::{parse_target, Campaign};
+use crate::simulate::setup::{SetupReading, TrueSetup};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+/// `simulate`: the cell's run-time setup.
+#[derive(Debug, Clone, Default, Args)]
+pub struct SimSetupArgs {
+    /// The cell's nominal setup (the campaign file `calibrate --campaign` reads): the simulated
+    /// truth is it moved by --setup-sigma
+    #[arg(long, value_name = "FILE", conflicts_with = "targets")]
+    pub campaign: Option<PathBuf>,
+    /// A target on the tool at this nominal offset from the tool frame, x,y,z in m
+    /// (repeatable): every pose measures every target
+    #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub targets: Vec<String>,
+    /// What the campaign measures (default: a ballbar when it has pivots, contacts when it has
+    /// planes, else the targets' positions)
+    #[arg(long, value_enum, value_name = "WHAT")]
+    pub measure: Option<MeasureKind>,
+    /// σ of the true setup's difference from the nominal one: targets, pivots, plane offsets
+    /// (m), plane tilt (rad), an identified bar's reading offset (m)
+    #[arg(long, default_value_t = 1e-3, value_name = "M")]
+    pub setup_sigma: f64,
+    /// σ of a ballbar reading or of a contact along the plane's normal (m)
+    #[arg(long, default_value_t = 1e-6, value_name = "M")]
+    pub reading_sigma: f64,
+}
+
+/// What a simulated campaign measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MeasureKind {
+    /// The targets' positions (laser tracker)
+    Targets,
+    /// Distances from the pivots (ballbar)
+    Ballbar,
+    /// Contacts with the planes (touch probe)
+    Plane,
+}
+
+impl SimSetupArgs {
+    /// The true setup asked for, or `None` for the compiled observation.
+    pub fn true_setup(&self, seed: u64) -> Result<Option<TrueSetup>, CliError> {
+        let campaign = match &self.campaign {
+            Some(p) => Campaign::read_yaml(p)?,
+            None if self.targets.is_empty() => {
+                if self.measure.is_some() {
+                    return Err(CliError::Usage(
+                        "--measure needs --campaign or --target".into(),
+                    ));
+                }
+                return Ok(None);
+            }
+            None => Campaign {
+                targets: self
+                    .targets
+                    .iter()
+                    .map(|t| parse_target(t))
+                    .collect::<Result<_, _>>()?,
+                ..Campaign::default()
+            },
+        };
+        let choice = self.measure.map(|m| match m {
+            MeasureKind::Targets => SetupReading::Targets,
+            MeasureKind::Ballbar => SetupReading::Ballbar,
+            MeasureKind::Plane => SetupReading::Plane,
+        });
+        let reading = SetupReading::of(&campaign, choice)?;
+        Ok(Some(TrueSetup::draw(
+            &campaign,
+            reading,
+            self.setup_sigma,
+            self.reading_sigma,
+            seed,
+        )?))
+    }
+}
