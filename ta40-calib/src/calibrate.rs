@@ -261,7 +261,11 @@ pub fn calibrate_source<R: ErrorModel>(
     per_pose: bool,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
-    let campaign = options.campaign.kind::<R>(data)?;
+    // Unknown target offsets get their first guess from the positions (setup::guess).
+    let campaign = options
+        .campaign
+        .with_guessed_targets::<R>(data, options.register)?
+        .kind::<R>(data)?;
     if campaign.is_some() && options.register && !data.reading().has_position() {
         return Err(Error::invalid(
             "--register",

@@ -8,6 +8,7 @@
 //! targets:
 //!   - [0.100, 0.0, 0.0]
 //!   - [-0.050, 0.080, 0.020]
+//!   - unknown            # first-guessed from the positions, then identified
 //! # Ballbar: first guesses of the pivots (world frame, m); absent: fitted from the distances
 //! # (a sphere through the nominal model's points). `bar: identified` when the readings carry
 //! # an unknown constant (a bar read relative to an uncalibrated length).
@@ -38,6 +39,41 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use ta40_model::ErrorModel;
 
+/// A target's offset in the file: `[x, y, z]` (m, tool frame), or `unknown` — first-guessed
+/// from the measured positions ([`crate::setup::guess`]), then identified.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "an offset [x, y, z] in m or the word `unknown`")]
+pub enum TargetSpec {
+    /// The nominal offset.
+    Offset([f64; 3]),
+    /// Not known: guessed from the data.
+    Unknown(Unknown),
+}
+
+/// The word `unknown`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Unknown {
+    /// `unknown`.
+    Unknown,
+}
+
+impl TargetSpec {
+    /// The offset, when known.
+    pub fn offset(&self) -> Option<[f64; 3]> {
+        match self {
+            TargetSpec::Offset(v) => Some(*v),
+            TargetSpec::Unknown(_) => None,
+        }
+    }
+}
+
+impl From<[f64; 3]> for TargetSpec {
+    fn from(v: [f64; 3]) -> Self {
+        TargetSpec::Offset(v)
+    }
+}
+
 /// A plane's first guess in the file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,9 +99,9 @@ pub enum BarSpec {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Campaign {
-    /// Target offsets in the tool frame (m), target 1 first.
+    /// Target offsets in the tool frame (m) or `unknown`, target 1 first.
     #[serde(default)]
-    pub targets: Vec<[f64; 3]>,
+    pub targets: Vec<TargetSpec>,
     /// Ballbar pivots' first guesses (world frame, m).
     #[serde(default)]
     pub pivots: Vec<[f64; 3]>,
@@ -146,7 +182,7 @@ impl CampaignKind {
         let targets = self
             .target_offsets(setup)
             .iter()
-            .map(|v| [v.x, v.y, v.z])
+            .map(|v| TargetSpec::Offset([v.x, v.y, v.z]))
             .collect();
         match self {
             CampaignKind::Targets(_) => Campaign {
@@ -215,7 +251,8 @@ impl Campaign {
 
     fn check(&self) -> Result<(), Error> {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        for (what, list) in [("targets", &self.targets), ("pivots", &self.pivots)] {
+        let targets: Vec<[f64; 3]> = self.targets.iter().filter_map(TargetSpec::offset).collect();
+        for (what, list) in [("targets", &targets), ("pivots", &self.pivots)] {
             if let Some(k) = list.iter().position(|v| !finite(v)) {
                 return Err(Error::invalid(
                     what,
@@ -243,10 +280,61 @@ impl Campaign {
 
     fn target_set(&self) -> Result<TargetSet, Error> {
         if self.targets.is_empty() {
-            Ok(TargetSet::tool_point())
-        } else {
-            TargetSet::new(self.targets.iter().map(|&t| Vector3::from(t)).collect())
+            return Ok(TargetSet::tool_point());
         }
+        let offsets = self
+            .targets
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                t.offset().map(Vector3::from).ok_or_else(|| {
+                    Error::invalid(
+                        "targets",
+                        format!(
+                            "target {} is `unknown`: its offset is first-guessed by `calibrate` \
+                             (Campaign::with_guessed_targets)",
+                            k + 1
+                        ),
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        TargetSet::new(offsets)
+    }
+
+    /// Every target's offset (m, tool frame); errors naming the first `unknown` one.
+    pub fn target_offsets(&self) -> Result<Vec<Vector3<f64>>, Error> {
+        Ok(self.target_set()?.offsets().to_vec())
+    }
+
+    /// Whether a target's offset is `unknown`.
+    pub fn has_unknown_targets(&self) -> bool {
+        self.targets.iter().any(|t| t.offset().is_none())
+    }
+
+    /// The campaign with every `unknown` target offset replaced by its first guess from `set`'s
+    /// positions (in a tracker frame when `register`; [`crate::setup::guess`]).
+    pub fn with_guessed_targets<R: ErrorModel>(
+        &self,
+        set: &dyn Samples<R>,
+        register: bool,
+    ) -> Result<Campaign, Error> {
+        if !self.has_unknown_targets() {
+            return Ok(self.clone());
+        }
+        let given: Vec<Option<Vector3<f64>>> = self
+            .targets
+            .iter()
+            .map(|t| t.offset().map(Vector3::from))
+            .collect();
+        let guessed = crate::setup::guess::guess_offsets::<R>(set, &given, register)?;
+        Ok(Campaign {
+            targets: guessed
+                .iter()
+                .map(|v| TargetSpec::Offset([v.x, v.y, v.z]))
+                .collect(),
+            ..self.clone()
+        })
     }
 
     /// The kind for `set` (`None`: positions or poses without targets — the compiled
@@ -324,15 +412,23 @@ impl Campaign {
     }
 }
 
-/// Parses `x,y,z` (m) of a `--target` option.
-pub fn parse_target(text: &str) -> Result<[f64; 3], Error> {
+/// Parses `x,y,z` (m) or `unknown` of a `--target` option.
+pub fn parse_target(text: &str) -> Result<TargetSpec, Error> {
+    if text.trim() == "unknown" {
+        return Ok(TargetSpec::Unknown(Unknown::Unknown));
+    }
     let v: Vec<f64> = text
         .split(',')
         .map(|t| t.trim().parse::<f64>())
         .collect::<Result<_, _>>()
-        .map_err(|_| Error::invalid("--target", format!("`{text}`: expected x,y,z in metres")))?;
+        .map_err(|_| {
+            Error::invalid(
+                "--target",
+                format!("`{text}`: expected x,y,z in metres or `unknown`"),
+            )
+        })?;
     match v.as_slice() {
-        [x, y, z] if v.iter().all(|a| a.is_finite()) => Ok([*x, *y, *z]),
+        [x, y, z] if v.iter().all(|a| a.is_finite()) => Ok(TargetSpec::Offset([*x, *y, *z])),
         _ => Err(Error::invalid(
             "--target",
             format!("`{text}`: expected three finite numbers x,y,z in metres"),

@@ -306,10 +306,14 @@ impl CalibratedModel {
         }
         if let Some(s) = setup {
             let c = &s.calibrated;
+            if c.has_unknown_targets() {
+                return bad("an `unknown` target in the calibrated setup".into());
+            }
             let finite = c
                 .targets
                 .iter()
-                .chain(&c.pivots)
+                .filter_map(crate::campaign::TargetSpec::offset)
+                .chain(c.pivots.iter().copied())
                 .flatten()
                 .all(|v| v.is_finite())
                 && c.planes

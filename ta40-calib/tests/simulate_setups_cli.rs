@@ -288,3 +288,82 @@ fn a_campaign_without_what_is_measured_is_refused() {
     let (ok, _, err) = bin(&["simulate", "--out", "x.csv", "--measure", "plane"], cwd);
     assert!(!ok && err.contains("--measure needs --campaign"), "{err}");
 }
+
+/// A reflector nobody measured (`--target unknown`), 100 mm off the last axis, in an unknown
+/// tracker frame: its offset is first-guessed from the positions (alternating registration and
+/// linear least squares), then identified with the arm, to the noise floor.
+#[test]
+fn an_unknown_target_is_guessed_then_identified() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let t = ["--tracker-frame", "--target", "0.1,0,0"];
+    simulate(cwd, "m.csv", "0", &[&t[..], &["--poses", "200"]].concat());
+    simulate(cwd, "h.csv", "1", &[&t[..], &["--poses", "100"]].concat());
+    let (ok, out, err) = bin(
+        &[
+            "calibrate",
+            "--quiet",
+            "--data",
+            "m.csv",
+            "--target",
+            "unknown",
+            "--register",
+            "--out",
+            "c",
+        ],
+        cwd,
+    );
+    assert!(ok, "{err}");
+    assert!(out.contains("27 unknowns identified"), "{out}");
+    let model = std::fs::read_to_string(cwd.join("c/calibrated.yaml")).unwrap();
+    let guess = triples(&model, "nominal:", "targets")[0];
+    let truth = std::fs::read_to_string(cwd.join("m.truth.yaml")).unwrap();
+    let true_t = triples(&truth, "setup:", "targets")[0];
+    let after = held_out(cwd, "c/calibrated.yaml", "h.csv");
+    let floor = floor(&cwd.join("h.csv"), 3.0);
+    eprintln!(
+        "unknown target: first guess {:.2} mm from the true offset; held-out {after:.1} µm \
+         (floor {floor:.1})",
+        dist(&guess, &true_t) * 1e3
+    );
+    // The guess is made on the nominal arm: its errors (1 mm / 1 mrad) bound how close it is.
+    assert!(dist(&guess, &true_t) < 10e-3, "{guess:?} vs {true_t:?}");
+    assert!(
+        after <= 1.1 * floor,
+        "held-out {after} µm, floor {floor} µm"
+    );
+    // Distances carry no position to guess from.
+    std::fs::write(
+        cwd.join("bar.yaml"),
+        "targets:\n  - unknown\npivots:\n  - [0.7, 0.35, 0.25]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        cwd.join("bar_nominal.yaml"),
+        "targets:\n  - [0.03, 0, 0.05]\npivots:\n  - [0.7, 0.35, 0.25]\n",
+    )
+    .unwrap();
+    simulate(
+        cwd,
+        "b.csv",
+        "0",
+        &["--campaign", "bar_nominal.yaml", "--poses", "20"],
+    );
+    let (ok, _, err) = bin(
+        &[
+            "calibrate",
+            "--quiet",
+            "--data",
+            "b.csv",
+            "--campaign",
+            "bar.yaml",
+            "--out",
+            "d",
+        ],
+        cwd,
+    );
+    assert!(
+        !ok && err.contains("first-guessed from measured positions"),
+        "{err}"
+    );
+}

@@ -177,12 +177,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     };
     // The point brought onto the targets, in the tool frame.
     let offsets: Vec<nalgebra::Vector3<f64>> = match &model.setup {
-        Some(s) => s
-            .calibrated
-            .targets
-            .iter()
-            .map(|&t| nalgebra::Vector3::from(t))
-            .collect(),
+        Some(s) => s.calibrated.target_offsets()?,
         None => vec![nalgebra::Vector3::zeros()],
     };
     let offset = *offsets.get(a.point.wrapping_sub(1)).ok_or_else(|| {

@@ -116,8 +116,7 @@ pub fn export_urdf<R: ErrorModel>(model: &CalibratedModel) -> Result<CalibratedU
     }
     let mut urdf = calibrated_urdf::<R>(&eps, &note)?;
     if let Some(setup) = &model.setup {
-        let offsets: Vec<nalgebra::Vector3<f64>> =
-            setup.calibrated.targets.iter().map(|&t| t.into()).collect();
+        let offsets = setup.calibrated.target_offsets()?;
         add_targets::<R>(&mut urdf, &eps, &offsets)?;
     }
     Ok(urdf)

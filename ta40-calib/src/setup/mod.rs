@@ -15,6 +15,7 @@
 
 mod ballbar;
 mod fixed;
+pub mod guess;
 mod plane;
 pub(crate) mod point;
 mod targets;

@@ -126,10 +126,22 @@ impl TrueSetup {
         let mut moved = |v: &[f64; 3]| -> [f64; 3] {
             std::array::from_fn(|i| v[i] + setup_sigma * normal(&mut r))
         };
-        let targets: Vec<[f64; 3]> = if campaign.targets.is_empty() {
+        let nominal: Vec<[f64; 3]> = campaign
+            .targets
+            .iter()
+            .map(|t| {
+                t.offset().ok_or_else(|| {
+                    Error::invalid(
+                        "targets",
+                        "a simulated cell needs every target's nominal offset (not `unknown`)",
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let targets: Vec<[f64; 3]> = if nominal.is_empty() {
             vec![[0.0; 3]]
         } else {
-            campaign.targets.iter().map(&mut moved).collect()
+            nominal.iter().map(&mut moved).collect()
         };
         let pivots = campaign.pivots.iter().map(&mut moved).collect();
         let bar_offset = campaign.bar_offset.unwrap_or(0.0)
