@@ -185,6 +185,10 @@ impl SetupEstimate {
             e.free_params.len(),
             e.free_setup.len()
         );
+        if let Some(f) = &self.family {
+            t.push('\n');
+            t.push_str(&f.describe(e.count()));
+        }
         if !e.dropped.is_empty() {
             t.push_str("\nnot identifiable from this data (held at their start):");
             for d in &e.dropped {
@@ -204,6 +208,8 @@ pub struct SetupEstimate {
     pub values: Vec<f64>,
     /// Which unknowns the data determined, and what the others are combinations of.
     pub elimination: Elimination,
+    /// For target positions: the compile-time family the targets belong to.
+    pub family: Option<crate::setup::family::FamilyCheck>,
 }
 
 /// Registers (optionally), identifies and validates.
@@ -419,6 +425,12 @@ pub fn calibrate_source<R: ErrorModel>(
         },
         setup: match (campaign, setup_fit) {
             (Some(kind), Some((elimination, values))) => Some(SetupEstimate {
+                family: match &kind {
+                    CampaignKind::Targets(t) => {
+                        crate::setup::family::FamilyCheck::of::<R>(&t.targets)
+                    }
+                    _ => None,
+                },
                 kind,
                 values,
                 elimination,

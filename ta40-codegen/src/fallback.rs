@@ -42,6 +42,12 @@ pub fn with_fallback(
     let proven = Proven {
         pose: eliminate(&model, Measurement::Pose, relative_to_base),
         position: eliminate(&model, Measurement::Position, relative_to_base),
+        // Never used: the build already failed with `error`.
+        targets: ta40_core::TargetFamilies {
+            on_last_axis: 0,
+            off_axis: 0,
+            three: 0,
+        },
     };
     let loaded = Loaded {
         model,

@@ -2,7 +2,8 @@
 //! numerical proof (rank of the stacked identification Jacobian), for both measurement kinds.
 
 use crate::analysis::{
-    check_identifiability, eliminate, proof_configs, ErrorSpace, Measurement, Reduction,
+    check_identifiability, eliminate, proof_configs, target_families, ErrorSpace, Measurement,
+    Reduction,
 };
 use crate::dh::DhModel;
 use crate::error::DescError;
@@ -18,6 +19,8 @@ pub struct Proven {
     pub pose: Reduction,
     /// Position-only reduction.
     pub position: Reduction,
+    /// The run-time target families' counts (numerical rank, [`target_families`]).
+    pub targets: ta40_core::TargetFamilies,
 }
 
 /// Runs the elimination for both kinds and fails when the numerical rank disagrees: the build
@@ -40,5 +43,10 @@ pub fn prove(file: &str, model: &DhModel, relative_to_base: bool) -> Result<Prov
             ));
         }
     }
-    Ok(Proven { pose, position })
+    let targets = target_families(model, relative_to_base);
+    Ok(Proven {
+        pose,
+        position,
+        targets,
+    })
 }

@@ -11,6 +11,7 @@
 //! | [`error_transform`] | the exact error transform `E_i` and its derivative (SO(3) left Jacobian) |
 //! | [`rng`] | [`SplitMix64`]: the deterministic generator of the compile-time proof and the IK restarts |
 //! | [`pieper`] | [`PieperParams`]: the constants of the generated spherical-wrist IK |
+//! | [`target_family`] | [`TargetFamilies`]: the run-time target families' counts the compiler proves |
 //! | [`ik_family`] | [`IkFamily`] (the compile-time classification) and [`ThreeParallelParams`] (UR-type IK) |
 //!
 //! ```
@@ -30,6 +31,7 @@ pub mod joint;
 pub mod measurement;
 pub mod pieper;
 pub mod rng;
+pub mod target_family;
 
 pub use error_id::{ErrorComponent, ErrorId};
 pub use error_transform::{error_transform, exp_and_left_jacobian, left_jacobian};
@@ -38,3 +40,4 @@ pub use joint::JointKind;
 pub use measurement::Measurement;
 pub use pieper::{PieperCase, PieperParams, Rigid};
 pub use rng::SplitMix64;
+pub use target_family::{TargetFamilies, TargetFamily};

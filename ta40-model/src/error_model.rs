@@ -14,6 +14,9 @@ pub trait ErrorModel: Robot {
     const BASE_ERRORS: bool;
     /// Length of the full error vector: 6(n+1), or 6n without `E_0`.
     const N_ERRORS: usize;
+    /// The run-time target families' counts, proven at compile time (generated; `None` for a
+    /// hand-written model).
+    const TARGET_FAMILIES: Option<crate::TargetFamilies> = None;
     /// Full error vector `ε`.
     type Errors: FixedVector;
     /// `J_e`: 6 × [`Self::N_ERRORS`].

@@ -33,7 +33,8 @@ pub use robot::Robot;
 /// The vocabulary shared with the model compiler (defined once, in `ta40-core`).
 pub use ta40_core::{
     error_transform, joint::CONTINUOUS_REVOLUTE_RANGE, joint::UNLIMITED_PRISMATIC_RANGE,
-    left_jacobian, ErrorComponent, ErrorId, JointKind, Measurement, SplitMix64,
+    left_jacobian, ErrorComponent, ErrorId, JointKind, Measurement, SplitMix64, TargetFamilies,
+    TargetFamily,
 };
 
 /// What only the generated code uses: not part of the public API (no stability promise).

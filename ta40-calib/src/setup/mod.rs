@@ -14,6 +14,7 @@
 //! ([`crate::eliminate`]), with the same rank test as the diagnostics.
 
 mod ballbar;
+pub mod family;
 mod fixed;
 pub mod guess;
 mod plane;

@@ -14,6 +14,7 @@
 //! runtime oracle all share it.
 
 mod eliminate;
+mod families;
 mod jacobian;
 mod rank;
 
@@ -21,6 +22,7 @@ mod rank;
 mod tests;
 
 pub use eliminate::{eliminate, COEF_EPS, ON_AXIS_TOL};
+pub use families::target_families;
 pub use jacobian::{error_jacobian, error_transform, fk_with_errors, left_jacobian_so3};
 pub use rank::{
     characteristic_length, check_identifiability, proof_configs, RankCheck, MIN_PROOF_CONFIGS,

@@ -159,7 +159,7 @@ fn stacked(model: &DhModel, kind: Measurement, configs: usize, len: f64) -> DMat
 
 /// Scales every column to unit norm, amplifying none by more than `1/COLUMN_FLOOR` relative to
 /// the largest; numerically zero columns become exactly zero.
-fn normalise_columns(m: &mut DMatrix<f64>) {
+pub(super) fn normalise_columns(m: &mut DMatrix<f64>) {
     let norms: Vec<f64> = m.column_iter().map(|c| c.norm()).collect();
     let max = norms.iter().cloned().fold(0.0, f64::max);
     for (mut c, &nrm) in m.column_iter_mut().zip(&norms) {
@@ -172,7 +172,7 @@ fn normalise_columns(m: &mut DMatrix<f64>) {
 }
 
 /// Singular values (any order), their maximum, and the numerical rank.
-fn rank_of(sv: &nalgebra::DVector<f64>) -> (usize, f64) {
+pub(super) fn rank_of(sv: &nalgebra::DVector<f64>) -> (usize, f64) {
     let max = sv.iter().cloned().fold(0.0, f64::max);
     let rank = sv
         .iter()

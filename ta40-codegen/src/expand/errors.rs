@@ -205,9 +205,14 @@ pub fn error_items(
     ident_ty: &syn::Ident,
     m: &DhModel,
     lay: &ErrorLayout,
-    pose: &Reduction,
-    position: &Reduction,
+    proven: &crate::prove::Proven,
 ) -> ErrorItems {
+    let (pose, position) = (&proven.pose, &proven.position);
+    let ta40_core::TargetFamilies {
+        on_last_axis,
+        off_axis,
+        three,
+    } = proven.targets;
     let n = m.dof();
     let ne = lay.n_errors();
     let all: Vec<usize> = (6 * lay.first_frame()..6 * (n + 1)).collect();
@@ -329,6 +334,12 @@ pub fn error_items(
         impl ::ta40_model::ErrorModel for #ident_ty {
             const BASE_ERRORS: bool = #base_errors;
             const N_ERRORS: usize = #ne;
+            const TARGET_FAMILIES: ::core::option::Option<::ta40_model::TargetFamilies> =
+                ::core::option::Option::Some(::ta40_model::TargetFamilies {
+                    on_last_axis: #on_last_axis,
+                    off_axis: #off_axis,
+                    three: #three,
+                });
             type Errors = [f64; #ne];
             type ErrorJacobian = ::ta40_model::nalgebra::SMatrix<f64, 6, #ne>;
             type PoseErrors = [f64; #kp];

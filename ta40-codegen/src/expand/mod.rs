@@ -28,7 +28,7 @@ pub fn expand_robot(
         n,
         base_errors: !attr.relative_to_base,
     };
-    let errs = error_items(ident, m, &layout, &proven.pose, &proven.position);
+    let errs = error_items(ident, m, &layout, proven);
     let (err_inherent, err_impl) = (errs.inherent, errs.trait_impl);
     let ik = crate::ik::ik_items(ident, m);
     let name = &m.name;
