@@ -47,26 +47,34 @@ pub struct TooFewRows {
 
 impl fmt::Display for TooFewRows {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let min = minimum_poses(self.kind, self.parameters);
+        // Rows per sample from the system itself: a run-time kind (targets, distances, contacts)
+        // has its own, not the observation's.
+        let per = if self.poses > 0 && self.rows % self.poses == 0 && self.rows > 0 {
+            self.rows / self.poses
+        } else {
+            self.kind.rows()
+        };
+        let what = match (per, self.kind) {
+            (6, Measurement::Pose) => "full pose".to_string(),
+            (3, Measurement::Position) => "position only".to_string(),
+            (3, Measurement::Pose) => "positions of targets".to_string(),
+            (1, _) => "one reading".to_string(),
+            (n, _) => format!("{n} coordinates"),
+        };
+        let min = self.parameters / per + 1;
+        let recommended = (RECOMMENDED_RATIO * self.parameters).div_ceil(per).max(min);
         write!(
             f,
-            "too few measurements: {} poses ({}, {} rows each) give {} rows for {} parameters, \
-             and the identification needs more rows than parameters (with {} ≤ {} there is no \
-             redundancy and σ is undefined); measure at least {} poses ({} more), {} or more \
-             recommended ({}× the parameters in rows)",
+            "too few measurements: {} poses ({what}, {per} rows each) give {} rows for {} \
+             parameters, and the identification needs more rows than parameters (with {} ≤ {} \
+             there is no redundancy and σ is undefined); measure at least {min} poses ({} more), \
+             {recommended} or more recommended ({}× the parameters in rows)",
             self.poses,
-            match self.kind {
-                Measurement::Pose => "full pose",
-                Measurement::Position => "position only",
-            },
-            self.kind.rows(),
             self.rows,
             self.parameters,
             self.rows,
             self.parameters,
-            min,
             min.saturating_sub(self.poses),
-            recommended_poses(self.kind, self.parameters),
             RECOMMENDED_RATIO,
         )
     }
