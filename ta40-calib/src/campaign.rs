@@ -412,6 +412,23 @@ impl Campaign {
     }
 }
 
+impl Campaign {
+    /// The campaign of a command line: `file` when given, else the `--target` options (each
+    /// `x,y,z` or `unknown`; none: an empty campaign, the compiled observation).
+    pub fn from_options(file: Option<&Path>, targets: &[String]) -> Result<Campaign, Error> {
+        match file {
+            Some(p) => Campaign::read_yaml(p),
+            None => Ok(Campaign {
+                targets: targets
+                    .iter()
+                    .map(|t| parse_target(t))
+                    .collect::<Result<_, _>>()?,
+                ..Campaign::default()
+            }),
+        }
+    }
+}
+
 /// Parses `x,y,z` (m) or `unknown` of a `--target` option.
 pub fn parse_target(text: &str) -> Result<TargetSpec, Error> {
     if text.trim() == "unknown" {

@@ -442,19 +442,9 @@ impl SetupArgs {
     pub fn build(
         &self,
     ) -> Result<(crate::campaign::Campaign, crate::param::ParamSpec), crate::Error> {
-        use crate::campaign::{parse_target, Campaign};
+        use crate::campaign::Campaign;
         use crate::param::{ParamSet, ParamSpec};
-        let campaign = match &self.campaign {
-            Some(p) => Campaign::read_yaml(p)?,
-            None => Campaign {
-                targets: self
-                    .targets
-                    .iter()
-                    .map(|t| parse_target(t))
-                    .collect::<Result<_, _>>()?,
-                ..Campaign::default()
-            },
-        };
+        let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
         let spec = ParamSpec {
             set: ParamSet::parse(&self.params)?,
             fixed: self

@@ -2,7 +2,7 @@
 //! targets, a ballbar or contact planes ([`crate::simulate::setup`]).
 
 use super::CliError;
-use crate::campaign::{parse_target, Campaign};
+use crate::campaign::Campaign;
 use crate::simulate::setup::{SetupReading, TrueSetup};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
@@ -45,25 +45,15 @@ pub enum MeasureKind {
 impl SimSetupArgs {
     /// The true setup asked for, or `None` for the compiled observation.
     pub fn true_setup(&self, seed: u64) -> Result<Option<TrueSetup>, CliError> {
-        let campaign = match &self.campaign {
-            Some(p) => Campaign::read_yaml(p)?,
-            None if self.targets.is_empty() => {
-                if self.measure.is_some() {
-                    return Err(CliError::Usage(
-                        "--measure needs --campaign or --target".into(),
-                    ));
-                }
-                return Ok(None);
+        if self.campaign.is_none() && self.targets.is_empty() {
+            if self.measure.is_some() {
+                return Err(CliError::Usage(
+                    "--measure needs --campaign or --target".into(),
+                ));
             }
-            None => Campaign {
-                targets: self
-                    .targets
-                    .iter()
-                    .map(|t| parse_target(t))
-                    .collect::<Result<_, _>>()?,
-                ..Campaign::default()
-            },
-        };
+            return Ok(None);
+        }
+        let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
         let choice = self.measure.map(|m| match m {
             MeasureKind::Targets => SetupReading::Targets,
             MeasureKind::Ballbar => SetupReading::Ballbar,
