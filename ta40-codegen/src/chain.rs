@@ -3,7 +3,7 @@
 //! `T(q) = Π_j (origin_j · motion_j(q_j)) · tip` where fixed joints are already merged into the
 //! neighbouring `origin`s and `tip`.
 
-use crate::dh::JointKind;
+use crate::dh::{JointKind, Mimic};
 use nalgebra::{Isometry3, Unit, Vector3};
 
 /// One moving joint of the chain.
@@ -19,6 +19,9 @@ pub struct ChainJoint {
     pub axis: Unit<Vector3<f64>>,
     /// Limits (rad or m); `None` for a continuous joint.
     pub limits: Option<(f64, f64)>,
+    /// `<mimic>` with the leader resolved to an independent joint of this chain (its index in
+    /// [`Chain::joints`]); `None` for an independent joint.
+    pub mimic: Option<Mimic>,
 }
 
 /// A serial chain from a base link to a tip link.
@@ -52,10 +55,13 @@ impl ChainJoint {
 }
 
 impl Chain {
-    /// Tip pose in the base frame at `q` — the URDF's own chain, evaluated directly.
+    /// Tip pose in the base frame at the independent joint values `q` (coupled joints follow
+    /// their `<mimic>` rule) — the URDF's own chain, evaluated directly.
     pub fn fk(&self, q: &[f64]) -> Isometry3<f64> {
+        let m: Vec<Option<Mimic>> = self.joints.iter().map(|j| j.mimic).collect();
+        let rows = crate::dh::row_values(&m, q);
         let mut t = Isometry3::identity();
-        for (j, &qi) in self.joints.iter().zip(q) {
+        for (j, &qi) in self.joints.iter().zip(&rows) {
             t = t * j.origin * j.motion(qi);
         }
         t * self.tip

@@ -220,6 +220,7 @@ pub fn chain_to_dh_exact(file: &str, chain: &Chain) -> Result<Conversion, DescEr
             alpha,
             limits: cj.limits,
             post,
+            mimic: cj.mimic,
         });
     }
     let base = head * first.iso();

@@ -65,6 +65,7 @@ fn placeholder(n: usize) -> DhModel {
             alpha: if i % 2 == 0 { 1.0 } else { -1.0 },
             limits: None,
             post: None,
+            mimic: None,
         })
         .collect();
     DhModel {

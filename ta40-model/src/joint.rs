@@ -26,6 +26,39 @@ impl JointSpec {
     }
 }
 
+/// Where a DH row's joint value comes from: `q_row = multiplier·q[joint] + offset`. An
+/// independent row has multiplier 1, offset 0 and `coupled == false`; a coupled row is a URDF
+/// `<mimic>` joint (a parallel gripper's second finger, a coupled wrist), which moves with its
+/// leader and is not one of the arm's `DOF` joint values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowJoint {
+    /// The row's joint name in the description.
+    pub name: &'static str,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Index into q of the independent joint (the row's own, or its leader's).
+    pub joint: usize,
+    /// m (1 for an independent row).
+    pub multiplier: f64,
+    /// o (0 for an independent row; rad or m, the row's unit).
+    pub offset: f64,
+    /// Whether the row follows another joint (`<mimic>`).
+    pub coupled: bool,
+}
+
+impl RowJoint {
+    /// The row's value at the independent joint values `q`.
+    #[inline]
+    pub fn value(&self, q: &[f64]) -> f64 {
+        self.multiplier * q[self.joint] + self.offset
+    }
+}
+
+/// One value per DH row from the independent joint values `q` (`rows` = `R::row_joints()`).
+pub fn row_values(rows: &[RowJoint], q: &[f64]) -> Vec<f64> {
+    rows.iter().map(|r| r.value(q)).collect()
+}
+
 /// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2).
 /// `theta` and `d` are the constant parts θ⁰ and d⁰; `K_i` ([`DhRow::post`]) is the identity
 /// except after the first joint of a nearly parallel pair of URDF axes, which the compiler takes

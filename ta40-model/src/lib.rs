@@ -28,7 +28,7 @@ pub mod spatial;
 
 pub use error_model::ErrorModel;
 pub use fixed::{FixedMatrix, FixedVector};
-pub use joint::{DescriptionKind, DhRow, JointSpec, UrdfFrame};
+pub use joint::{row_values, DescriptionKind, DhRow, JointSpec, RowJoint, UrdfFrame};
 pub use robot::Robot;
 /// The vocabulary shared with the model compiler (defined once, in `ta40-core`).
 pub use ta40_core::{

@@ -110,7 +110,7 @@ impl Rows {
 /// nothing is folded from it.
 pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> Reduction {
     let space = ErrorSpace::of(model, relative_to_base);
-    let n = model.dof();
+    let n = model.rows();
     let mut rows = Rows::new(&space);
     use ErrorComponent::{P, R, S, X, Y, Z};
 
@@ -166,7 +166,12 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
             point = Vector3::new(0.0, 0.0, h);
         }
     }
-    rows.into_reduction(kind)
+    let red = rows.into_reduction(kind);
+    if model.is_coupled() {
+        super::coupled::fold_coupled(model, red, space.existing().len())
+    } else {
+        red
+    }
 }
 
 /// Columns of the frame before `K` (module docs), given as `(component, coefficient)`, in terms

@@ -29,15 +29,18 @@ fn six(e: &[f64]) -> &[f64; 6] {
 }
 
 /// `T(q, ε) = B·E_0·A_1·E_1⋯A_n·E_n·T_tool` — the runtime reference for the generated code.
-/// `eps` is the full vector (6(n+1) entries, frame-major; zeros in frame 0 for `relative_to_base`).
+/// `q` holds the independent joints ([`DhModel::sample_q`]); `eps` is the full vector (6(n+1) entries, n = DH rows, frame-major; zeros in frame 0 for `relative_to_base`).
 pub fn fk_with_errors(model: &DhModel, q: &[f64], eps: &[f64]) -> Isometry3<f64> {
-    let n = model.dof();
+    let n = model.rows();
     assert_eq!(
         q.len(),
-        n,
-        "fk_with_errors: q has {} entries, expected {n}",
-        q.len()
+        model.dof(),
+        "fk_with_errors: q has {} entries, expected {}",
+        q.len(),
+        model.dof()
     );
+    // One value per DH row, coupled rows derived (`q` holds the independent joints).
+    let q = &model.row_values(q)[..];
     assert_eq!(
         eps.len(),
         6 * (n + 1),
@@ -59,13 +62,16 @@ pub fn left_jacobian_so3(w: &Vector3<f64>) -> Matrix3<f64> {
 /// the chain `T(q, ε)` with `eps` (`None` = nominal). See the module documentation for the exact
 /// error transform and the columns at ε ≠ 0.
 pub fn error_jacobian(model: &DhModel, q: &[f64], eps: Option<&[f64]>) -> DMatrix<f64> {
-    let n = model.dof();
+    let n = model.rows();
     assert_eq!(
         q.len(),
-        n,
-        "error_jacobian: q has {} entries, expected {n}",
-        q.len()
+        model.dof(),
+        "error_jacobian: q has {} entries, expected {}",
+        q.len(),
+        model.dof()
     );
+    // One value per DH row, coupled rows derived (`q` holds the independent joints).
+    let q = &model.row_values(q)[..];
     if let Some(e) = eps {
         assert_eq!(
             e.len(),

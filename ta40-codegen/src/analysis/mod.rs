@@ -7,12 +7,15 @@
 //!   analytic Jacobian `J_e` (6 × 6(n+1)).
 //! * [`eliminate`]: the analytic rules of DESIGN.md §4 giving the kept (independent) errors and the
 //!   map `ε* = M ε` with `J_e ε = G_e ε*` (Eq. 2.5.6).
+//! * for a model with coupled (mimic) joints, a numerical fold after the rules for the
+//!   redundancies the coupling adds (`coupled`, [`SPAN_RTOL`]);
 //! * [`check_identifiability`]: the numerical proof — rank of the stacked Jacobian over
 //!   deterministic configurations — that the analytic count is right for this description.
 //!
 //! Everything here is plain runtime code on a [`DhModel`], so the generator, the tests and the
 //! runtime oracle all share it.
 
+mod coupled;
 mod eliminate;
 mod jacobian;
 mod rank;
@@ -20,6 +23,7 @@ mod rank;
 #[cfg(test)]
 mod tests;
 
+pub use coupled::SPAN_RTOL;
 pub use eliminate::{eliminate, COEF_EPS, ON_AXIS_TOL};
 pub use jacobian::{error_jacobian, error_transform, fk_with_errors, left_jacobian_so3};
 pub use rank::{
@@ -36,7 +40,7 @@ pub use ta40_core::{ErrorComponent, ErrorId, Measurement};
 /// parameters (the full vector keeps 6(n+1) slots; the caller maps).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ErrorSpace {
-    /// Number of joints.
+    /// Number of DH rows (coupled joints included: each row's frame has errors).
     pub n: usize,
     /// Whether `E_0` is left out (the attribute option `relative_to_base`).
     pub relative_to_base: bool,
@@ -46,7 +50,7 @@ impl ErrorSpace {
     /// The error space of `model`.
     pub fn of(model: &DhModel, relative_to_base: bool) -> ErrorSpace {
         ErrorSpace {
-            n: model.dof(),
+            n: model.rows(),
             relative_to_base,
         }
     }

@@ -143,11 +143,22 @@ pub fn characteristic_length(model: &DhModel) -> f64 {
 /// The stacked nominal Jacobian over `configs` configurations: `rows` rows per configuration
 /// (orientation rows scaled by `len`), all 6(n+1) columns.
 fn stacked(model: &DhModel, kind: Measurement, configs: usize, len: f64) -> DMatrix<f64> {
+    stacked_from(model, kind, 0, configs, len)
+}
+
+/// [`stacked`] over the samples `first..first + configs` ([`DhModel::sample_q`]).
+pub(super) fn stacked_from(
+    model: &DhModel,
+    kind: Measurement,
+    first: u64,
+    configs: usize,
+    len: f64,
+) -> DMatrix<f64> {
     let r = kind.rows();
-    let cols = 6 * (model.dof() + 1);
+    let cols = 6 * (model.rows() + 1);
     let mut s = DMatrix::zeros(r * configs, cols);
     for k in 0..configs {
-        let q = model.sample_q(k as u64);
+        let q = model.sample_q(first + k as u64);
         let mut j = error_jacobian(model, &q, None);
         if kind.has_orientation() {
             j.rows_mut(3, 3).scale_mut(len);

@@ -1,6 +1,6 @@
 //! Generated error model: `fk_with_errors`, `J_e`, `G_e` and the reduction `ε → ε*`.
 
-use super::frames::{ident, SymFrame};
+use super::frames::{ident, q_lets, SymFrame};
 use super::symbolic::{Emitter, Lin};
 use crate::analysis::{Measurement, Reduction};
 use crate::dh::DhModel;
@@ -10,7 +10,7 @@ use quote::quote;
 /// The errors that exist: frames `first..=n` (first = 0 with `E_0`, 1 without).
 #[derive(Debug, Clone, Copy)]
 pub struct ErrorLayout {
-    /// Number of joints.
+    /// Number of DH rows (coupled joints included).
     pub n: usize,
     /// Whether `E_0` is modelled.
     pub base_errors: bool,
@@ -38,13 +38,6 @@ struct JacFrames {
     /// the three rotation axes (p: about x, s: about y, r: about z) and the origin `o_post`.
     frames: Vec<(SymFrame, [[Lin; 3]; 3], [Lin; 3])>,
     tool_p: [Lin; 3],
-}
-
-fn q_lets(e: &mut Emitter, n: usize) {
-    for i in 0..n {
-        let qi = ident(&format!("q{}", i + 1));
-        e.push(quote!(let #qi: f64 = q[#i];));
-    }
 }
 
 /// Binds frame k's error rotation `exp([ω]×)` and left Jacobian to locals, as symbolic frames.
@@ -95,10 +88,10 @@ fn rotate(e: &mut Emitter, r: &SymFrame, v: &[Lin; 3], hint: &str) -> [Lin; 3] {
 /// Unrolls the chain for `J_e`: nominal (`with_eps = false`) or with the errors applied.
 fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> JacFrames {
     let mut e = Emitter::new("");
-    q_lets(&mut e, m.dof());
+    q_lets(&mut e, m);
     let mut out = Vec::new();
     let mut f = SymFrame::constant(&m.base);
-    for k in 0..=m.dof() {
+    for k in 0..=m.rows() {
         if k > 0 {
             let j = &m.joints[k - 1];
             f = f.dh_step(&mut e, j, &format!("q{k}"), k - 1);
@@ -208,7 +201,8 @@ pub fn error_items(
     pose: &Reduction,
     position: &Reduction,
 ) -> ErrorItems {
-    let n = m.dof();
+    // DH rows (each frame has errors) and independent joints (the length of q).
+    let (n, dof) = (m.rows(), m.dof());
     let ne = lay.n_errors();
     let all: Vec<usize> = (6 * lay.first_frame()..6 * (n + 1)).collect();
     let ids = all.iter().map(|&f| id_tokens(f));
@@ -222,7 +216,7 @@ pub fn error_items(
     // fk_with_errors: the chain with every E_k applied.
     let fkw = {
         let mut e = Emitter::new("");
-        q_lets(&mut e, n);
+        q_lets(&mut e, m);
         let mut f = SymFrame::constant(&m.base);
         for k in 0..=n {
             if k > 0 {
@@ -268,40 +262,40 @@ pub fn error_items(
         /// Tool pose with errors, `B·E_0·A_1·E_1⋯A_n·E_n·T_tool` (Eq. 2.4.3), with the exact
         /// `E = Trans(x, y, z)·exp([ω]×)`, `ω = (p, s, r)`.
         #[allow(unused_variables, clippy::all)]
-        pub fn fk_with_errors(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::Isometry3<f64> {
+        pub fn fk_with_errors(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::Isometry3<f64> {
             #fkw
         }
         /// Identification Jacobian `J_e(q)` on the nominal chain (Eq. 2.4.5), unrolled.
         #[inline]
         #[allow(unused_variables, clippy::all)]
-        pub fn error_jacobian(q: &[f64; #n]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #ne> {
+        pub fn error_jacobian(q: &[f64; #dof]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #ne> {
             #je
         }
         /// `∂X/∂ε` on the chain that includes `eps`.
         #[allow(unused_variables, clippy::all)]
-        pub fn error_jacobian_at(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #ne> {
+        pub fn error_jacobian_at(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #ne> {
             #je_at
         }
         /// `G_e(q)`, full pose: only the independent columns (Eq. 2.5.6).
         #[inline]
         #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_pose(q: &[f64; #n]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #kp> {
+        pub fn independent_jacobian_pose(q: &[f64; #dof]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #kp> {
             #gp
         }
         /// `G_e` (full pose) on the chain that includes `eps`.
         #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_pose_at(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #kp> {
+        pub fn independent_jacobian_pose_at(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 6, #kp> {
             #gp_at
         }
         /// `G_e(q)`, position only (rows Δp).
         #[inline]
         #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_position(q: &[f64; #n]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
+        pub fn independent_jacobian_position(q: &[f64; #dof]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
             #gq
         }
         /// `G_e` (position only) on the chain that includes `eps`.
         #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_position_at(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
+        pub fn independent_jacobian_position_at(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
             #gq_at
         }
         /// `ε* = M ε`, full pose (Eq. 2.5.7–2.5.8 generalised, DESIGN.md §4).
@@ -348,12 +342,12 @@ pub fn error_items(
                     ::ta40_model::Measurement::Position => &Self::POSITION_KEPT_INDICES,
                 }
             }
-            fn fk_with_errors(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::Isometry3<f64> {
+            fn fk_with_errors(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::Isometry3<f64> {
                 #ident_ty::fk_with_errors(q, eps)
             }
             #[inline]
-            fn error_jacobian(q: &[f64; #n]) -> Self::ErrorJacobian { #ident_ty::error_jacobian(q) }
-            fn error_jacobian_at(q: &[f64; #n], eps: &[f64; #ne]) -> Self::ErrorJacobian {
+            fn error_jacobian(q: &[f64; #dof]) -> Self::ErrorJacobian { #ident_ty::error_jacobian(q) }
+            fn error_jacobian_at(q: &[f64; #dof], eps: &[f64; #ne]) -> Self::ErrorJacobian {
                 #ident_ty::error_jacobian_at(q, eps)
             }
             fn reduce_pose(eps: &[f64; #ne]) -> [f64; #kp] { #ident_ty::reduce_pose(eps) }
@@ -361,17 +355,17 @@ pub fn error_items(
             fn expand_pose(eps: &[f64; #kp]) -> [f64; #ne] { #ident_ty::expand_pose(eps) }
             fn expand_position(eps: &[f64; #kq]) -> [f64; #ne] { #ident_ty::expand_position(eps) }
             #[inline]
-            fn independent_jacobian_pose(q: &[f64; #n]) -> Self::PoseJacobian {
+            fn independent_jacobian_pose(q: &[f64; #dof]) -> Self::PoseJacobian {
                 #ident_ty::independent_jacobian_pose(q)
             }
             #[inline]
-            fn independent_jacobian_position(q: &[f64; #n]) -> Self::PositionJacobian {
+            fn independent_jacobian_position(q: &[f64; #dof]) -> Self::PositionJacobian {
                 #ident_ty::independent_jacobian_position(q)
             }
-            fn independent_jacobian_pose_at(q: &[f64; #n], eps: &[f64; #ne]) -> Self::PoseJacobian {
+            fn independent_jacobian_pose_at(q: &[f64; #dof], eps: &[f64; #ne]) -> Self::PoseJacobian {
                 #ident_ty::independent_jacobian_pose_at(q, eps)
             }
-            fn independent_jacobian_position_at(q: &[f64; #n], eps: &[f64; #ne]) -> Self::PositionJacobian {
+            fn independent_jacobian_position_at(q: &[f64; #dof], eps: &[f64; #ne]) -> Self::PositionJacobian {
                 #ident_ty::independent_jacobian_position_at(q, eps)
             }
         }

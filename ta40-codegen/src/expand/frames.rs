@@ -173,13 +173,31 @@ pub struct ChainCode {
     pub tool: SymFrame,
 }
 
-/// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q[i]`.
+/// Binds row r's value to `q{r+1}`: an independent row reads the next entry of `q` (the
+/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads.
+pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
+    let mut next = 0usize;
+    for (r, j) in model.joints.iter().enumerate() {
+        if j.mimic.is_none() {
+            let qi = ident(&format!("q{}", r + 1));
+            e.push(quote!(let #qi: f64 = q[#next];));
+            next += 1;
+        }
+    }
+    for (r, j) in model.joints.iter().enumerate() {
+        if let Some(m) = &j.mimic {
+            let qi = ident(&format!("q{}", r + 1));
+            let ql = ident(&format!("q{}", m.leader + 1));
+            let (mul, off) = (lit(m.multiplier), lit(m.offset));
+            e.push(quote!(let #qi: f64 = #mul * #ql + #off;));
+        }
+    }
+}
+
+/// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q` ([`q_lets`]).
 pub fn unroll(model: &crate::dh::DhModel, with_frames: bool) -> ChainCode {
     let mut e = Emitter::new("");
-    for i in 0..model.joints.len() {
-        let qi = ident(&format!("q{}", i + 1));
-        e.push(quote!(let #qi: f64 = q[#i];));
-    }
+    q_lets(&mut e, model);
     let mut f = SymFrame::constant(&model.base);
     let mut frames = vec![f.clone()];
     for (i, j) in model.joints.iter().enumerate() {

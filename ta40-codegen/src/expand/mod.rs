@@ -23,9 +23,10 @@ pub fn expand_robot(
     proven: &Proven,
 ) -> TokenStream {
     let m = &loaded.model;
-    let n = m.dof();
+    // Independent joints (the length of q) and DH rows (coupled `<mimic>` joints included).
+    let (n, rows_n) = (m.dof(), m.rows());
     let layout = ErrorLayout {
-        n,
+        n: rows_n,
         base_errors: !attr.relative_to_base,
     };
     let errs = error_items(ident, m, &layout, &proven.pose, &proven.position);
@@ -40,7 +41,7 @@ pub fn expand_robot(
     } else {
         quote!("")
     };
-    let joints = m.joints.iter().map(|j| {
+    let joints = m.joints.iter().filter(|j| j.mimic.is_none()).map(|j| {
         let jn = &j.name;
         let kind = kind_tokens(j.kind);
         let limits = match j.limits {
@@ -51,6 +52,26 @@ pub fn expand_robot(
             None => quote!(::core::option::Option::None),
         };
         quote!(::ta40_model::JointSpec { name: #jn, kind: #kind, limits: #limits })
+    });
+    let independent = m.independent_rows();
+    let row_joints = m.joints.iter().enumerate().map(|(r, j)| {
+        let jn = &j.name;
+        let kind = kind_tokens(j.kind);
+        let (joint, mul, off) = match &j.mimic {
+            Some(c) => (
+                independent.iter().position(|&i| i == c.leader).unwrap_or(0),
+                c.multiplier,
+                c.offset,
+            ),
+            None => (
+                independent.iter().position(|&i| i == r).unwrap_or(0),
+                1.0,
+                0.0,
+            ),
+        };
+        let (mul, off) = (lit(mul), lit(off));
+        let coupled = j.mimic.is_some();
+        quote!(::ta40_model::RowJoint { name: #jn, kind: #kind, joint: #joint, multiplier: #mul, offset: #off, coupled: #coupled })
     });
     let rows = m.joints.iter().map(|j| {
         let kind = kind_tokens(j.kind);
@@ -104,7 +125,11 @@ pub fn expand_robot(
         crate::attr::Source::Dh { .. } => quote!(::ta40_model::DescriptionKind::DhYaml),
     };
     let urdf_frames = urdf_frames_tokens(loaded);
-    let n_urdf = if loaded.chain.is_some() { n + 1 } else { 0 };
+    let n_urdf = if loaded.chain.is_some() {
+        rows_n + 1
+    } else {
+        0
+    };
 
     quote! {
 
@@ -114,19 +139,24 @@ pub fn expand_robot(
         impl #ident {
             /// The robot's name from its description.
             pub const NAME: &'static str = #name;
-            /// Number of moving joints.
+            /// Number of independent joints (the length of q).
             pub const DOF: usize = #n;
+            /// Number of DH rows: the moving joints of the chain, coupled (`<mimic>`) ones
+            /// included; equal to `DOF` without them.
+            pub const DH_ROWS: usize = #rows_n;
             /// The description file as the attribute names it.
             pub const DESCRIPTION_FILE: &'static str = #file;
             /// The description's text (embedded, so cargo rebuilds when the file changes).
             pub const DESCRIPTION: &'static str = #description;
             /// Where each DH frame sits in the source URDF (empty for a DH table).
             pub const URDF_FRAMES: [::ta40_model::UrdfFrame; #n_urdf] = [#(#urdf_frames),*];
-            /// Joint names, kinds and limits, base to tip.
+            /// The independent joints' names, kinds and limits, base to tip (q order).
             pub const JOINTS: [::ta40_model::JointSpec; #n] = [#(#joints),*];
+            /// Where each DH row's value comes from: `q_row = multiplier·q[joint] + offset`.
+            pub const ROW_JOINTS: [::ta40_model::RowJoint; #rows_n] = [#(#row_joints),*];
             /// The standard DH table (θ⁰, d⁰, a, α in metres and radians; `post` = the constant
             /// residual `K_i` of a nearly parallel pair, else `None`).
-            pub const DH: [::ta40_model::DhRow; #n] = [#(#rows),*];
+            pub const DH: [::ta40_model::DhRow; #rows_n] = [#(#rows),*];
             /// Base transform B: world → DH frame 0.
             pub const BASE: ::ta40_model::nalgebra::Isometry3<f64> = #base;
             /// Tool transform T_tool: DH frame n → tool.
@@ -143,7 +173,7 @@ pub fn expand_robot(
             /// World poses of DH frames 0…n (frame 0 = B), unrolled.
             #[inline]
             #[allow(unused_variables, clippy::all)]
-            pub fn frames(q: &[f64; #n]) -> [::ta40_model::nalgebra::Isometry3<f64>; #n + 1] {
+            pub fn frames(q: &[f64; #n]) -> [::ta40_model::nalgebra::Isometry3<f64>; #rows_n + 1] {
                 #(#fr_stmts)*
                 [#(#fr_out),*]
             }
@@ -160,16 +190,20 @@ pub fn expand_robot(
         impl ::ta40_model::Robot for #ident {
             const NAME: &'static str = #name;
             const DOF: usize = #n;
+            const DH_ROWS: usize = #rows_n;
             const DESCRIPTION_KIND: ::ta40_model::DescriptionKind = #kind;
             const DESCRIPTION_FILE: &'static str = #file;
             const DESCRIPTION: &'static str = Self::DESCRIPTION;
             type Joints = [f64; #n];
-            type Frames = [::ta40_model::nalgebra::Isometry3<f64>; #n + 1];
+            type Frames = [::ta40_model::nalgebra::Isometry3<f64>; #rows_n + 1];
             fn joints() -> &'static [::ta40_model::JointSpec] {
                 &Self::JOINTS
             }
             fn dh() -> &'static [::ta40_model::DhRow] {
                 &Self::DH
+            }
+            fn row_joints() -> &'static [::ta40_model::RowJoint] {
+                &Self::ROW_JOINTS
             }
             fn base() -> ::ta40_model::nalgebra::Isometry3<f64> {
                 Self::BASE
@@ -197,8 +231,9 @@ fn urdf_frames_tokens(loaded: &Loaded) -> Vec<TokenStream> {
     let Some(chain) = &loaded.chain else {
         return Vec::new();
     };
-    let zero = vec![0.0; loaded.model.dof()];
-    let dh = loaded.model.frames(&zero);
+    // Every row at 0, as the URDF's links at q = 0 (a coupled row's offset not applied).
+    let zero = vec![0.0; loaded.model.rows()];
+    let dh = loaded.model.frames_at_rows(&zero);
     chain
         .links
         .iter()
@@ -242,9 +277,10 @@ fn iso_tokens(t: &Isometry3<f64>) -> TokenStream {
 /// The generated docs: the DH table the description compiled into.
 fn dh_table_doc(m: &DhModel, path: &str) -> String {
     let mut s = format!(
-        "Generated from `{path}` (robot `{}`, {} joints).\n\n| joint | type | θ⁰ (deg) | d (m) | a (m) | α (deg) | limits |\n|---|---|---|---|---|---|---|\n",
+        "Generated from `{path}` (robot `{}`, {} joints, {} DH rows).\n\n| joint | type | θ⁰ (deg) | d (m) | a (m) | α (deg) | limits |\n|---|---|---|---|---|---|---|\n",
         m.name,
-        m.dof()
+        m.dof(),
+        m.rows()
     );
     for j in &m.joints {
         let kind = match j.kind {
@@ -252,6 +288,13 @@ fn dh_table_doc(m: &DhModel, path: &str) -> String {
             JointKind::Prismatic => "P",
         };
         let lim = match (j.limits, j.kind) {
+            _ if j.mimic.is_some() => {
+                let c = j
+                    .mimic
+                    .as_ref()
+                    .map_or((0, 1.0, 0.0), |c| (c.leader, c.multiplier, c.offset));
+                format!("coupled: {}·q({}) + {}", c.1, m.joints[c.0].name, c.2)
+            }
             (None, _) => "continuous".to_string(),
             (Some((lo, hi)), JointKind::Revolute) => {
                 format!("{:.3}° … {:.3}°", lo.to_degrees(), hi.to_degrees())

@@ -76,6 +76,12 @@ pub fn classify(m: &DhModel) -> Classification {
         family: IkFamily::NotSixR,
         reason,
     };
+    if let Some(j) = m.joints.iter().find(|j| j.mimic.is_some()) {
+        return none(format!(
+            "joint `{}` is coupled (`<mimic>`): numerical IK only",
+            j.name
+        ));
+    }
     if m.dof() != 6 {
         return none(format!(
             "{} joints (the analytic families are for six)",

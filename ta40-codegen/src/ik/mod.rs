@@ -44,6 +44,9 @@ fn snap(v: f64) -> f64 {
 
 /// Pieper's test and the solver's constants; `Err` says in words why there is no analytic solver.
 pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
+    if m.is_coupled() {
+        return Err("coupled (`<mimic>`) joints".into());
+    }
     if m.dof() != 6 {
         return Err(format!(
             "{} joints (the analytic solver is for six)",
@@ -607,6 +610,12 @@ mod tests {
                 "pi_rounded.urdf",
                 urdf("pi_rounded.urdf", None),
                 SphericalWristEnd,
+            ),
+            // Coupled (mimic) finger joints on the chain: numerical IK only.
+            (
+                "mimic_gripper.urdf",
+                urdf("mimic_gripper.urdf", Some("left_inner_finger_pad")),
+                NotSixR,
             ),
         ];
         for (file, m, want) in &cases {

@@ -40,6 +40,7 @@ pub fn reverse(m: &DhModel) -> DhModel {
                 limits: orig.limits.map(|(lo, hi)| (-hi, -lo)),
                 // Rows with a residual K_i get no analytic IK (see `super::generate`).
                 post: None,
+                mimic: None,
             }
         })
         .collect();
@@ -165,6 +166,7 @@ mod tests {
                 alpha,
                 limits: Some((-1.0 - i as f64 * 0.1, 2.0)),
                 post: None,
+                mimic: None,
             });
         }
         let r = reverse(&m);

@@ -20,6 +20,9 @@ pub const SAMPLES: usize = 512;
 
 /// The search constants of an arm whose axes 4 and 5 intersect; `Err` says why not.
 pub fn params(m: &DhModel) -> Result<Search1dParams, String> {
+    if m.is_coupled() {
+        return Err("coupled (`<mimic>`) joints".into());
+    }
     if m.dof() != 6 {
         return Err(format!("{} joints", m.dof()));
     }

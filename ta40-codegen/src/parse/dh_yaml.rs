@@ -157,6 +157,7 @@ pub fn parse_dh_yaml(file: &str, text: &str) -> Result<DhModel, DescError> {
             alpha: j.alpha * scale,
             limits,
             post: None,
+            mimic: None,
         });
     }
     Ok(DhModel {

@@ -18,7 +18,7 @@
 //! cycle anywhere in the file is an immediate error naming the links, so no later walk can loop.
 
 use crate::chain::{Chain, ChainJoint};
-use crate::dh::JointKind;
+use crate::dh::{JointKind, Mimic};
 use crate::error::{show, show_list, DescError};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{BTreeMap, BTreeSet};
@@ -407,6 +407,8 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
 
     let mut pending = Isometry3::identity();
     let mut joints = Vec::new();
+    // (chain joint index, raw joint index) of the joints with `<mimic>`: resolved below.
+    let mut coupled = Vec::new();
     let mut chain_links = vec![(
         base.clone(),
         path.first().map(|&k| robot.joints[k].name.clone()),
@@ -432,14 +434,10 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             }
         };
         if let Some(m) = &j.mimic {
-            return Err(mimic_error(
-                file,
-                &robot,
-                &path,
-                j,
-                m,
-                (base.as_str(), tip.as_str()),
-            ));
+            if let Some(e) = mimic_error(file, &robot, &path, j, m, (base.as_str(), tip.as_str())) {
+                return Err(e);
+            }
+            coupled.push((joints.len(), k));
         }
         let axis = Vector3::from(j.axis);
         if !axis.iter().all(|v| v.is_finite()) {
@@ -480,6 +478,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             origin: pending * origin,
             axis,
             limits,
+            mimic: None,
         });
         chain_links.push((
             j.child.clone(),
@@ -497,6 +496,7 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
             ),
         ));
     }
+    resolve_mimics(file, &robot, &mut joints, &coupled)?;
     Ok(Chain {
         name: robot.name.clone(),
         joints,
@@ -505,9 +505,68 @@ pub fn parse_urdf(file: &str, text: &str, sel: &ChainSelection) -> Result<Chain,
     })
 }
 
-/// The error for a moving chain joint with `<mimic>` (at the `<mimic>` tag's line): its leader
-/// missing from the file, fixed, or off the chain — or, with the leader on the chain, that coupled
-/// joints inside the calibrated chain are not supported yet (issue 9, item 7).
+/// Sets [`ChainJoint::mimic`] for the `coupled` chain joints (chain index, raw index), their
+/// leaders resolved to independent chain joints: a mimic of a mimic composes the rules
+/// (`q_c = m₁·(m₂·q_a + o₂) + o₁`); a cycle of mimics is an error at a `<mimic>` tag of it.
+fn resolve_mimics(
+    file: &str,
+    robot: &RawRobot,
+    joints: &mut [ChainJoint],
+    coupled: &[(usize, usize)],
+) -> Result<(), DescError> {
+    let index: BTreeMap<String, usize> = joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.clone(), i))
+        .collect();
+    let raw_of: BTreeMap<usize, usize> = coupled.iter().copied().collect();
+    for &(ci, rk) in coupled {
+        let Some(first) = robot.joints[rk].mimic.as_ref() else {
+            continue;
+        };
+        let (mut mult, mut off) = (first.multiplier, first.offset);
+        let mut leader = first.leader.as_str();
+        let mut seen = vec![ci];
+        // mimic_error has checked that every leader is a moving joint of the chain.
+        while let Some(&li) = index.get(leader) {
+            if seen.contains(&li) {
+                let names: Vec<&str> = seen.iter().map(|&i| joints[i].name.as_str()).collect();
+                let names = show_list(names);
+                return Err(DescError::new(
+                    file,
+                    format!(
+                        "the <mimic> tags of joints {names} form a cycle: each follows the next, so no joint moves on its own"
+                    ),
+                )
+                .at_line(Some(first.line)));
+            }
+            seen.push(li);
+            match raw_of
+                .get(&li)
+                .and_then(|&r| robot.joints[r].mimic.as_ref())
+            {
+                Some(m) => {
+                    off += mult * m.offset;
+                    mult *= m.multiplier;
+                    leader = m.leader.as_str();
+                }
+                None => {
+                    joints[ci].mimic = Some(Mimic {
+                        leader: li,
+                        multiplier: mult,
+                        offset: off,
+                    });
+                    break;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The error for a moving chain joint with `<mimic>` (at the `<mimic>` tag's line) whose leader
+/// is missing from the file, fixed, or off the chain; `None` when the leader is a moving joint on
+/// the chain (a coupled joint, [`resolve_mimics`]).
 fn mimic_error(
     file: &str,
     robot: &RawRobot,
@@ -515,7 +574,7 @@ fn mimic_error(
     j: &RawJoint,
     m: &RawMimic,
     (base, tip): (&str, &str),
-) -> DescError {
+) -> Option<DescError> {
     let me = show(&j.name);
     let leader = show(&m.leader);
     let found = robot.joints.iter().position(|o| o.name == m.leader);
@@ -533,12 +592,10 @@ fn mimic_error(
             show(base),
             show(tip)
         ),
-        Some(k) => format!(
-            "joint `{me}` mimics joint `{leader}` (line {}) on the chain (q_{me} = {}·q_{leader} + {}); coupled joints inside the calibrated chain are not supported yet: end the chain before `{me}` with `tip`",
-            robot.joints[k].line, m.multiplier, m.offset
-        ),
+        // A floating or planar leader on the chain is refused where the walk reaches it.
+        Some(_) => return None,
     };
-    DescError::new(file, msg).at_line(Some(m.line))
+    Some(DescError::new(file, msg).at_line(Some(m.line)))
 }
 
 /// With at most one parent per link (checked before), the graph is a forest unless following

@@ -48,11 +48,18 @@ pub fn compile(
 
 /// One joint of the oracle's path: origin, and for a moving joint its kind and unit axis.
 pub struct Step {
+    name: String,
     origin: Isometry3<f64>,
     motion: Option<(bool, Unit<Vector3<f64>>)>, // (revolute, axis)
+    /// `<mimic joint multiplier offset>` as urdf-rs reads it.
+    mimic: Option<(String, f64, f64)>,
+    /// Sampling range of an independent joint (limits; ±π for a continuous one).
+    range: (f64, f64),
 }
 
-/// The URDF's own chain from `base` to `tip`, read with urdf-rs.
+/// The URDF's own chain from `base` to `tip`, read with urdf-rs; it applies `<mimic>` itself
+/// (`q_j = m·q_leader + o`, the leader found by name on the path), so `q` holds the independent
+/// joints only.
 pub struct Oracle {
     steps: Vec<Step>,
     pub dof: usize,
@@ -88,20 +95,89 @@ impl Oracle {
                     urdf_rs::JointType::Prismatic => Some((false, axis)),
                     _ => Some((true, axis)),
                 };
-                Step { origin, motion }
+                let range = match j.joint_type {
+                    urdf_rs::JointType::Continuous => (-std::f64::consts::PI, std::f64::consts::PI),
+                    _ => (j.limit.lower, j.limit.upper),
+                };
+                let mimic = j.mimic.as_ref().map(|m| {
+                    (
+                        m.joint.clone(),
+                        m.multiplier.unwrap_or(1.0),
+                        m.offset.unwrap_or(0.0),
+                    )
+                });
+                Step {
+                    name: j.name.clone(),
+                    origin,
+                    motion,
+                    mimic,
+                    range,
+                }
             })
             .collect();
-        let dof = steps.iter().filter(|s| s.motion.is_some()).count();
+        let dof = steps
+            .iter()
+            .filter(|s| s.motion.is_some() && s.mimic.is_none())
+            .count();
         Oracle { steps, dof }
     }
 
-    pub fn fk(&self, q: &[f64]) -> Isometry3<f64> {
-        let mut t = Isometry3::identity();
+    /// The value of every step (0 for fixed ones) from the independent `q`.
+    fn values(&self, q: &[f64]) -> Vec<f64> {
         let mut q = q.iter();
-        for s in &self.steps {
-            t *= s.origin;
+        let mut v: Vec<Option<f64>> = self
+            .steps
+            .iter()
+            .map(|s| match (s.motion, &s.mimic) {
+                (None, _) => Some(0.0),
+                (Some(_), None) => Some(*q.next().expect("too few joint values")),
+                (Some(_), Some(_)) => None,
+            })
+            .collect();
+        assert!(q.next().is_none(), "too many joint values");
+        // Mimics of mimics: resolve until nothing changes.
+        for _ in 0..self.steps.len() {
+            for (i, s) in self.steps.iter().enumerate() {
+                if let (None, Some((leader, m, o))) = (v[i], &s.mimic) {
+                    let l = self.steps.iter().position(|t| &t.name == leader);
+                    if let Some(x) = l.and_then(|l| v[l]) {
+                        v[i] = Some(m * x + o);
+                    }
+                }
+            }
+        }
+        v.into_iter()
+            .map(|x| x.expect("leader on the path"))
+            .collect()
+    }
+
+    pub fn fk(&self, q: &[f64]) -> Isometry3<f64> {
+        self.fk_err(q, None)
+    }
+
+    /// The chain with a small rigid displacement `(t, ω)` after the base, after each step's
+    /// origin and at the tip (6 per slot, `6·(steps + 2)` entries): a complete error
+    /// parametrisation of the URDF chain, independent of any DH table.
+    pub fn fk_err(&self, q: &[f64], eps: Option<&[f64]>) -> Isometry3<f64> {
+        let e = |k: usize| -> Isometry3<f64> {
+            match eps {
+                None => Isometry3::identity(),
+                Some(e) => Isometry3::from_parts(
+                    Translation3::new(e[6 * k], e[6 * k + 1], e[6 * k + 2]),
+                    UnitQuaternion::from_scaled_axis(Vector3::new(
+                        e[6 * k + 3],
+                        e[6 * k + 4],
+                        e[6 * k + 5],
+                    )),
+                ),
+            }
+        };
+        let vals = self.values(q);
+        let mut t = e(0);
+        for (i, s) in self.steps.iter().enumerate() {
+            t *= s.origin * e(i + 1);
             if let Some((rev, axis)) = s.motion {
-                let v = *q.next().unwrap();
+                let v = vals[i];
                 t *= if rev {
                     Isometry3::from_parts(
                         Translation3::identity(),
@@ -115,8 +191,64 @@ impl Oracle {
                 };
             }
         }
-        t
+        t * e(self.steps.len() + 1)
     }
+
+    /// Random independent configurations inside the URDF's limits.
+    pub fn configs(&self, count: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut r = SplitMix64::new(seed);
+        (0..count)
+            .map(|_| {
+                self.steps
+                    .iter()
+                    .filter(|s| s.motion.is_some() && s.mimic.is_none())
+                    .map(|s| s.range.0 + (s.range.1 - s.range.0) * r.next_unit())
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Identifiable errors of the URDF chain itself (its own coupling, its own complete error
+    /// parametrisation [`Self::fk_err`]): numerical rank of the stacked central-difference
+    /// Jacobian, `rows` = 6 (pose, orientation in metres via `len`) or 3 (position).
+    pub fn error_rank(&self, rows: usize, len: f64) -> usize {
+        let cols = 6 * (self.steps.len() + 2);
+        let count = (2 * cols).div_ceil(rows) + 10;
+        let mut j = DMatrix::zeros(rows * count, cols);
+        for (k, q) in self.configs(count, 11).iter().enumerate() {
+            for c in 0..cols {
+                let h = 1e-6 * if c % 6 < 3 { len } else { 1.0 };
+                let mut ep = vec![0.0; cols];
+                let mut em = vec![0.0; cols];
+                ep[c] += h;
+                em[c] -= h;
+                let (tp, tm) = (self.fk_err(q, Some(&ep)), self.fk_err(q, Some(&em)));
+                let dp = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
+                let dr = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h) * len;
+                for r in 0..rows {
+                    j[(rows * k + r, c)] = if r < 3 { dp[r] } else { dr[r - 3] };
+                }
+            }
+        }
+        scaled_rank(j)
+    }
+}
+
+/// Rank after scaling columns to unit norm (columns below 1e-6 of the largest are zero),
+/// singular values above 1e-6 of the largest (FD noise is ~1e-9).
+fn scaled_rank(mut j: DMatrix<f64>) -> usize {
+    let max = j.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
+    for mut c in j.column_iter_mut() {
+        let n = c.norm();
+        if n > 1e-6 * max {
+            c /= n;
+        } else {
+            c.fill(0.0);
+        }
+    }
+    let sv = j.singular_values();
+    let smax = sv.max();
+    sv.iter().filter(|&&s| s > 1e-6 * smax).count()
 }
 
 /// Random configurations inside the model's limits.
@@ -127,6 +259,7 @@ pub fn configs(model: &DhModel, count: usize, seed: u64) -> Vec<Vec<f64>> {
             model
                 .joints
                 .iter()
+                .filter(|j| j.mimic.is_none())
                 .map(|j| {
                     let (lo, hi) = j.sample_range();
                     lo + (hi - lo) * r.next_unit()

@@ -27,6 +27,7 @@ pub fn joint(
         alpha: alpha_deg * DEG,
         limits,
         post: None,
+        mimic: None,
     }
 }
 

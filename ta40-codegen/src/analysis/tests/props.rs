@@ -93,6 +93,7 @@ fn build(rows: &[Row], tool: Vector3<f64>, base: Isometry3<f64>) -> DhModel {
                 alpha: r.alpha,
                 limits: None,
                 post: None,
+                mimic: None,
             })
             .collect(),
         base,
