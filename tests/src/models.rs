@@ -178,6 +178,17 @@ describe!(Continuous6, urdf = "../urdf/continuous6.urdf");
 pub struct PiRounded;
 describe!(PiRounded, urdf = "../urdf/pi_rounded.urdf");
 
+/// A UR5-like arm with a parallel-link finger on the chain: `left_inner_finger_joint` mimics
+/// `finger_joint` (×−1), so 7 independent joints drive 8 DH rows.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/mimic_gripper.urdf", tip = "left_inner_finger_pad")]
+pub struct MimicGripper;
+describe!(
+    MimicGripper,
+    urdf = "../urdf/mimic_gripper.urdf",
+    tip = "left_inner_finger_pad"
+);
+
 /// The Rust names of all models, in the order [`for_each_model!`](crate::for_each_model) visits them.
 pub const NAMES: &[&str] = &[
     "Ta40Urdf",
@@ -196,6 +207,7 @@ pub const NAMES: &[&str] = &[
     "LiftTree",
     "Continuous6",
     "PiRounded",
+    "MimicGripper",
 ];
 
 /// Calls `f::<M>()` for every model `M` (a generic `fn f<M: Model>()` in scope), in [`NAMES`]
@@ -209,7 +221,7 @@ pub const NAMES: &[&str] = &[
 /// }
 /// let mut total = 0;
 /// for_each_model!(dof, &mut total);
-/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6);
+/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6 + 7);
 /// ```
 #[macro_export]
 macro_rules! for_each_model {
@@ -230,5 +242,6 @@ macro_rules! for_each_model {
         $f::<$crate::models::LiftTree>($($arg),*);
         $f::<$crate::models::Continuous6>($($arg),*);
         $f::<$crate::models::PiRounded>($($arg),*);
+        $f::<$crate::models::MimicGripper>($($arg),*);
     }};
 }

@@ -48,6 +48,8 @@ fn oracle_fk_with_errors<M: ErrorModel>(q: &[f64], eps: &[f64]) -> Matrix4<f64> 
         m
     };
     let mut t = M::base().to_homogeneous() * e(0);
+    // One value per DH row (a `<mimic>` row follows its leader).
+    let q = ta40_model::row_values(M::row_joints(), q);
     for (i, row) in M::dh().iter().enumerate() {
         let (theta, d) = row.theta_d(q[i]);
         t *= dh_link(theta, d, row.a, row.alpha);

@@ -18,7 +18,9 @@ fn check<M: Model>(checked: &mut Vec<&'static str>) {
         let q_s: &[f64] = q.as_ref();
         let generated = matrix(&M::fk(&q));
         let from_file = oracle.fk(q_s);
-        let from_table = dh_product(M::dh(), &base, &tool, q_s);
+        // The table walks one value per DH row (a `<mimic>` row follows its leader).
+        let rows = ta40_model::row_values(M::row_joints(), q_s);
+        let from_table = dh_product(M::dh(), &base, &tool, &rows);
         let at = |what: &str| format!("{} sample {k} q = {q_s:?}: {what}", M::RUST_NAME);
         assert_pose_eq(
             &generated,

@@ -15,7 +15,7 @@ fn check_frames<M: Model>() {
         let frames = M::frames(&q);
         let frames = frames.as_ref();
         let at = |what: String| format!("{} sample {k}: {what}", M::RUST_NAME);
-        assert_eq!(frames.len(), M::DOF + 1, "{}", M::RUST_NAME);
+        assert_eq!(frames.len(), M::DH_ROWS + 1, "{}", M::RUST_NAME);
         assert_pose_eq(
             &matrix(&frames[0]),
             &base,
@@ -24,7 +24,7 @@ fn check_frames<M: Model>() {
             &at("frames()[0] vs BASE".into()),
         );
         assert_pose_eq(
-            &matrix(&(frames[M::DOF] * M::tool())),
+            &matrix(&(frames[M::DH_ROWS] * M::tool())),
             &matrix(&M::fk(&q)),
             TOL_M,
             TOL_RAD,
@@ -32,7 +32,11 @@ fn check_frames<M: Model>() {
         );
         for (i, (g, r)) in frames
             .iter()
-            .zip(dh_frames(M::dh(), &base, q.as_ref()))
+            .zip(dh_frames(
+                M::dh(),
+                &base,
+                &ta40_model::row_values(M::row_joints(), q.as_ref()),
+            ))
             .enumerate()
         {
             assert_pose_eq(
@@ -59,7 +63,9 @@ macro_rules! consts_agree {
             assert_eq!(<M as Robot>::NAME, M::NAME);
             assert_eq!(<M as Robot>::DOF, M::DOF);
             assert_eq!(M::JOINTS.len(), M::DOF);
-            assert_eq!(M::DH.len(), M::DOF);
+            assert_eq!(M::DH.len(), M::DH_ROWS);
+            assert_eq!(<M as Robot>::DH_ROWS, M::DH_ROWS);
+            assert_eq!(<M as Robot>::row_joints(), &M::ROW_JOINTS[..]);
             assert_eq!(<M as Robot>::joints(), &M::JOINTS[..]);
             assert_eq!(<M as Robot>::dh(), &M::DH[..]);
             assert_eq!(<M as Robot>::base(), M::BASE);
@@ -84,6 +90,7 @@ fn inherent_constants_and_trait_agree() {
         Ur5,
         SkewTilted,
         GripperTree,
-        FixedContinuous
+        FixedContinuous,
+        MimicGripper
     );
 }

@@ -9,7 +9,8 @@ use std::fmt::Write as _;
 use ta40_model::{ErrorModel, JointKind};
 
 pub(super) fn dh_urdf<R: ErrorModel>(eps: &R::Errors, note: &str) -> CalibratedUrdf {
-    let n = R::DOF;
+    // A DH table has no coupled rows: DH_ROWS = DOF, one row per joint.
+    let n = R::DH_ROWS;
     let ident = Isometry3::identity();
     let err = |k: usize| frame_error::<R>(eps, k);
     let mut changed = Vec::new();

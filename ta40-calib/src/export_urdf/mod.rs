@@ -132,7 +132,7 @@ pub fn add_targets<R: ErrorModel>(
     eps: &R::Errors,
     offsets: &[nalgebra::Vector3<f64>],
 ) -> Result<Vec<String>, Error> {
-    let n = R::DOF;
+    let n = R::DH_ROWS;
     let (link, g) = match R::DESCRIPTION_KIND {
         DescriptionKind::Urdf => {
             let f = R::urdf_frames().get(n).ok_or_else(|| {

@@ -184,11 +184,12 @@ pub(super) fn edit_urdf<R: ErrorModel>(
 ) -> Result<CalibratedUrdf, Error> {
     let text = R::DESCRIPTION;
     let frames = R::urdf_frames();
-    if frames.len() != R::DOF + 1 {
+    // One frame per DH row (coupled `<mimic>` joints included: their tags stay as written).
+    if frames.len() != R::DH_ROWS + 1 {
         return Err(Error::Urdf(format!(
-            "the model has {} URDF frames for {} joints",
+            "the model has {} URDF frames for {} DH rows",
             frames.len(),
-            R::DOF
+            R::DH_ROWS
         )));
     }
     let scanned = scan(text)?;

@@ -281,7 +281,9 @@ impl<R: Robot> Context<R> {
 /// The candidate terms of `families` for `R`, in a fixed order (frame by frame within each
 /// family), errors the model does not have (frame 0 without base errors) left out.
 pub fn candidates<R: ErrorModel>(families: &[Family]) -> Vec<Term> {
-    let n = R::DOF;
+    // Frames per DH row; a row's joint functions read its joint value's source in q (a coupled
+    // `<mimic>` row reads its leader).
+    let n = R::DH_ROWS;
     let has = |e: &ErrorId| e.index(R::BASE_ERRORS).is_some();
     let tool_offset = R::tool().translation.vector.norm() > 1e-9;
     let rotations = [ErrorComponent::P, ErrorComponent::S, ErrorComponent::R];
@@ -289,6 +291,7 @@ pub fn candidates<R: ErrorModel>(families: &[Family]) -> Vec<Term> {
     for &family in families {
         for i in 1..=n {
             let f = (i - 1) as u16;
+            let row = R::row_joints()[i - 1];
             let mut push = |error: ErrorId, function: Function| {
                 if has(&error) {
                     out.push(Term { error, function });
@@ -321,17 +324,17 @@ pub fn candidates<R: ErrorModel>(families: &[Family]) -> Vec<Term> {
                 }
                 Family::Trig => {
                     for c in ErrorComponent::ALL {
-                        push(ErrorId::new(f, c), Function::Cos(i - 1));
-                        push(ErrorId::new(f, c), Function::Sin(i - 1));
+                        push(ErrorId::new(f, c), Function::Cos(row.joint));
+                        push(ErrorId::new(f, c), Function::Sin(row.joint));
                     }
                 }
                 Family::Poly => {
-                    let c = match R::joints()[i - 1].kind {
+                    let c = match row.kind {
                         JointKind::Revolute => ErrorComponent::R,
                         JointKind::Prismatic => ErrorComponent::Z,
                     };
-                    push(ErrorId::new(f, c), Function::Power(i - 1, 1));
-                    push(ErrorId::new(f, c), Function::Power(i - 1, 2));
+                    push(ErrorId::new(f, c), Function::Power(row.joint, 1));
+                    push(ErrorId::new(f, c), Function::Power(row.joint, 2));
                 }
             }
         }
@@ -341,7 +344,7 @@ pub fn candidates<R: ErrorModel>(families: &[Family]) -> Vec<Term> {
 
 /// Checks that a term fits `R` (frame and joint indices in range, the error in the model).
 pub fn check_term<R: ErrorModel>(t: &Term) -> Result<(), Error> {
-    let n = R::DOF;
+    let n = R::DH_ROWS;
     let bad = |why: String| Err(Error::invalid("generalized term", format!("{t}: {why}")));
     if t.error.index(R::BASE_ERRORS).is_none() || t.error.frame as usize > n {
         return bad(format!("{} has no error {}", R::NAME, t.error));
@@ -351,8 +354,8 @@ pub fn check_term<R: ErrorModel>(t: &Term) -> Result<(), Error> {
             bad(format!("frame {j} beyond {n}"))
         }
         Function::Com { axis, .. } if axis > 2 => bad("axis beyond z".into()),
-        Function::Cos(j) | Function::Sin(j) | Function::Power(j, _) if j >= n => {
-            bad(format!("joint {} beyond {n}", j + 1))
+        Function::Cos(j) | Function::Sin(j) | Function::Power(j, _) if j >= R::DOF => {
+            bad(format!("joint {} beyond {}", j + 1, R::DOF))
         }
         Function::Power(_, k) if !(1..=4).contains(&k) => bad("power beyond 1…4".into()),
         _ => Ok(()),

@@ -193,12 +193,17 @@ impl Linear {
     ///
     /// Errors for a model without base errors (`relative_to_base`): joint 1's offset is a
     /// rotation of frame 0, which that model does not have.
+    ///
+    /// With coupled (`<mimic>`) rows there is one unknown per DH row: `δq{k}` for independent
+    /// joint k's row, `δo_{name}` for a coupled row's own zero (its `<mimic offset>` error); an
+    /// encoder offset of a leader that the coupling carries over is `δq{k}` plus m·`δq{k}` on
+    /// the follower, within this span.
     pub fn joint_offsets<R: ErrorModel>(observation: Measurement) -> Result<Self, Error> {
         let p = R::independent_count(observation);
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         let mut map = DMatrix::zeros(p, n);
         let mut names = Vec::with_capacity(n);
-        for (i, joint) in R::joints().iter().enumerate() {
+        for (i, joint) in R::row_joints().iter().enumerate() {
             let component = match joint.kind {
                 JointKind::Revolute => ErrorComponent::R,
                 JointKind::Prismatic => ErrorComponent::Z,
@@ -221,7 +226,11 @@ impl Linear {
             for (k, v) in R::reduce_dyn(observation, &eps).into_iter().enumerate() {
                 map[(k, i)] = v;
             }
-            names.push(format!("δq{}", i + 1));
+            names.push(if joint.coupled {
+                format!("δo_{}", joint.name)
+            } else {
+                format!("δq{}", joint.joint + 1)
+            });
         }
         Ok(Linear {
             observation,

@@ -84,7 +84,7 @@ impl ElasticArm {
         compliance: &[f64],
         rated_payload: f64,
     ) -> Result<Self, Error> {
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         if masses.len() != n || stiffness.len() != n || compliance.len() != n {
             return Err(Error::invalid(
                 "elastic arm",
@@ -114,7 +114,7 @@ impl ElasticArm {
     /// centres of mass are the URDF's `<inertial>` ones when it has any
     /// ([`super::inertial::link_masses`]).
     pub fn default_for<R: ErrorModel>() -> Result<Self, Error> {
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         let mut arm = if n == 6 {
             Self::ta40::<R>()?
         } else {
@@ -130,7 +130,7 @@ impl ElasticArm {
     /// Checks lengths and values (finite, ≥ 0) and that `R` has the base errors that joint 1's
     /// deflection needs.
     pub fn check<R: ErrorModel>(&self) -> Result<(), Error> {
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         if self.links.len() != n
             || self.joint_stiffness.len() != n
             || self.bending_compliance.len() != n
@@ -177,7 +177,7 @@ impl ElasticArm {
     /// The elastic part of the full error vector at `q` under `load` (see the module
     /// documentation).
     pub fn deflection<R: ErrorModel>(&self, q: &R::Joints, load: Option<&Load>) -> R::Errors {
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         let frames = R::frames(q);
         let frames = frames.as_ref();
         let tool = R::fk(q).translation.vector;

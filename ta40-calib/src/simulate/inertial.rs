@@ -118,7 +118,7 @@ pub fn link_masses<R: ErrorModel>() -> Result<Option<Vec<LinkMass>>, Error> {
     }
     let table = inertials(R::DESCRIPTION)?;
     let frames = R::urdf_frames();
-    if frames.len() != R::DOF + 1 {
+    if frames.len() != R::DH_ROWS + 1 {
         return Ok(None);
     }
     let masses: Vec<LinkMass> = frames[1..]

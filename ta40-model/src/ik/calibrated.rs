@@ -39,7 +39,13 @@ struct Link {
 pub struct CalibratedChain<R: ErrorModel> {
     start: Rigid,
     links: [Link; MAX_DOF],
+    /// DH rows.
     n: usize,
+    /// Per row: the q index, multiplier and offset of its value ([`crate::RowJoint`]; `(i, 1, 0)`
+    /// without `<mimic>` joints).
+    src: [(usize, f64, f64); MAX_DOF],
+    /// Independent joints (the Jacobian's columns).
+    dof: usize,
     tool: Rigid,
     _r: PhantomData<R>,
 }
@@ -139,9 +145,13 @@ impl<R: ErrorModel> CalibratedChain<R> {
     /// Errors with [`IkError::TooManyJoints`] for an arm with more than [`MAX_DOF`] joints.
     pub fn new(eps: &R::Errors) -> Result<Self, IkError<R::Joints>> {
         let e = eps.as_ref();
-        let n = R::DOF;
+        let n = R::DH_ROWS;
         if n > MAX_DOF {
             return Err(IkError::TooManyJoints(n));
+        }
+        let mut src = [(0, 1.0, 0.0); MAX_DOF];
+        for (i, r) in R::row_joints().iter().enumerate() {
+            src[i] = (r.joint, r.multiplier, r.offset);
         }
         let frame_err = |k: usize| -> Option<Rigid> {
             let first = ErrorId::new(k as u16, ErrorComponent::X).index(R::BASE_ERRORS)?;
@@ -179,6 +189,8 @@ impl<R: ErrorModel> CalibratedChain<R> {
             start,
             links,
             n,
+            src,
+            dof: R::DOF,
             tool: rigid(&R::tool()),
             _r: PhantomData,
         })
@@ -194,13 +206,20 @@ impl<R: ErrorModel> CalibratedChain<R> {
         }
     }
 
-    /// (cos, sin) of each joint's rotation about z: `q_i + θ⁰_i` (revolute) or `θ⁰_i`.
+    /// Row i's joint value from the independent `q` (`q[i]` without coupled rows).
+    #[inline(always)]
+    fn value(&self, q: &[f64], i: usize) -> f64 {
+        let (j, m, o) = self.src[i];
+        m * q[j] + o
+    }
+
+    /// (cos, sin) of each row's rotation about z: `q_i + θ⁰_i` (revolute) or `θ⁰_i`.
     #[inline(always)]
     fn angles(&self, q: &[f64]) -> [(f64, f64); MAX_DOF] {
         let mut cs = [(1.0, 0.0); MAX_DOF];
         for (i, l) in self.links[..self.n].iter().enumerate() {
             let a = match l.kind {
-                JointKind::Revolute => q[i] + l.theta0,
+                JointKind::Revolute => self.value(q, i) + l.theta0,
                 JointKind::Prismatic => l.theta0,
             };
             let (s, c) = a.sin_cos();
@@ -233,7 +252,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
                 JointKind::Prismatic => {
                     let z = [t.r[0][2], t.r[1][2], t.r[2][2]];
                     for (pk, zk) in t.p.iter_mut().zip(z) {
-                        *pk += q[i] * zk;
+                        *pk += self.value(q, i) * zk;
                     }
                 }
             }
@@ -253,15 +272,17 @@ impl<R: ErrorModel> CalibratedChain<R> {
             axes[i] = ([t.r[0][2], t.r[1][2], t.r[2][2]], t.p);
         });
         let p = Vector3::from(tool.p);
-        let mut j = Jacobian::zeros(self.n);
+        let mut j = Jacobian::zeros(self.dof);
         for (i, (z, o)) in axes[..self.n].iter().enumerate() {
-            j.set_column(
-                i,
-                self.links[i].kind,
-                &Vector3::from(*z),
-                &Vector3::from(*o),
-                &p,
-            );
+            // A coupled row moves with its leader: m × its column adds to the leader's.
+            let col =
+                self.links[i]
+                    .kind
+                    .jacobian_column(&Vector3::from(*z), &Vector3::from(*o), &p);
+            let (k, m, _) = self.src[i];
+            for (jr, c) in j.cols[k].iter_mut().zip(col) {
+                *jr += m * c;
+            }
         }
         (tool, j)
     }
@@ -352,7 +373,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
                     // θ is constant: its (cos, sin) never changes.
                     JointKind::Prismatic => continue,
                 }
-                let d = q.as_ref()[i] - before.as_ref()[i];
+                let d = self.value(q.as_ref(), i) - self.value(before.as_ref(), i);
                 if d.abs() < 1e-3 {
                     let d2 = d * d;
                     let cd = 1.0 - d2 * (0.5 - d2 / 24.0);
@@ -360,7 +381,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
                     let (c, s) = cs[i];
                     cs[i] = (c * cd - s * sd, s * cd + c * sd);
                 } else {
-                    let (s, c) = (q.as_ref()[i] + l.theta0).sin_cos();
+                    let (s, c) = (self.value(q.as_ref(), i) + l.theta0).sin_cos();
                     cs[i] = (c, s);
                 }
             }

@@ -63,10 +63,15 @@ pub fn geometric_jacobian<R: Robot>(q: &R::Joints) -> (Isometry3<f64>, Jacobian)
     let n = frames.len() - 1;
     let tool = frames[n] * R::tool();
     let p = tool.translation.vector;
-    let mut j = Jacobian::zeros(n);
-    for (i, (f, spec)) in frames[..n].iter().zip(R::joints()).enumerate() {
+    let mut j = Jacobian::zeros(R::DOF);
+    // One column per independent joint; a coupled (`<mimic>`) row adds m × its own column to
+    // its leader's (q_row = m·q_leader + o).
+    for (f, row) in frames[..n].iter().zip(R::row_joints()) {
         let z = f.rotation * Vector3::z();
-        j.set_column(i, spec.kind, &z, &f.translation.vector, &p);
+        let col = row.kind.jacobian_column(&z, &f.translation.vector, &p);
+        for (c, v) in j.cols[row.joint].iter_mut().zip(col) {
+            *c += row.multiplier * v;
+        }
     }
     (tool, j)
 }

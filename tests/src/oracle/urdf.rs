@@ -22,6 +22,8 @@ pub struct UrdfStep {
     pub axis: Vector3<f64>,
     /// `<limit lower upper>` as read (`None` for continuous and fixed joints).
     pub limits: Option<(f64, f64)>,
+    /// `<mimic joint multiplier offset>` as read: this joint's value is `m·q_leader + o`.
+    pub mimic: Option<(String, f64, f64)>,
 }
 
 /// The chain from `base` to `tip` of a URDF file.
@@ -122,6 +124,13 @@ impl UrdfOracle {
                     origin: mat::origin(j.origin.xyz.0, j.origin.rpy.0),
                     axis: Vector3::new(a[0] / norm, a[1] / norm, a[2] / norm),
                     limits,
+                    mimic: j.mimic.as_ref().map(|m| {
+                        (
+                            m.joint.clone(),
+                            m.multiplier.unwrap_or(1.0),
+                            m.offset.unwrap_or(0.0),
+                        )
+                    }),
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;
@@ -133,10 +142,11 @@ impl UrdfOracle {
         })
     }
 
-    /// The moving joints, base to tip.
+    /// The independent moving joints (no `<mimic>`), base to tip.
     pub fn joints(&self) -> Vec<OracleJoint> {
         self.steps
             .iter()
+            .filter(|s| s.mimic.is_none())
             .filter_map(|s| {
                 s.kind.map(|kind| OracleJoint {
                     name: s.name.clone(),
@@ -147,24 +157,51 @@ impl UrdfOracle {
             .collect()
     }
 
-    /// Tip pose in the base link's frame; `q` has one value per moving joint.
-    pub fn fk(&self, q: &[f64]) -> Matrix4<f64> {
+    /// Each step's value (0 for fixed ones): independent joints from `q` in order, `<mimic>`
+    /// joints `m·q_leader + o` with the leader found by name on the path (a mimic of a mimic
+    /// resolved in turn).
+    fn values(&self, q: &[f64]) -> Vec<f64> {
         let mut q = q.iter();
+        let mut v: Vec<Option<f64>> = self
+            .steps
+            .iter()
+            .map(|s| match (s.kind, &s.mimic) {
+                (None, _) => Some(0.0),
+                (Some(_), None) => Some(*q.next().expect("too few joint values")),
+                (Some(_), Some(_)) => None,
+            })
+            .collect();
+        assert!(q.next().is_none(), "too many joint values");
+        for _ in 0..self.steps.len() {
+            for (i, s) in self.steps.iter().enumerate() {
+                if let (None, Some((leader, m, o))) = (v[i], &s.mimic) {
+                    let l = self.steps.iter().position(|t| &t.name == leader);
+                    if let Some(x) = l.and_then(|l| v[l]) {
+                        v[i] = Some(m * x + o);
+                    }
+                }
+            }
+        }
+        v.into_iter()
+            .map(|x| x.expect("a mimic joint's leader is on the path"))
+            .collect()
+    }
+
+    /// Tip pose in the base link's frame; `q` has one value per independent moving joint.
+    pub fn fk(&self, q: &[f64]) -> Matrix4<f64> {
+        let vals = self.values(q);
         let mut t = Matrix4::identity();
-        for s in &self.steps {
+        for (s, &v) in self.steps.iter().zip(&vals) {
             t *= s.origin;
             match s.kind {
                 None => {}
-                Some(OracleKind::Revolute) => {
-                    t *= mat::rodrigues(&s.axis, *q.next().expect("too few joint values"))
-                }
+                Some(OracleKind::Revolute) => t *= mat::rodrigues(&s.axis, v),
                 Some(OracleKind::Prismatic) => {
-                    let d = s.axis * *q.next().expect("too few joint values");
+                    let d = s.axis * v;
                     t *= mat::translation(d.x, d.y, d.z)
                 }
             }
         }
-        assert!(q.next().is_none(), "too many joint values");
         t
     }
 }

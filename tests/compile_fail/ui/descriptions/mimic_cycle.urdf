@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- compile-fail case: joint_2 (in the chain) mimics joint_1 -->
+<!-- compile-fail case: joint_1 and joint_2 (both on the chain) mimic each other: no joint is independent -->
 <robot name="mimic">
   <link name="base_link"/>
   <link name="link_1"/>
@@ -11,6 +11,7 @@
     <child link="link_1"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3" upper="3" effort="10" velocity="1"/>
+    <mimic joint="joint_2" multiplier="0.5" offset="0"/>
   </joint>
   <joint name="joint_2" type="revolute">
     <origin xyz="0 0 0.3" rpy="0 0 0"/>
