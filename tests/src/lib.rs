@@ -11,8 +11,8 @@ pub mod oracle;
 pub mod sample;
 
 pub use models::{
-    Description, FixedContinuous, GripperTree, Model, Puma560, Puma560OffsetTool, Puma560Tool,
-    Scara, SkewTilted, Stanford, Ta40Dh, Ta40Urdf, Ur5, NAMES,
+    Description, FixedContinuous, GripperTree, MimicGripper, Model, Puma560, Puma560OffsetTool,
+    Puma560Tool, Scara, SkewTilted, Stanford, Ta40Dh, Ta40Urdf, Ur5, NAMES,
 };
 
 /// Tolerance of the FK identities (DESIGN.md §7): metres.
