@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use ta40_model::{ErrorModel, Measurement};
 use ta40_tests::models::{
-    Cobot7, Continuous6, GripperTree, LiftTree, OffsetWrist6, PiRounded, Puma560Tool, Ur5,
+    Cobot7, Continuous6, GripperTree, LiftTree, MimicGripper, OffsetWrist6, PiRounded, Puma560Tool,
+    Ur5,
 };
 
 fn workspace() -> PathBuf {
@@ -99,7 +100,9 @@ fn counts<M: ErrorModel>() -> Option<(usize, usize)> {
 /// The descriptions whose scaffolded crate CI builds and runs (all of them are scaffolded and
 /// checked; see the loop).
 const BUILT_IN_CI: [&str; 3] = [
-    "urdf/cobot7.urdf",
+    // A 7-joint URDF arm, as cobot7 (which it replaced here at the same cost), whose chain also
+    // runs through coupled (`<mimic>`) joints.
+    "urdf/mimic_gripper.urdf",
     "urdf/puma560_tool.dh.yaml",
     "ta40-codegen/tests/fixtures/repro/near_antiparallel_1e-9.urdf",
 ];
@@ -146,6 +149,11 @@ fn new_then_demo_works_for_real_arms_and_the_reproductions() {
             file: "urdf/ur5.urdf",
             tip: Some("tool0"),
             counts: counts::<Ur5>(),
+        },
+        Case {
+            file: "urdf/mimic_gripper.urdf",
+            tip: Some("left_inner_finger_pad"),
+            counts: counts::<MimicGripper>(),
         },
         Case {
             file: "urdf/puma560_tool.dh.yaml",
@@ -200,7 +208,7 @@ fn new_then_demo_works_for_real_arms_and_the_reproductions() {
         assert!(out.contains("cargo run --release -- demo"), "{out}");
         // Building is what costs (a cold `target/scaffold` compiles every dependency once):
         // CI builds and runs three representatives — a URDF arm, a DH table, a reproduction —
-        // and `TA40_SCAFFOLD_ALL=1` all thirteen.
+        // and `TA40_SCAFFOLD_ALL=1` all fourteen.
         let all = std::env::var_os("TA40_SCAFFOLD_ALL").is_some();
         if !all && !BUILT_IN_CI.contains(&c.file) {
             continue;

@@ -54,7 +54,17 @@ impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let m = &self.model;
         // Names as messages show them: control characters escaped, long ones capped.
-        writeln!(f, "robot `{}`: {} moving joints", show(&m.name), m.dof())?;
+        if m.is_coupled() {
+            writeln!(
+                f,
+                "robot `{}`: {} independent joints, {} DH rows (coupled `<mimic>` joints follow their leaders)",
+                show(&m.name),
+                m.dof(),
+                m.rows()
+            )?;
+        } else {
+            writeln!(f, "robot `{}`: {} moving joints", show(&m.name), m.dof())?;
+        }
         if !self.links.is_empty() {
             let mut chain = show(&self.links[0]);
             for (j, l) in m.joints.iter().zip(&self.links[1..]) {
@@ -88,6 +98,16 @@ impl fmt::Display for Report {
                     ""
                 }
             )?;
+            if let Some(c) = &j.mimic {
+                writeln!(
+                    f,
+                    "{:<20} coupled: q = {}·q({}) + {}",
+                    "",
+                    c.multiplier,
+                    show(&m.joints[c.leader].name),
+                    c.offset
+                )?;
+            }
         }
         for s in &self.snapped {
             writeln!(

@@ -100,9 +100,20 @@ fn the_parallel_link_gripper_compiles_exactly_with_the_oracles_counts() {
     )
     .unwrap();
     let (pose, position) = agrees_with_the_oracles(&text, "base_link", "left_inner_finger_pad");
-    // Eight revolute rows would give 4·8 + 6 = 38 without the coupling.
-    assert!(pose < 38, "{pose}");
-    eprintln!("mimic_gripper: {pose} (pose), {position} (position)");
+    assert_eq!((pose, position), (36, 31));
+    // The analytic rules alone (the same rows without the coupling) keep 4·8 + 6 = 38 / 35: the
+    // numerical fold removed 2 / 4 more.
+    let l = load_urdf("m.urdf", &text, None, Some("left_inner_finger_pad")).unwrap();
+    let mut free = l.model.clone();
+    for j in &mut free.joints {
+        j.mimic = None;
+    }
+    let rules = |kind| ta40_codegen::analysis::eliminate(&free, kind, false).count();
+    use ta40_codegen::analysis::Measurement;
+    assert_eq!(
+        (rules(Measurement::Pose), rules(Measurement::Position)),
+        (38, 35)
+    );
 }
 
 #[test]

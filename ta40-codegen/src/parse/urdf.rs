@@ -14,6 +14,11 @@
 //! comment quoting a tag, or a name written with entities, cannot mislead it); XML syntax errors
 //! carry the parser's line. Names echoed in messages are capped and escaped ([`show`]).
 //!
+//! A `<mimic>` joint on the chain whose leader is a moving joint of the chain is a coupled joint
+//! ([`ChainJoint::mimic`], leaders resolved and composed by `resolve_mimics`); a leader missing,
+//! fixed or off the chain, or a cycle of mimics, is an error at the `<mimic>` tag's line. A mimic
+//! joint off the chain plays no part.
+//!
 //! The link graph is checked as a whole before a chain is chosen: a link with two parents or a
 //! cycle anywhere in the file is an immediate error naming the links, so no later walk can loop.
 
