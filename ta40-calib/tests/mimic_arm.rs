@@ -1,7 +1,7 @@
 //! An arm with coupled (`<mimic>`) joints on the chain through the whole command line:
 //! `urdf/mimic_gripper.urdf` to the fingertip pad, 7 independent joints driving 8 DH rows
 //! (`left_inner_finger_joint` = −`finger_joint`). demo, simulate → calibrate → validate → export
-//! and compensate all run on it; the exported URDF keeps the `<mimic>` tags and reproduces the
+//! (geometric, and generalized on an elastic arm) and compensate all run on it; the exported URDF keeps the `<mimic>` tags and reproduces the
 //! calibrated arm (an independent URDF chain that applies the rule itself), and compensated
 //! commands reach their targets on it.
 
@@ -105,6 +105,35 @@ fn every_command_runs_on_an_arm_with_coupled_joints() {
         cwd,
     );
     check_urdf(&cwd.join("cal/calibrated.yaml"), &cwd.join("x.urdf"));
+
+    // Generalized errors: an elastic arm (per DH row) under payloads, identified with the
+    // configuration-dependent terms (a coupled row's functions read its leader's q).
+    run(
+        &[
+            "simulate",
+            "--elastic",
+            "--payload",
+            "0,50,100",
+            "--poses",
+            "150",
+            "--out",
+            "e.csv",
+        ],
+        cwd,
+    );
+    run(
+        &[
+            "calibrate",
+            "--data",
+            "e.csv",
+            "--model",
+            "generalized",
+            "--out",
+            "gen",
+        ],
+        cwd,
+    );
+    assert!(cwd.join("gen/calibrated.yaml").is_file());
 
     // Compensation: nominal poses as targets; the commands bring the calibrated arm onto them.
     let qs = ta40_tests::sample::random_qs::<Arm>(9, 8);

@@ -199,7 +199,7 @@ impl ElasticArm {
             let along = z.dot(&m);
             let mut w = (m - z * along) * self.bending_compliance[i - 1];
             let k = self.joint_stiffness[i - 1];
-            if R::joints()[i - 1].kind == JointKind::Revolute && k > 0.0 {
+            if R::dh()[i - 1].kind == JointKind::Revolute && k > 0.0 {
                 w += z * (along / k);
             }
             let local = f.rotation.inverse() * w;
