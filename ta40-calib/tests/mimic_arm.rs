@@ -1,7 +1,7 @@
 //! An arm with coupled (`<mimic>`) joints on the chain through the whole command line:
 //! `urdf/mimic_gripper.urdf` to the fingertip pad, 7 independent joints driving 8 DH rows
 //! (`left_inner_finger_joint` = −`finger_joint`). demo, simulate → calibrate → validate → export
-//! (geometric, and generalized on an elastic arm) and compensate all run on it; the exported URDF keeps the `<mimic>` tags and reproduces the
+//! (geometric, and generalized on an elastic arm), plan and compensate all run on it; the exported URDF keeps the `<mimic>` tags and reproduces the
 //! calibrated arm (an independent URDF chain that applies the rule itself), and compensated
 //! commands reach their targets on it.
 
@@ -134,6 +134,25 @@ fn every_command_runs_on_an_arm_with_coupled_joints() {
         cwd,
     );
     assert!(cwd.join("gen/calibrated.yaml").is_file());
+
+    // Planning: a D-optimal set over the independent joints.
+    run(
+        &[
+            "plan",
+            "--poses",
+            "40",
+            "--candidates",
+            "400",
+            "--out",
+            "p.csv",
+        ],
+        cwd,
+    );
+    let plan = std::fs::read_to_string(cwd.join("p.csv")).unwrap();
+    assert!(
+        plan.lines().any(|l| l.starts_with("q1,q2,q3,q4,q5,q6,q7")),
+        "{plan}"
+    );
 
     // Compensation: nominal poses as targets; the commands bring the calibrated arm onto them.
     let qs = ta40_tests::sample::random_qs::<Arm>(9, 8);
