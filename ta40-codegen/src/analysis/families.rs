@@ -41,10 +41,10 @@ pub fn target_families(model: &DhModel, relative_to_base: bool) -> TargetFamilie
 fn last_axis(model: &DhModel) -> (Vector3<f64>, Vector3<f64>) {
     let q = model.sample_q(0);
     let frames = model.frames(&q);
-    let n = model.dof();
     let tool = model.fk(&q);
     let inv = tool.inverse();
-    let before = frames[n.saturating_sub(1)];
+    // Frame n−1: the last row's axis is its z.
+    let before = frames[frames.len().saturating_sub(2)];
     let origin = inv
         .transform_point(&before.translation.vector.into())
         .coords;
