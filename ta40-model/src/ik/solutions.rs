@@ -98,8 +98,22 @@ pub const LIMIT_SLACK: f64 = 1e-10;
 /// nearest to `prefer` (the seed's value; without one, the angle in (−π, π] or the one nearest to
 /// it). A value within [`LIMIT_SLACK`] outside a limit is clamped onto it. A prismatic value
 /// is only checked.
-#[inline]
+#[inline(always)]
 pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {
+    // The common case of the analytic solvers without a seed: an atan2 value already inside.
+    if prefer.is_none() && j.kind.is_periodic() && q > -PI && q <= PI {
+        match j.limits {
+            None => return Some(q),
+            Some((lo, hi)) if q >= lo && q <= hi => return Some(q),
+            _ => {}
+        }
+    }
+    wrap_slow(j, q, prefer)
+}
+
+/// [`wrap_into_limits`] past its fast path.
+#[inline(never)]
+fn wrap_slow(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {
     if !j.kind.is_periodic() {
         return match j.limits {
             Some((lo, hi)) if q < lo - LIMIT_SLACK || q > hi + LIMIT_SLACK => None,

@@ -20,9 +20,16 @@
 //! * **θ2, θ3** as the planar 2R reaching `o4 = o5 − d5 z4` minus `a4` along `Rz(φ)x̂`
 //!   (subproblem 3, two elbows), and `θ4` from φ.
 //!
-//! Every candidate is checked by the forward kinematics of the DH table (position within
-//! `tolerance`, rotation entries within `tolerance / length`), so a returned solution is never an
-//! approximation; near a boundary of reach the argument of asin/acos is clamped only within that slack.
+//! Every candidate is checked against the target (position within `tolerance`, rotation
+//! within `tolerance / length`, Frobenius), on the DH product regrouped as
+//! `A1 · [Rz(φ)Rx(β), planar 2R] · A5 · A6` — exact for `sin α2 = sin α3 = 0`: the rotation once
+//! per (θ1, θ5) in frame 1, the 2R's end per elbow; the height along axis 2 and θ1's equation hold
+//! within the slack of their clamps. A returned solution is never an approximation; near a
+//! boundary of reach the argument of asin/acos is clamped only within that slack.
+//!
+//! Cost (the solver is meant to take well under a microsecond): 24 atan2 for 8 solutions — θ5,
+//! the elbow angle γ and its offset are computed once for both signs, θ4 = φ − θ2 − θ3 by
+//! subtraction — and no full FK per candidate.
 //!
 //! Singular cases give finite solutions: axis 6 parallel to axes 2–4 (θ5 = 0 or π on the UR) is a
 //! continuum in (θ6, φ): θ6 is the seed's (θ⁰6 without one) and φ fitted, one representative;
@@ -121,6 +128,9 @@ pub fn solve(
     let (cb, sb) = (k.cb, k.sb);
     let (ca5, sa5) = (k.ca[4], k.sa[4]);
     let (s2g, s23) = (k.ca[1], k.ca[1] * k.ca[2]);
+    let (d5, a4) = (k.d[4], k.a[3]);
+    let (a2, a3) = (k.a[1], k.a[2]);
+    let rtol2 = (tol / k.length) * (tol / k.length);
     for (i1, &(c1, s1)) in cs1[..n1].iter().enumerate() {
         if i1 == 1 && (cs1[1].0 - cs1[0].0).abs() + (cs1[1].1 - cs1[0].1).abs() < 1e-15 {
             continue; // double root (|k| = ρ)
@@ -141,6 +151,9 @@ pub fn solve(
         let vy = -cb * sa5 * c5 - sb * ca5;
         let rho2 = m[0][2] * m[0][2] + m[1][2] * m[1][2];
         let s5abs = (rho2 - vy * vy).max(0.0).sqrt() / sa5.abs();
+        // θ5 = ±t5: one atan2 for both signs.
+        let t5 = angle(c5, s5abs);
+        let th1 = angle(c1, s1);
         // o5 in frame 1.
         let ux = c1 * x + s1 * y - k.a[0];
         let uy = -s1 * x + c1 * y;
@@ -155,10 +168,15 @@ pub fn solve(
             let w0 = sb * s5;
             let w1 = sb * c5 * ca5 + cb * sa5;
             let ww = w0 * w0 + w1 * w1;
-            let (c6, s6) = if ww < WRIST_SINGULAR2 {
-                seed_theta(5).sin_cos().swap()
+            let (c6, s6, th6) = if ww < WRIST_SINGULAR2 {
+                let t = seed_theta(5);
+                let (s, c) = t.sin_cos();
+                (c, s, t)
             } else {
-                unit(w0 * m[2][0] + w1 * m[2][1], w1 * m[2][0] - w0 * m[2][1])
+                let (c, s) = (w0 * m[2][0] + w1 * m[2][1], w1 * m[2][0] - w0 * m[2][1]);
+                let t = angle(c, s);
+                let (c, s) = unit(c, s);
+                (c, s, t)
             };
             // φ: M = Rz(φ)·Q, Q = Rx(β)·Rz(θ5)·Rx(α5)·Rz(θ6), fitted over all columns.
             let q = mul3(
@@ -171,11 +189,23 @@ pub fn solve(
                 ps += m[1][j] * q[0][j] - m[0][j] * q[1][j];
             }
             let (cphi, sphi) = unit(pc, ps);
+            // The orientation check, once for both elbows: R01ᵀ·R06·Rx(α6)ᵀ = Rz(φ)·Q
+            // (frame 4 relative to frame 1 is exactly Rz(φ)·Rx(β) for sin α2 = sin α3 = 0,
+            // so this is the DH product's rotation, compared in frame 1).
+            let mut dr2 = 0.0;
+            for j in 0..3 {
+                let e0 = cphi * q[0][j] - sphi * q[1][j] - m[0][j];
+                let e1 = sphi * q[0][j] + cphi * q[1][j] - m[1][j];
+                let e2 = q[2][j] - m[2][j];
+                dr2 += e0 * e0 + e1 * e1 + e2 * e2;
+            }
+            if !(dr2 <= rtol2) {
+                continue;
+            }
+            let phi = angle(cphi, sphi);
             // The planar 2R: P = a2·Rz(θ2)x̂ + a3·Rz(θ2 + γ)x̂, γ = σ2 θ3.
-            let (d5, a4) = (k.d[4], k.a[3]);
             let px = o5x - d5 * sphi * sb - a4 * cphi;
             let py = o5y + d5 * cphi * sb - a4 * sphi;
-            let (a2, a3) = (k.a[1], k.a[2]);
             let p2 = px * px + py * py;
             let cg = (p2 - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
             let slack = (p2.sqrt() + tol) * tol / (a2 * a3).abs();
@@ -184,34 +214,41 @@ pub fn solve(
             }
             let cg = cg.clamp(-1.0, 1.0);
             let sg_abs = (1.0 - cg * cg).max(0.0).sqrt();
+            // One atan2 each for the elbow angle and its offset, shared by both elbows.
+            let gamma = angle(cg, sg_abs);
+            let folded = p2 <= tol * tol;
+            let (cp, sp) = unit(px, py);
+            let tp = if folded { 0.0 } else { angle(px, py) };
+            let (ce, se) = (a2 + a3 * cg, a3 * sg_abs);
+            let te = angle(ce, se);
+            let (ce, se) = unit(ce, se);
             for gsign in [1.0, -1.0] {
                 if gsign < 0.0 && sg_abs == 0.0 {
                     break;
                 }
                 let sg = gsign * sg_abs;
-                let cs2 = if p2 <= tol * tol {
-                    seed_theta(1).sin_cos().swap()
+                let (th2, cs2) = if folded {
+                    let t = seed_theta(1);
+                    let (s, c) = t.sin_cos();
+                    (t, (c, s))
                 } else {
-                    sub(unit(px, py), unit(a2 + a3 * cg, a3 * sg))
+                    (tp - gsign * te, sub((cp, sp), (ce, gsign * se)))
                 };
+                // Position check: the 2R's end against P (the rest of the DH product's
+                // translation, the height along axis 2 and θ1, holds by construction within the
+                // reach slack above).
                 let cs23 = add(cs2, (cg, sg));
-                let om = sub((cphi, sphi), cs23);
-                let cs = [
-                    (c1, s1),
-                    cs2,
-                    (cg, s2g * sg),
-                    (om.0, s23 * om.1),
-                    (c5, s5),
-                    (c6, s6),
-                ];
-                if !fk_matches(k, &cs, &t) {
+                let ex = a2 * cs2.0 + a3 * cs23.0 - px;
+                let ey = a2 * cs2.1 + a3 * cs23.1 - py;
+                if !(ex * ex + ey * ey <= tol * tol) {
                     continue;
                 }
+                let g = gsign * gamma;
+                let th = [th1, th2, s2g * g, s23 * (phi - th2 - g), sign * t5, th6];
                 let mut qv = [0.0; 6];
                 let inside = (0..6).all(|i| {
-                    let th = angle(cs[i].0, cs[i].1);
                     let prefer = seed.map(|s| s[i]);
-                    wrap_into_limits(&joints[i], th - k.theta0[i], prefer)
+                    wrap_into_limits(&joints[i], th[i] - k.theta0[i], prefer)
                         .map(|v| qv[i] = v)
                         .is_some()
                 });
@@ -231,34 +268,6 @@ pub fn solve(
 #[inline(always)]
 fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     (a.0 * b.0 - a.1 * b.1, a.1 * b.0 + a.0 * b.1)
-}
-
-/// The DH forward kinematics `A1 ⋯ A6` at the joint angles given as `(cos θ_i, sin θ_i)` equals
-/// `t` within the tolerance (position, m) and the tolerance over the arm's length (rotation).
-#[inline(always)]
-fn fk_matches(k: &ThreeParallelParams, cs: &[(f64, f64); 6], t: &Rigid) -> bool {
-    let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-    let mut p = [0.0; 3];
-    for i in 0..6 {
-        let (c, s) = cs[i];
-        let l = [k.a[i] * c, k.a[i] * s, k.d[i]];
-        for j in 0..3 {
-            p[j] += r[j][0] * l[0] + r[j][1] * l[1] + r[j][2] * l[2];
-        }
-        r = mul3(&r, &rzrx(c, s, k.ca[i], k.sa[i]));
-    }
-    let mut dp = 0.0;
-    for j in 0..3 {
-        dp += (p[j] - t.p[j]) * (p[j] - t.p[j]);
-    }
-    let rtol = k.tolerance / k.length;
-    let mut dr = 0.0f64;
-    for i in 0..3 {
-        for j in 0..3 {
-            dr = dr.max((r[i][j] - t.r[i][j]).abs());
-        }
-    }
-    dp.sqrt() <= k.tolerance && dr <= rtol
 }
 
 trait Swap {
