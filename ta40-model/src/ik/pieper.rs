@@ -281,11 +281,16 @@ pub fn solve(
 }
 
 /// The position sub-problem alone (for the 1D-search solver, [`super::search1d`]): the angles
-/// (θ1, θ2, θ3), not joint values, that put the point at DH frame 4's origin at `p′`
-/// (`w − d1 ẑ0`), at most 8; generic poses only (a θ that is free at a singularity, or a
-/// residual above `k.tolerance` after refinement, drops the candidate).
+/// (θ1, θ2, θ3), not joint values, as `(cos θ_i, sin θ_i)`, that put the point at DH frame 4's
+/// origin at `p′` (`w − d1 ẑ0`), at most 8; generic poses only (a θ that is free at a
+/// singularity, or a residual above `k.tolerance` after refinement, drops the candidate).
+/// Angles are formed only for the rare refinement: the search calls this hundreds of times.
 #[inline(always)]
-pub(crate) fn arm_candidates(k: &PieperParams, pp: &[f64; 3], out: &mut [[f64; 3]; 8]) -> usize {
+pub(crate) fn arm_candidates(
+    k: &PieperParams,
+    pp: &[f64; 3],
+    out: &mut [[(f64, f64); 3]; 8],
+) -> usize {
     let r2 = pp[0] * pp[0] + pp[1] * pp[1] + pp[2] * pp[2];
     let z = pp[2];
     let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
@@ -361,18 +366,20 @@ pub(crate) fn arm_candidates(k: &PieperParams, pp: &[f64; 3], out: &mut [[f64; 3
                 continue;
             }
             let (c1, s1) = unit(kx * pp[0] + ky * pp[1], kx * pp[1] - ky * pp[0]);
-            let mut th = [angle(c1, s1), angle(c2, s2), t3];
+            let mut cs = [(c1, s1), (c2, s2), (c3, s3)];
             let ex = c1 * kx - s1 * ky - pp[0];
             let ey = s1 * kx + c1 * ky - pp[1];
             let ez = sa1 * h2 + ca1 * g3 - pp[2];
             let mut res = (ex * ex + ey * ey + ez * ez).sqrt();
             if res > REFINE_ABOVE {
+                let mut th = [angle(c1, s1), angle(c2, s2), t3];
                 res = refine_arm(k, pp, &mut th);
+                cs = th.map(|t| t.sin_cos().swap());
             }
             if res.is_nan() || res > k.tolerance || n_out == out.len() {
                 continue;
             }
-            out[n_out] = th;
+            out[n_out] = cs;
             n_out += 1;
         }
     }

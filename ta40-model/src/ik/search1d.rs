@@ -41,32 +41,45 @@ const ITERATIONS: usize = 80;
 /// Accepted orientation residual of a solution (rotation-matrix entries).
 const ROT_TOL: f64 = 1e-11;
 
+/// (θ1, θ2, θ3) as `(cos, sin)` pairs: the search never needs the angles themselves.
+type Arm = [(f64, f64); 3];
+
 /// Arm candidates at one θ6: (θ1, θ2, θ3) and the residual e.
 #[derive(Clone, Copy)]
 struct Sample {
     th6: f64,
     n: usize,
-    th: [[f64; 3]; 8],
+    th: [Arm; 8],
     e: [f64; 8],
 }
 
-/// `Σ |Δθ|` with angles compared modulo 2π.
+/// `Σ |Δθ|` measured by chords, `2 sin(|Δθ|/2)` per joint (modulo 2π by construction, no
+/// trigonometric call): only compared with other distances and with [`MAX_STEP`].
 #[inline(always)]
-fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    let w = |d: f64| {
-        let d = (d + PI).rem_euclid(TAU) - PI;
-        d.abs()
-    };
-    w(a[0] - b[0]) + w(a[1] - b[1]) + w(a[2] - b[2])
+fn dist(a: &Arm, b: &Arm) -> f64 {
+    let w = |x: (f64, f64), y: (f64, f64)| (x.0 - y.0).hypot(x.1 - y.1);
+    w(a[0], b[0]) + w(a[1], b[1]) + w(a[2], b[2])
 }
 
 #[inline(always)]
-fn r03(k: &PieperParams, th: &[f64; 3]) -> M3 {
-    let m = |i: usize| {
-        let (s, c) = th[i].sin_cos();
-        rzrx(c, s, k.ca[i], k.sa[i])
-    };
+fn r03(k: &PieperParams, th: &Arm) -> M3 {
+    let m = |i: usize| rzrx(th[i].0, th[i].1, k.ca[i], k.sa[i]);
     mul3(&mul3(&m(0), &m(1)), &m(2))
+}
+
+/// Axis 4 (`z3 = R03·ẑ`) alone: three rotations of a vector instead of two matrix products.
+#[inline(always)]
+fn z3(k: &PieperParams, th: &Arm) -> [f64; 3] {
+    let mut v = [0.0, 0.0, 1.0];
+    for i in (0..3).rev() {
+        let (c, s) = th[i];
+        let (ca, sa) = (k.ca[i], k.sa[i]);
+        // Rz(θ)·Rx(α)·v.
+        let y = ca * v[1] - sa * v[2];
+        let z = sa * v[1] + ca * v[2];
+        v = [c * v[0] - s * y, s * v[0] + c * y, z];
+    }
+    v
 }
 
 /// `R05`, and the candidates with their residuals, at θ6.
@@ -95,7 +108,7 @@ fn evaluate(p: &Search1dParams, t: &Rigid, th6: f64) -> (M3, Sample) {
     let mut s = Sample {
         th6,
         n: 0,
-        th: [[0.0; 3]; 8],
+        th: [[(1.0, 0.0); 3]; 8],
         e: [0.0; 8],
     };
     s.n = arm_candidates(k, &pp, &mut s.th);
@@ -103,15 +116,15 @@ fn evaluate(p: &Search1dParams, t: &Rigid, th6: f64) -> (M3, Sample) {
     let (sa5, ca5) = (k.sa[4], k.ca[4]);
     let z4 = [0, 1, 2].map(|i| r05[i][1] * sa5 + r05[i][2] * ca5);
     for c in 0..s.n {
-        let r = r03(k, &s.th[c]);
-        s.e[c] = r[0][2] * z4[0] + r[1][2] * z4[1] + r[2][2] * z4[2] - k.ca[3];
+        let z = z3(k, &s.th[c]);
+        s.e[c] = z[0] * z4[0] + z[1] * z4[1] + z[2] * z4[2] - k.ca[3];
     }
     (r05, s)
 }
 
 /// The candidate of `s` nearest to `th` within [`MAX_STEP`].
 #[inline(always)]
-fn follow(s: &Sample, th: &[f64; 3]) -> Option<usize> {
+fn follow(s: &Sample, th: &Arm) -> Option<usize> {
     let mut best = None;
     let mut bd = MAX_STEP;
     for c in 0..s.n {
@@ -257,7 +270,7 @@ impl Found {
     }
 }
 
-type End = (f64, [f64; 3], f64);
+type End = (f64, Arm, f64);
 
 /// The candidates of `s` that have no counterpart in `o` (`s.n − o.n` of them, the farthest
 /// from every candidate of `o`): the branches born or ending between the two samples.
@@ -282,7 +295,7 @@ fn edge(
     t: &Rigid,
     absent: (f64, f64),
     n_absent: usize,
-    th: &[f64; 3],
+    th: &Arm,
 ) -> Option<End> {
     let (mut out, mut inside) = absent;
     for _ in 0..48 {
@@ -345,7 +358,7 @@ fn bracket(
     t: &Rigid,
     a: End,
     b: End,
-    anchor: [f64; 3],
+    anchor: Arm,
     out: &mut Found,
 ) {
     if a.2 == 0.0 || (a.2 > 0.0) != (b.2 > 0.0) {
@@ -364,8 +377,8 @@ fn refine(
     t: &Rigid,
     mut a: End,
     mut b: End,
-    anchor: Option<[f64; 3]>,
-) -> Option<(f64, [f64; 3])> {
+    anchor: Option<Arm>,
+) -> Option<(f64, Arm)> {
     if a.2 == 0.0 {
         return Some((a.0, a.1));
     }
@@ -409,7 +422,7 @@ fn finish(
     seed: Option<&[f64; 6]>,
     t: &Rigid,
     th6: f64,
-    arm: [f64; 3],
+    arm: Arm,
     out: &mut Found,
 ) {
     let k = &p.arm;
@@ -436,7 +449,14 @@ fn finish(
     let x = [r35[0][0], r35[1][0], r35[2][0]];
     let xc = r34[0][0] * x[0] + r34[1][0] * x[1] + r34[2][0] * x[2];
     let xs = r34[0][1] * x[0] + r34[1][1] * x[1] + r34[2][1] * x[2];
-    let th = [th123[0], th123[1], th123[2], th4, angle(xc, xs), th6];
+    let th = [
+        angle(th123[0].0, th123[0].1),
+        angle(th123[1].0, th123[1].1),
+        angle(th123[2].0, th123[2].1),
+        th4,
+        angle(xc, xs),
+        th6,
+    ];
     // The full pose of DH frame 6.
     let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut o = [0.0; 3];
