@@ -5,6 +5,7 @@
 //! | what | items |
 //! |---|---|
 //! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
+//! | several branches numerically (multi-start; the general 6R, which has no analytic solver) | [`solve_all`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
 //! | analytic, generated for Pieper (wrist at the end or, reversed, the start), UR-type and (1D search) offset-wrist arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`], [`Search1dParams`] |
 //! | polynomial root finding | [`poly`] |
@@ -32,6 +33,7 @@
 mod calibrated;
 mod jacobian;
 mod kernels;
+mod multistart;
 mod numerical;
 pub(crate) mod pieper;
 pub mod poly;
@@ -42,6 +44,7 @@ pub(crate) mod three_parallel;
 
 pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, CalibratedIk};
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
+pub use multistart::solve_all;
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
 pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
 pub use ta40_core::ik_family::{IkFamily, Search1dParams, ThreeParallelParams};

@@ -343,7 +343,7 @@ fn middle<J: FixedVector>(joints: &[JointSpec]) -> J {
     q
 }
 
-fn random_q<J: FixedVector>(joints: &[JointSpec], rng: &mut SplitMix64) -> J {
+pub(super) fn random_q<J: FixedVector>(joints: &[JointSpec], rng: &mut SplitMix64) -> J {
     let mut q = J::zeros();
     for (v, j) in q.as_mut().iter_mut().zip(joints) {
         *v = rng.uniform(j.sample_range());

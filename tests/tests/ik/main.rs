@@ -146,6 +146,7 @@ mod analytic;
 mod calibrated;
 mod completeness;
 mod families;
+mod general;
 mod numerical;
 mod puma_misses;
 mod search;
