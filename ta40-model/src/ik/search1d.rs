@@ -202,31 +202,15 @@ pub fn solve(
             for b in unmatched(&cur, &prev) {
                 // A branch pair born between the samples: its root may lie next to the birth.
                 if let Some(start) = edge(p, &t, (prev.th6, cur.th6), prev.n, &cur.th[b]) {
-                    bracket(
-                        p,
-                        joints,
-                        seed,
-                        &t,
-                        start,
-                        (cur.th6, cur.th[b], cur.e[b]),
-                        cur.th[b],
-                        &mut out,
-                    );
+                    let sample = (cur.th6, cur.th[b], cur.e[b]);
+                    walk_to_edge(p, joints, seed, &t, sample, start, &mut out);
                 }
             }
         } else if cur.n < prev.n {
             for a in unmatched(&prev, &cur) {
                 if let Some(end) = edge(p, &t, (cur.th6, prev.th6), cur.n, &prev.th[a]) {
-                    bracket(
-                        p,
-                        joints,
-                        seed,
-                        &t,
-                        (prev.th6, prev.th[a], prev.e[a]),
-                        end,
-                        prev.th[a],
-                        &mut out,
-                    );
+                    let sample = (prev.th6, prev.th[a], prev.e[a]);
+                    walk_to_edge(p, joints, seed, &t, sample, end, &mut out);
                 }
             }
         }
@@ -345,6 +329,42 @@ fn subdivide(
                 finish(p, joints, seed, t, th6, th, out);
             }
         }
+        last = next;
+    }
+}
+
+/// Sub-samples between a sample and the edge where its branch is born or ends.
+const EDGE_STEPS: usize = 16;
+
+/// Follows a branch from `sample` to its `edge` (birth or end, found by [`edge`]) over
+/// [`EDGE_STEPS`] sub-samples, denser towards the edge (`(k/K)²` of the way: the arm angles
+/// move like a square root there), and refines every sign change. Near the reach boundary of
+/// joints 1–3 (the elbow stretched) e can cross zero twice between the last sample and the
+/// edge: a bracket of the two ends alone missed such pairs (most of the misses of the
+/// 512-sample search at 10,000 configurations).
+fn walk_to_edge(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    sample: End,
+    edge: End,
+    out: &mut Found,
+) {
+    let mut last = sample;
+    for k in (0..EDGE_STEPS).rev() {
+        let next = if k == 0 {
+            edge
+        } else {
+            let f = (k as f64 / EDGE_STEPS as f64).powi(2);
+            let x = edge.0 + (sample.0 - edge.0) * f;
+            let s = evaluate(p, t, x).1;
+            let Some(c) = follow(&s, &last.1) else {
+                return;
+            };
+            (x, s.th[c], s.e[c])
+        };
+        bracket(p, joints, seed, t, last, next, next.1, out);
         last = next;
     }
 }
