@@ -16,7 +16,7 @@ use ta40_core::Search1dParams;
 /// θ6 samples over one turn (the root spacing the search resolves: 2π/512 ≈ 0.7°). Before the
 /// branch-birth handling 128 samples missed 3.6 % of the offset wrist's configurations and 512
 /// 1.9 %; with it, 512 miss 0.2 % (tests/tests/ik/search.rs).
-pub const SAMPLES: usize = 512;
+pub const SAMPLES: usize = 256;
 
 /// The search constants of an arm whose axes 4 and 5 intersect; `Err` says why not.
 pub fn params(m: &DhModel) -> Result<Search1dParams, String> {

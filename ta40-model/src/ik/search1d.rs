@@ -168,7 +168,10 @@ pub fn solve(
     let step = TAU / n as f64;
     let first = evaluate(p, &t, -PI).1;
     let mut prev = first;
-    for i in 1..=n {
+    // e one sample before `prev` on the branch of each of its candidates (NaN: unknown).
+    let mut prev_back = [(f64::NAN, 0.0); 8];
+    // One sample past the turn: a dip at the first sample is seen only there.
+    for i in 1..=n + 1 {
         let cur = if i == n {
             let mut f = first;
             f.th6 = PI;
@@ -176,11 +179,32 @@ pub fn solve(
         } else {
             evaluate(p, &t, -PI + step * i as f64).1
         };
+        let mut cur_back = [(f64::NAN, 0.0); 8];
         for a in 0..prev.n {
-            let Some(b) = follow(&cur, &prev.th[a]) else {
+            let b = follow(&cur, &prev.th[a]);
+            if b.is_none_or(|b| dist(&cur.th[b], &prev.th[a]) > JUMP) {
+                // The branch moves fast here (near a singularity of joints 1–3) or ends: follow
+                // it over halved intervals so that its sign changes are not lost by matching
+                // it to another branch (a branch's end is handled below as well).
+                if i <= n {
+                    let start = (prev.th6, prev.th[a], prev.e[a]);
+                    chase(p, joints, seed, &t, start, cur.th6, CHASE_DEPTH, &mut out);
+                }
                 continue;
-            };
+            }
+            let Some(b) = b else { continue };
             let (ea, eb) = (prev.e[a], cur.e[b]);
+            cur_back[b] = (ea, prev.th6);
+            let (eback, xback) = prev_back[a];
+            if is_dip(eback, ea, eb, cur.th6 - xback) {
+                // |e| has a local minimum at `prev` on this branch: a pair of close roots or a
+                // tangency (double root) may lie between its neighbours.
+                let mid = (prev.th6, prev.th[a], ea);
+                dip(p, joints, seed, &t, xback, mid, cur.th6, &mut out);
+            }
+            if i > n {
+                continue;
+            }
             if ea == 0.0 || (ea > 0.0) != (eb > 0.0) {
                 let root = refine(
                     p,
@@ -198,23 +222,29 @@ pub fn solve(
                 subdivide(p, joints, seed, &t, a, b, &mut out);
             }
         }
+        if i > n {
+            break;
+        }
         if cur.n > prev.n {
             for b in unmatched(&cur, &prev) {
                 // A branch pair born between the samples: its root may lie next to the birth.
                 if let Some(start) = edge(p, &t, (prev.th6, cur.th6), prev.n, &cur.th[b]) {
                     let sample = (cur.th6, cur.th[b], cur.e[b]);
-                    walk_to_edge(p, joints, seed, &t, sample, start, &mut out);
+                    // The walk's point next to the sample is the branch's sample before it.
+                    cur_back[b] = walk_to_edge(p, joints, seed, &t, None, sample, start, &mut out);
                 }
             }
         } else if cur.n < prev.n {
             for a in unmatched(&prev, &cur) {
                 if let Some(end) = edge(p, &t, (cur.th6, prev.th6), cur.n, &prev.th[a]) {
                     let sample = (prev.th6, prev.th[a], prev.e[a]);
-                    walk_to_edge(p, joints, seed, &t, sample, end, &mut out);
+                    let back = Some(prev_back[a]).filter(|b| b.0.is_finite());
+                    walk_to_edge(p, joints, seed, &t, back, sample, end, &mut out);
                 }
             }
         }
         prev = cur;
+        prev_back = cur_back;
     }
     out.nearest(seed)
 }
@@ -333,6 +363,134 @@ fn subdivide(
     }
 }
 
+/// Whether the branch points `back`, `mid`, `next` (no sign change, `span` apart end to end)
+/// have a local minimum of |e| at `mid` that could hide roots: the parabola through them (as if
+/// evenly spaced) dips to or across zero, or `mid` is within `NEAR × span / 2` of zero (e is a
+/// cosine difference; its slope is of order 1 per rad).
+#[inline(always)]
+fn is_dip(back: f64, mid: f64, next: f64, span: f64) -> bool {
+    if !(back.is_finite() && mid != 0.0) {
+        return false;
+    }
+    let s = mid.signum();
+    let (gb, gm, gn) = (s * back, s * mid, s * next);
+    if !(gb > 0.0 && gn > 0.0 && gm <= gb && gm <= gn) {
+        return false;
+    }
+    let curv = gb - 2.0 * gm + gn;
+    let low = if curv > 0.0 {
+        gm - (gn - gb) * (gn - gb) / (8.0 * curv)
+    } else {
+        gm
+    };
+    gm < 0.5 * NEAR * span || low < 0.5 * gm
+}
+
+/// Golden-section steps of a dip search (the bracket of two samples shrinks by 0.618 each).
+const DIP_STEPS: usize = 40;
+/// A minimum of |e| this small without a sign change is taken as a double root (tangency);
+/// [`finish`] still checks the full pose.
+const TANGENT: f64 = 1e-12;
+
+/// Searches the branch through `mid` over `[lo, hi]` (its neighbours) for the minimum of `s·e`
+/// (`s` the sign of e there) by golden section: where it crosses zero, both roots are refined
+/// from the crossing; where it only touches zero, the touching point is a double root.
+#[allow(clippy::too_many_arguments)]
+fn dip(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    lo: f64,
+    mid: End,
+    hi: f64,
+    out: &mut Found,
+) {
+    let at = |x: f64, near: &Arm| -> Option<End> {
+        let s = evaluate(p, t, x).1;
+        let c = follow(&s, near)?;
+        Some((x, s.th[c], s.e[c]))
+    };
+    let arm = mid.1;
+    let sg = mid.2.signum();
+    let (Some(lo), Some(hi)) = (at(lo, &arm), at(hi, &arm)) else {
+        return;
+    };
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (lo.0, hi.0);
+    let mut x1 = b - INV_PHI * (b - a);
+    let mut x2 = a + INV_PHI * (b - a);
+    let (Some(mut f1), Some(mut f2)) = (at(x1, &arm), at(x2, &arm)) else {
+        return;
+    };
+    let mut best = if sg * f1.2 < sg * f2.2 { f1 } else { f2 };
+    for _ in 0..DIP_STEPS {
+        if sg * best.2 <= 0.0 {
+            break;
+        }
+        if sg * f1.2 < sg * f2.2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - INV_PHI * (b - a);
+            let Some(f) = at(x1, &f2.1) else { return };
+            f1 = f;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + INV_PHI * (b - a);
+            let Some(f) = at(x2, &f1.1) else { return };
+            f2 = f;
+        }
+        for f in [f1, f2] {
+            if sg * f.2 < sg * best.2 {
+                best = f;
+            }
+        }
+    }
+    if sg * best.2 <= 0.0 {
+        // Two roots, one on either side of the crossing.
+        bracket(p, joints, seed, t, lo, best, best.1, out);
+        bracket(p, joints, seed, t, best, hi, best.1, out);
+    } else if sg * best.2 < TANGENT {
+        finish(p, joints, seed, t, best.0, best.1, out);
+    }
+}
+
+/// A branch is followed between samples without subdividing only when it moves less than
+/// this (chord sum, rad) from one to the next.
+const JUMP: f64 = 0.3;
+/// Halvings of a sample interval where a branch moves more than [`JUMP`].
+const CHASE_DEPTH: usize = 6;
+
+/// Follows the branch from `a` to θ6 = `xb`, halving the interval (up to `depth` times) where it
+/// moves more than [`JUMP`]; every sign change on the way is refined. The branch's point at
+/// `xb`, `None` where it cannot be followed (it ends).
+#[allow(clippy::too_many_arguments)]
+fn chase(
+    p: &Search1dParams,
+    joints: &[JointSpec],
+    seed: Option<&[f64; 6]>,
+    t: &Rigid,
+    a: End,
+    xb: f64,
+    depth: usize,
+    out: &mut Found,
+) -> Option<End> {
+    let s = evaluate(p, t, xb).1;
+    if let Some(c) = follow(&s, &a.1).filter(|&c| dist(&s.th[c], &a.1) <= JUMP) {
+        let b = (xb, s.th[c], s.e[c]);
+        bracket(p, joints, seed, t, a, b, b.1, out);
+        return Some(b);
+    }
+    if depth == 0 {
+        return None;
+    }
+    let m = chase(p, joints, seed, t, a, 0.5 * (a.0 + xb), depth - 1, out)?;
+    chase(p, joints, seed, t, m, xb, depth - 1, out)
+}
+
 /// Sub-samples between a sample and the edge where its branch is born or ends.
 const EDGE_STEPS: usize = 16;
 
@@ -342,16 +500,21 @@ const EDGE_STEPS: usize = 16;
 /// joints 1–3 (the elbow stretched) e can cross zero twice between the last sample and the
 /// edge: a bracket of the two ends alone missed such pairs (most of the misses of the
 /// 512-sample search at 10,000 configurations).
+#[allow(clippy::too_many_arguments)]
 fn walk_to_edge(
     p: &Search1dParams,
     joints: &[JointSpec],
     seed: Option<&[f64; 6]>,
     t: &Rigid,
+    back: Option<(f64, f64)>,
     sample: End,
     edge: End,
     out: &mut Found,
-) {
+) -> (f64, f64) {
+    // (e, θ6) of the point before `last` on the walk, for the dip test.
+    let mut before = back.unwrap_or((f64::NAN, 0.0));
     let mut last = sample;
+    let mut first = (f64::NAN, 0.0);
     for k in (0..EDGE_STEPS).rev() {
         let next = if k == 0 {
             edge
@@ -360,13 +523,21 @@ fn walk_to_edge(
             let x = edge.0 + (sample.0 - edge.0) * f;
             let s = evaluate(p, t, x).1;
             let Some(c) = follow(&s, &last.1) else {
-                return;
+                return first;
             };
             (x, s.th[c], s.e[c])
         };
+        if k == EDGE_STEPS - 1 {
+            first = (next.2, next.0);
+        }
+        if is_dip(before.0, last.2, next.2, (next.0 - before.1).abs()) {
+            dip(p, joints, seed, t, before.1, last, next.0, out);
+        }
         bracket(p, joints, seed, t, last, next, next.1, out);
+        before = (last.2, last.0);
         last = next;
     }
+    first
 }
 
 /// Refines and finishes a bracket whose ends differ in sign.
@@ -503,4 +674,53 @@ fn finish(
         }
     }
     out.push_unique(q, DUPLICATE);
+}
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+    use crate::Robot;
+
+    #[derive(crate::Robot, Debug, Clone, Copy, Default)]
+    #[robot(urdf = "../urdf/offset_wrist6.urdf")]
+    struct Ow;
+
+    #[test]
+    #[ignore = "diagnostic"]
+    fn diag_misses() {
+        let mut rng = crate::SplitMix64::new(5);
+        let p = Ow::IK_PARAMS;
+        let k = &p.arm;
+        let mut shown = 0;
+        for _ in 0..20000 {
+            let q: [f64; 6] = core::array::from_fn(|i| rng.uniform(Ow::joints()[i].sample_range()));
+            let x = Ow::fk(&q);
+            let sols = Ow::ik_all(&x, Some(&q));
+            let found = sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| ((a - b + PI).rem_euclid(TAU) - PI).abs() < 1e-8));
+            if found { continue; }
+            shown += 1;
+            if shown > 4 { break; }
+            let mut t = Rigid::from_isometry(&x);
+            if !k.tool_identity { t = t.then(&k.tool_inv); }
+            if !k.base_identity { t = k.base_inv.then(&t); }
+            let th: Vec<f64> = (0..6).map(|i| q[i] + k.theta0[i]).collect();
+            let truth: Arm = [0, 1, 2].map(|i| (th[i].cos(), th[i].sin()));
+            let t6 = (th[5] + PI).rem_euclid(TAU) - PI;
+            println!("MISS q {q:?} th6 {t6} ({} sols)", sols.len());
+            let step = TAU / p.samples as f64;
+            let i0 = ((t6 + PI) / step).floor();
+            for j in -2..=3 {
+                let x6 = -PI + (i0 + j as f64) * step;
+                let s = evaluate(&p, &t, x6).1;
+                let es: Vec<String> = (0..s.n).map(|c| format!("{:.2e}@{:.3}", s.e[c], dist(&s.th[c], &truth))).collect();
+                println!("  θ6 {x6:.5}: n {} {:?}", s.n, es);
+            }
+            for j in -6..=6 {
+                let x6 = t6 + j as f64 * step / 6.0;
+                let s = evaluate(&p, &t, x6).1;
+                let es: Vec<String> = (0..s.n).map(|c| format!("{:.2e}@{:.3}", s.e[c], dist(&s.th[c], &truth))).collect();
+                println!("  fine θ6 {x6:.5}: n {} {:?}", s.n, es);
+            }
+        }
+    }
 }
