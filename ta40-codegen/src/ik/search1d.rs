@@ -13,9 +13,11 @@ use quote::quote;
 use ta40_core::pieper::PieperParams;
 use ta40_core::Search1dParams;
 
-/// θ6 samples over one turn (the root spacing the search resolves: 2π/512 ≈ 0.7°). Before the
-/// branch-birth handling 128 samples missed 3.6 % of the offset wrist's configurations and 512
-/// 1.9 %; with it, 512 miss 0.2 % (tests/tests/ik/search.rs).
+/// θ6 samples over one turn. The search refines adaptively where roots hide between samples
+/// (branch births and ends walked to the edge, local minima of |e| searched, fast-moving
+/// branches followed over halved intervals; ta40_model's search1d), so the grid only needs to
+/// separate the branches: at 10,000 offset-wrist configurations (tests/tests/ik/search.rs)
+/// 128 samples find 99.89 %, 256 find 99.91 % (512 without the adaptive refinement: 99.79 %).
 pub const SAMPLES: usize = 256;
 
 /// The search constants of an arm whose axes 4 and 5 intersect; `Err` says why not.

@@ -13,9 +13,8 @@ use ta40_tests::oracle::Oracle;
 fn offset_wrist(count: usize, max_missed: f64, sigma: f64) {
     let o = Oracle::for_model::<OffsetWrist6>();
     let s = round_trip_oracle::<OffsetWrist6>(&|q| o.fk(q), count, 51);
-    // Measured (seed 51, 512 samples): 1,000 → 1 miss (99.9 %, σ_min 7.6e-4); 2,048 samples
-    // find all 1,000, so the miss is a pair of roots of e(θ6) closer than the sampling
-    // resolves (near a singularity, not at one). The 10,000 run: see the module docs.
+    // Measured (seed 51, 256 samples + adaptive refinement): 1,000 → no miss. The 10,000
+    // run: offset_wrist_10k.
     report_within::<OffsetWrist6>(&s, max_missed, sigma);
 }
 
@@ -31,10 +30,11 @@ fn offset_wrist_is_solved_by_the_1d_search() {
 #[test]
 #[ignore = "10,000 configurations: run in release (see the module docs)"]
 fn offset_wrist_10k() {
-    // Measured (release, 1.9 s per 1,000 IK calls): 4.998 solutions on average, worst FK(IK)
-    // 3.4e-12, 99.79 % found — 21 misses, σ_min 5.7e-5 … 1.4e-2: issue 14's 99.9 % is not met
-    // by the 512-sample search; the bound here is the measured one.
-    offset_wrist(10_000, 0.0025, 0.02);
+    // Measured (release, 256 samples with the adaptive refinement, ~0.6 s per 1,000 IK calls):
+    // 5.000 solutions on average, worst FK(IK) 3.3e-12, 99.91 % found — 9 misses, σ_min
+    // 2.2e-4 … 6.7e-3 (near singular: close root pairs next to the stretched elbow or fast
+    // branch crossings the refinement does not resolve).
+    offset_wrist(10_000, 0.001, 0.01);
 }
 
 /// The other description in `urdf/` that gets the 1D search (continuous6: two parallel axes,
