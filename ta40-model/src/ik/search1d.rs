@@ -23,8 +23,7 @@
 //!   singular configuration): golden-section search for the minimum of `sign·e` between the
 //!   neighbouring points; a crossing gives two brackets, a touch within `TANGENT` one root;
 //! * a branch that moves more than `JUMP` between samples (near a singularity of joints 1–3,
-//!   where nearest-neighbour matching could swap branches): followed over halved intervals;
-//! * an interval whose ends are both near zero: subdivided.
+//!   where nearest-neighbour matching could swap branches): followed over halved intervals.
 //!
 //! Limits: two roots closer than the refinement resolves near a singularity are still missed
 //! (0.09 % of random offset-wrist configurations, σ_min ≤ 6.7e-3; tests/tests/ik/search.rs).
@@ -33,7 +32,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod refine;
-use refine::{chase, dip, edge, is_dip, refine, subdivide, walk_to_edge, CHASE_DEPTH, JUMP, NEAR};
+use refine::{chase, dip, edge, is_dip, refine, walk_to_edge, CHASE_DEPTH, JUMP};
 
 use super::kernels::{angle, mul3, rzrx, M3};
 use super::pieper::arm_candidates;
@@ -228,10 +227,6 @@ pub fn solve(
                 if let Some((th6, th)) = root {
                     finish(p, joints, seed, &t, th6, th, &mut out);
                 }
-            } else if ea.abs() < NEAR * step && eb.abs() < NEAR * step {
-                // Both ends near zero: two close roots may hide in the interval.
-                let (a, b) = ((prev.th6, prev.th[a], ea), (cur.th6, cur.th[b], eb));
-                subdivide(p, joints, seed, &t, a, b, &mut out);
             }
         }
         if i > n {

@@ -1,5 +1,5 @@
 //! The adaptive refinement of the 1D search (see the parent module's docs): branch edges,
-//! dips of |e|, fast-moving branches, near-zero intervals, and the bracketing root finder.
+//! dips of |e|, fast-moving branches, and the bracketing root finder.
 
 use super::*;
 
@@ -27,43 +27,9 @@ pub(super) fn edge(
     Some((inside, s.th[c], s.e[c]))
 }
 
-/// An interval whose ends are both within `NEAR × step` of zero (e is a cosine difference; its
-/// slope is of order 1 per rad) without a sign change is subdivided.
-pub(super) const NEAR: f64 = 1.0;
-/// Sub-intervals of an interval whose ends are both near zero without a sign change.
-const SUBDIVISIONS: usize = 16;
-
-/// Follows the branch from `a` to `b` over [`SUBDIVISIONS`] sub-samples and refines every sign
-/// change found (a pair of roots closer than one sample).
-pub(super) fn subdivide(
-    p: &Search1dParams,
-    joints: &[JointSpec],
-    seed: Option<&[f64; 6]>,
-    t: &Rigid,
-    a: End,
-    b: End,
-    out: &mut Found,
-) {
-    let mut last = a;
-    for k in 1..=SUBDIVISIONS {
-        let next = if k == SUBDIVISIONS {
-            b
-        } else {
-            let x = a.0 + (b.0 - a.0) * k as f64 / SUBDIVISIONS as f64;
-            let s = evaluate(p, t, x).1;
-            let Some(c) = follow(&s, &last.1) else {
-                return;
-            };
-            (x, s.th[c], s.e[c])
-        };
-        if (last.2 > 0.0) != (next.2 > 0.0) {
-            if let Some((th6, th)) = refine(p, t, last, next, None) {
-                finish(p, joints, seed, t, th6, th, out);
-            }
-        }
-        last = next;
-    }
-}
+/// |e| within this many times the neighbour half-span of zero at a local minimum is searched
+/// for roots (e is a cosine difference; its slope is of order 1 per rad).
+const NEAR: f64 = 1.0;
 
 /// Whether the branch points `back`, `mid`, `next` (no sign change, `span` apart end to end)
 /// have a local minimum of |e| at `mid` that could hide roots: the parabola through them (as if
