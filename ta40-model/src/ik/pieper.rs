@@ -291,6 +291,9 @@ pub(crate) fn arm_candidates(
     pp: &[f64; 3],
     out: &mut [[(f64, f64); 3]; 8],
 ) -> usize {
+    if k.sa[1] == 0.0 && k.sa[0] != 0.0 {
+        return parallel_23_candidates(k, pp, out);
+    }
     let r2 = pp[0] * pp[0] + pp[1] * pp[1] + pp[2] * pp[2];
     let z = pp[2];
     let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
@@ -384,6 +387,71 @@ pub(crate) fn arm_candidates(
         }
     }
     n_out
+}
+
+/// [`arm_candidates`] when axes 2 and 3 are parallel (`sin α2 = 0`, σ = cos α2 = ±1) and axis 1
+/// is not (`sin α1 ≠ 0`): the point's height along axis 2 in frame 1 is the constant
+/// `h = d2 + σ(d3 + cos α3·d4)`, which gives θ1 by subproblem 4 (two solutions), and its
+/// projection is a planar 2R — `Rz(θ2)·(a2, 0) + Rz(θ2 + σθ3)·v`, `v = (a3, −σ sin α3·d4)` —
+/// two elbows. Closed form, no quartic (the 1D search evaluates this at every sample); up to 4
+/// candidates, none where θ1 or θ2 is free.
+#[inline(always)]
+fn parallel_23_candidates(
+    k: &PieperParams,
+    pp: &[f64; 3],
+    out: &mut [[(f64, f64); 3]; 8],
+) -> usize {
+    let (x, y, z) = (pp[0], pp[1], pp[2]);
+    let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
+    let sg = k.ca[1];
+    let (ca3, sa3) = (k.ca[2], k.sa[2]);
+    let h = k.d[1] + sg * (k.d[2] + ca3 * k.d[3]);
+    let (vx, vy) = (k.a[2], -sg * sa3 * k.d[3]);
+    let a2 = k.a[1];
+    let l2 = vx * vx + vy * vy;
+    // θ1: −s1·x + c1·y = (cos α1·z − h) / sin α1.
+    let kk = (h - ca1 * z) / sa1;
+    let rho2 = x * x + y * y;
+    if !(rho2 > TINY2 && kk * kk <= rho2) || a2 * a2 * l2 < TINY2 {
+        return 0;
+    }
+    let rho = rho2.sqrt();
+    let (px, py) = (x / rho, y / rho);
+    let sk = kk / rho;
+    let ck = (1.0 - sk * sk).max(0.0).sqrt();
+    let mut n = 0;
+    for c in [ck, -ck] {
+        if c == -ck && ck == 0.0 {
+            break;
+        }
+        // (c1, s1) = Rz(ψ)·(c, sk): s1·x − c1·y = kk.
+        let (c1, s1) = (px * c - py * sk, py * c + px * sk);
+        let ux = c1 * x + s1 * y - a1;
+        let uy = -s1 * x + c1 * y;
+        let (qx, qy) = (ux, ca1 * uy + sa1 * z);
+        let q2 = qx * qx + qy * qy;
+        let cg = (q2 - a2 * a2 - l2) / (2.0 * a2 * l2.sqrt());
+        if !(cg.abs() <= 1.0) || q2 < TINY2 {
+            continue;
+        }
+        let sgm = (1.0 - cg * cg).max(0.0).sqrt();
+        let l = l2.sqrt();
+        let (cd, sd) = (vx / l, vy / l);
+        for s in [sgm, -sgm] {
+            if s == -sgm && sgm == 0.0 {
+                break;
+            }
+            // γ = σθ3 + δ: θ2 = angle(q) − angle(a2 + l·cos γ, l·sin γ).
+            let (ex, ey) = unit(a2 + l * cg, l * s);
+            let (qc, qs) = unit(qx, qy);
+            let (c2, s2) = (qc * ex + qs * ey, qs * ex - qc * ey);
+            // σθ3 = γ − δ.
+            let (c3, s3) = (cg * cd + s * sd, s * cd - cg * sd);
+            out[n] = [(c1, s1), (c2, s2), (c3, sg * s3)];
+            n += 1;
+        }
+    }
+    n
 }
 
 /// The value inside the joint's limits nearest to `q` (a revolute angle may shift by 2π).
