@@ -17,7 +17,8 @@ use ta40_core::Search1dParams;
 /// (branch births and ends walked to the edge, local minima of |e| searched, fast-moving
 /// branches followed over halved intervals; ta40_model's search1d), so the grid only needs to
 /// separate the branches: at 10,000 offset-wrist configurations (tests/tests/ik/search.rs)
-/// 128 samples find 99.89 %, 256 find 99.91 % (512 without the adaptive refinement: 99.79 %).
+/// 256 samples find 99.95 % (128: 99.92 %, and a continuous6 miss at σ_min 1.2e-2; 512 without
+/// the adaptive refinement: 99.79 %).
 pub const SAMPLES: usize = 256;
 
 /// The search constants of an arm whose axes 4 and 5 intersect; `Err` says why not.

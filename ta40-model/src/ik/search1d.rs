@@ -5,7 +5,8 @@
 //! For a fixed θ6, `T05 = T06·A6(θ6)⁻¹` is known, hence the intersection `w` of axes 4 and 5
 //! (DH frame 4's origin, constant in frame 5: [`Search1dParams::wrist_in_5`]). Its position
 //! depends on θ1…θ3 only, exactly as a spherical wrist's centre does: Pieper's position
-//! sub-problem ([`super::pieper`], Pieper 1968) gives up to four (θ1, θ2, θ3). Axis 5 is then
+//! sub-problem ([`super::pieper`], Pieper 1968) gives up to four (θ1, θ2, θ3) — in closed form
+//! (subproblem 4 and a planar 2R) when axes 2 and 3 are parallel, else by its quartic. Axis 5 is then
 //! known twice — from frame 5 (`R05·(0, sin α5, cos α5)`) and as a direction that must make
 //! the constant angle α4 with axis 4 (`z3 = R03·ẑ`) — so `e(θ6) = z3·z4 − cos α4` vanishes at
 //! the solutions (Paden–Kahan subproblem 4's condition). θ6 is sampled over one turn, each
@@ -26,7 +27,7 @@
 //!   where nearest-neighbour matching could swap branches): followed over halved intervals.
 //!
 //! Limits: two roots closer than the refinement resolves near a singularity are still missed
-//! (0.09 % of random offset-wrist configurations, σ_min ≤ 6.7e-3; tests/tests/ik/search.rs).
+//! (0.05 % of random offset-wrist configurations, σ_min ≤ 6.4e-3; tests/tests/ik/search.rs).
 
 // Matrix code indexes rows and columns explicitly.
 #![allow(clippy::needless_range_loop)]

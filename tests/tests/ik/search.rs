@@ -30,9 +30,9 @@ fn offset_wrist_is_solved_by_the_1d_search() {
 #[test]
 #[ignore = "10,000 configurations: run in release (see the module docs)"]
 fn offset_wrist_10k() {
-    // Measured (release, 256 samples with the adaptive refinement, ~0.6 s per 1,000 IK calls):
-    // 5.000 solutions on average, worst FK(IK) 3.3e-12, 99.91 % found — 9 misses, σ_min
-    // 2.2e-4 … 6.7e-3 (near singular: close root pairs next to the stretched elbow or fast
+    // Measured (release, 256 samples with the adaptive refinement, ~0.15 s per 1,000 IK calls):
+    // 5.002 solutions on average, worst FK(IK) 8.5e-12, 99.95 % found — 5 misses, σ_min
+    // 2.2e-4 … 6.4e-3 (near singular: close root pairs next to the stretched elbow or fast
     // branch crossings the refinement does not resolve).
     offset_wrist(10_000, 0.001, 0.01);
 }
