@@ -27,8 +27,8 @@ use std::f64::consts::PI;
 use std::hint::black_box;
 use ta40_bench_ik_geo::{among, configs, fk_error, OffsetWrist6, Poe, Ta40, Ur5};
 use ta40_model::ik::{wrap_into_limits, AnalyticIk};
-use ta40_model::Robot;
 use ta40_model::nalgebra::Isometry3;
+use ta40_model::Robot;
 
 const N: usize = 64;
 
@@ -111,7 +111,8 @@ fn check<R: AnalyticIk<Joints = [f64; 6]>>(c: &Case) {
             geo_ls += ls as usize;
             if !ls && dp <= 1e-10 && dr <= 1e-10 {
                 exact.push(s);
-                let inside = (0..6).all(|i| wrap_into_limits(&R::joints()[i], s[i], None).is_some());
+                let inside =
+                    (0..6).all(|i| wrap_into_limits(&R::joints()[i], s[i], None).is_some());
                 geo_inside += inside as usize;
             }
         }
@@ -138,7 +139,11 @@ fn check<R: AnalyticIk<Joints = [f64; 6]>>(c: &Case) {
 
 fn cases() -> [Case; 3] {
     [
-        case::<Ur5>("ur5", 0x5eed_0005, ik_geo::robot::three_parallel_two_intersecting),
+        case::<Ur5>(
+            "ur5",
+            0x5eed_0005,
+            ik_geo::robot::three_parallel_two_intersecting,
+        ),
         case::<Ta40>("ta40", 0x1c_5eed, ik_geo::robot::spherical_two_parallel),
         case::<OffsetWrist6>("offset_wrist", 0x5eed_0007, ik_geo::robot::two_parallel),
     ]
@@ -152,7 +157,10 @@ fn bench_all(c: &mut Criterion) {
     let opw = ta40_opw();
     let opw_poses: Vec<Pose> = ta40.poses.iter().map(to_opw).collect();
     for (case, ours) in [
-        (&ur5, Ur5::ik_all as fn(&Isometry3<f64>, Option<&[f64; 6]>) -> _),
+        (
+            &ur5,
+            Ur5::ik_all as fn(&Isometry3<f64>, Option<&[f64; 6]>) -> _,
+        ),
         (&ta40, Ta40::ik_all),
         (&ow, OffsetWrist6::ik_all),
     ] {

@@ -148,7 +148,10 @@ mod tests {
     #[test]
     fn conversions_match_the_generated_fk() {
         let p = Poe::of::<Ur5>();
-        fk_agrees::<Ur5>(&ik_geo::robot::three_parallel_two_intersecting(p.h, p.p), &p);
+        fk_agrees::<Ur5>(
+            &ik_geo::robot::three_parallel_two_intersecting(p.h, p.p),
+            &p,
+        );
         let p = Poe::of::<Ta40>();
         fk_agrees::<Ta40>(&ik_geo::robot::spherical_two_parallel(p.h, p.p), &p);
         let p = Poe::of::<OffsetWrist6>();
@@ -189,7 +192,8 @@ mod ik_geo_own_robot {
         let (mut found, mut n_sols, mut worst_best) = (0, 0, 0.0f64);
         let n = 20;
         for k in 0..n {
-            let q: [f64; 6] = core::array::from_fn(|i| ((k * 7 + i * 3) as f64 * 0.731).sin() * 2.5);
+            let q: [f64; 6] =
+                core::array::from_fn(|i| ((k * 7 + i * 3) as f64 * 0.731).sin() * 2.5);
             let (r, t) = robot.fk(&q);
             let sols = robot.ik(r, t);
             let err = |s: &ik_geo::robot::Robot, q: &nalgebra32::Vector6<f64>| {
@@ -197,7 +201,10 @@ mod ik_geo_own_robot {
                 (r2 - r).norm().max((t2 - t).norm())
             };
             let ok = sols.iter().any(|(s, ls)| !ls && err(&robot, s) < 1e-8);
-            let best = sols.iter().map(|(s, _)| err(&robot, s)).fold(f64::INFINITY, f64::min);
+            let best = sols
+                .iter()
+                .map(|(s, _)| err(&robot, s))
+                .fold(f64::INFINITY, f64::min);
             worst_best = worst_best.max(best);
             n_sols += sols.len();
             found += ok as usize;

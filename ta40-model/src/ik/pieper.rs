@@ -431,7 +431,7 @@ fn parallel_23_candidates(
         let (qx, qy) = (ux, ca1 * uy + sa1 * z);
         let q2 = qx * qx + qy * qy;
         let cg = (q2 - a2 * a2 - l2) / (2.0 * a2 * l2.sqrt());
-        if !(cg.abs() <= 1.0) || q2 < TINY2 {
+        if cg.is_nan() || cg.abs() > 1.0 || q2 < TINY2 {
             continue;
         }
         let sgm = (1.0 - cg * cg).max(0.0).sqrt();

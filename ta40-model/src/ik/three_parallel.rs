@@ -199,7 +199,7 @@ pub fn solve(
                 let e2 = q[2][j] - m[2][j];
                 dr2 += e0 * e0 + e1 * e1 + e2 * e2;
             }
-            if !(dr2 <= rtol2) {
+            if dr2.is_nan() || dr2 > rtol2 {
                 continue;
             }
             let phi = angle(cphi, sphi);
@@ -240,7 +240,8 @@ pub fn solve(
                 let cs23 = add(cs2, (cg, sg));
                 let ex = a2 * cs2.0 + a3 * cs23.0 - px;
                 let ey = a2 * cs2.1 + a3 * cs23.1 - py;
-                if !(ex * ex + ey * ey <= tol * tol) {
+                let e2 = ex * ex + ey * ey;
+                if e2.is_nan() || e2 > tol * tol {
                     continue;
                 }
                 let g = gsign * gamma;
