@@ -28,7 +28,6 @@ use std::hint::black_box;
 use ta40_bench_ik_geo::{among, configs, fk_error, OffsetWrist6, Poe, Ta40, Ur5};
 use ta40_model::ik::{wrap_into_limits, AnalyticIk};
 use ta40_model::nalgebra::Isometry3;
-use ta40_model::Robot;
 
 const N: usize = 64;
 
