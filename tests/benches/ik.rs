@@ -340,11 +340,11 @@ fn cpu_time_report(_: &mut Criterion) {
         *v = 1e-3 * (2.0 * r.unit() - 1.0) * 1.7;
     }
     let cal = CalibratedIk::<Ta40>::new(&eps).expect("6 joints");
-    let (_, ur5_poses) = ur5_cases();
+    let (ur5_qs, ur5_poses) = ur5_cases();
     let ws = family_cases::<WristStart>(0x5eed_0006);
     let ow = family_cases::<OffsetWrist6>(0x5eed_0007);
     let reps = 200_000;
-    let rows: [(&str, Option<f64>); 7] = [
+    let rows: [(&str, Option<f64>); 8] = [
         (
             "analytic_all_solutions",
             cpu_per_call(reps, |i| {
@@ -355,6 +355,15 @@ fn cpu_time_report(_: &mut Criterion) {
             "ur5 analytic_all_solutions (UR type)",
             cpu_per_call(reps, |i| {
                 black_box(Ur5::ik_all(black_box(&ur5_poses[i % N]), None));
+            }),
+        ),
+        (
+            "ur5 sorted by seed (UR type)",
+            cpu_per_call(reps, |i| {
+                black_box(Ur5::ik_all(
+                    black_box(&ur5_poses[i % N]),
+                    Some(black_box(&ur5_qs[i % N])),
+                ));
             }),
         ),
         (

@@ -56,18 +56,21 @@ impl<J: FixedVector> Solutions<J> {
 
     /// Sorts by Euclidean joint-space distance to `seed`, nearest first (stable).
     pub fn sort_by_distance(&mut self, seed: &J) {
-        let d = |q: &J| -> f64 {
-            q.as_ref()
+        let mut d = [0.0f64; MAX_SOLUTIONS];
+        for (di, q) in d.iter_mut().zip(&self.items[..self.len]) {
+            *di = q
+                .as_ref()
                 .iter()
                 .zip(seed.as_ref())
                 .map(|(a, b)| (a - b) * (a - b))
-                .sum()
-        };
-        // Insertion sort: at most 8 entries.
+                .sum();
+        }
+        // Insertion sort on the distances computed once: at most 8 entries.
         for i in 1..self.len {
             let mut j = i;
-            while j > 0 && d(&self.items[j]) < d(&self.items[j - 1]) {
+            while j > 0 && d[j] < d[j - 1] {
                 self.items.swap(j, j - 1);
+                d.swap(j, j - 1);
                 j -= 1;
             }
         }
@@ -100,8 +103,10 @@ pub const LIMIT_SLACK: f64 = 1e-10;
 /// is only checked.
 #[inline(always)]
 pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {
-    // The common case of the analytic solvers without a seed: an atan2 value already inside.
-    if prefer.is_none() && j.kind.is_periodic() && q > -PI && q <= PI {
+    // The common case of the analytic solvers: an atan2 value already within half a turn of the
+    // preferred value (0 without one: then in (−π, π]) and inside the limits.
+    let p = prefer.unwrap_or(0.0);
+    if j.kind.is_periodic() && (q - p).abs() <= PI && (prefer.is_some() || q > -PI) {
         match j.limits {
             None => return Some(q),
             Some((lo, hi)) if q >= lo && q <= hi => return Some(q),
