@@ -281,11 +281,19 @@ pub fn solve(
 }
 
 /// The position sub-problem alone (for the 1D-search solver, [`super::search1d`]): the angles
-/// (θ1, θ2, θ3), not joint values, that put the point at DH frame 4's origin at `p′`
-/// (`w − d1 ẑ0`), at most 8; generic poses only (a θ that is free at a singularity, or a
-/// residual above `k.tolerance` after refinement, drops the candidate).
+/// (θ1, θ2, θ3), not joint values, as `(cos θ_i, sin θ_i)`, that put the point at DH frame 4's
+/// origin at `p′` (`w − d1 ẑ0`), at most 8; generic poses only (a θ that is free at a
+/// singularity, or a residual above `k.tolerance` after refinement, drops the candidate).
+/// Angles are formed only for the rare refinement: the search calls this hundreds of times.
 #[inline(always)]
-pub(crate) fn arm_candidates(k: &PieperParams, pp: &[f64; 3], out: &mut [[f64; 3]; 8]) -> usize {
+pub(crate) fn arm_candidates(
+    k: &PieperParams,
+    pp: &[f64; 3],
+    out: &mut [[(f64, f64); 3]; 8],
+) -> usize {
+    if k.sa[1] == 0.0 && k.sa[0] != 0.0 {
+        return parallel_23_candidates(k, pp, out);
+    }
     let r2 = pp[0] * pp[0] + pp[1] * pp[1] + pp[2] * pp[2];
     let z = pp[2];
     let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
@@ -361,22 +369,89 @@ pub(crate) fn arm_candidates(k: &PieperParams, pp: &[f64; 3], out: &mut [[f64; 3
                 continue;
             }
             let (c1, s1) = unit(kx * pp[0] + ky * pp[1], kx * pp[1] - ky * pp[0]);
-            let mut th = [angle(c1, s1), angle(c2, s2), t3];
+            let mut cs = [(c1, s1), (c2, s2), (c3, s3)];
             let ex = c1 * kx - s1 * ky - pp[0];
             let ey = s1 * kx + c1 * ky - pp[1];
             let ez = sa1 * h2 + ca1 * g3 - pp[2];
             let mut res = (ex * ex + ey * ey + ez * ez).sqrt();
             if res > REFINE_ABOVE {
+                let mut th = [angle(c1, s1), angle(c2, s2), t3];
                 res = refine_arm(k, pp, &mut th);
+                cs = th.map(|t| t.sin_cos().swap());
             }
             if res.is_nan() || res > k.tolerance || n_out == out.len() {
                 continue;
             }
-            out[n_out] = th;
+            out[n_out] = cs;
             n_out += 1;
         }
     }
     n_out
+}
+
+/// [`arm_candidates`] when axes 2 and 3 are parallel (`sin α2 = 0`, σ = cos α2 = ±1) and axis 1
+/// is not (`sin α1 ≠ 0`): the point's height along axis 2 in frame 1 is the constant
+/// `h = d2 + σ(d3 + cos α3·d4)`, which gives θ1 by subproblem 4 (two solutions), and its
+/// projection is a planar 2R — `Rz(θ2)·(a2, 0) + Rz(θ2 + σθ3)·v`, `v = (a3, −σ sin α3·d4)` —
+/// two elbows. Closed form, no quartic (the 1D search evaluates this at every sample); up to 4
+/// candidates, none where θ1 or θ2 is free.
+#[inline(always)]
+fn parallel_23_candidates(
+    k: &PieperParams,
+    pp: &[f64; 3],
+    out: &mut [[(f64, f64); 3]; 8],
+) -> usize {
+    let (x, y, z) = (pp[0], pp[1], pp[2]);
+    let (a1, ca1, sa1) = (k.a[0], k.ca[0], k.sa[0]);
+    let sg = k.ca[1];
+    let (ca3, sa3) = (k.ca[2], k.sa[2]);
+    let h = k.d[1] + sg * (k.d[2] + ca3 * k.d[3]);
+    let (vx, vy) = (k.a[2], -sg * sa3 * k.d[3]);
+    let a2 = k.a[1];
+    let l2 = vx * vx + vy * vy;
+    // θ1: −s1·x + c1·y = (cos α1·z − h) / sin α1.
+    let kk = (h - ca1 * z) / sa1;
+    let rho2 = x * x + y * y;
+    if !(rho2 > TINY2 && kk * kk <= rho2) || a2 * a2 * l2 < TINY2 {
+        return 0;
+    }
+    let rho = rho2.sqrt();
+    let (px, py) = (x / rho, y / rho);
+    let sk = kk / rho;
+    let ck = (1.0 - sk * sk).max(0.0).sqrt();
+    let mut n = 0;
+    for c in [ck, -ck] {
+        if c == -ck && ck == 0.0 {
+            break;
+        }
+        // (c1, s1) = Rz(ψ)·(c, sk): s1·x − c1·y = kk.
+        let (c1, s1) = (px * c - py * sk, py * c + px * sk);
+        let ux = c1 * x + s1 * y - a1;
+        let uy = -s1 * x + c1 * y;
+        let (qx, qy) = (ux, ca1 * uy + sa1 * z);
+        let q2 = qx * qx + qy * qy;
+        let cg = (q2 - a2 * a2 - l2) / (2.0 * a2 * l2.sqrt());
+        if cg.is_nan() || cg.abs() > 1.0 || q2 < TINY2 {
+            continue;
+        }
+        let sgm = (1.0 - cg * cg).max(0.0).sqrt();
+        let l = l2.sqrt();
+        let (cd, sd) = (vx / l, vy / l);
+        for s in [sgm, -sgm] {
+            if s == -sgm && sgm == 0.0 {
+                break;
+            }
+            // γ = σθ3 + δ: θ2 = angle(q) − angle(a2 + l·cos γ, l·sin γ).
+            let (ex, ey) = unit(a2 + l * cg, l * s);
+            let (qc, qs) = unit(qx, qy);
+            let (c2, s2) = (qc * ex + qs * ey, qs * ex - qc * ey);
+            // σθ3 = γ − δ.
+            let (c3, s3) = (cg * cd + s * sd, s * cd - cg * sd);
+            out[n] = [(c1, s1), (c2, s2), (c3, sg * s3)];
+            n += 1;
+        }
+    }
+    n
 }
 
 /// The value inside the joint's limits nearest to `q` (a revolute angle may shift by 2π).

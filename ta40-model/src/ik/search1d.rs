@@ -5,7 +5,8 @@
 //! For a fixed θ6, `T05 = T06·A6(θ6)⁻¹` is known, hence the intersection `w` of axes 4 and 5
 //! (DH frame 4's origin, constant in frame 5: [`Search1dParams::wrist_in_5`]). Its position
 //! depends on θ1…θ3 only, exactly as a spherical wrist's centre does: Pieper's position
-//! sub-problem ([`super::pieper`], Pieper 1968) gives up to four (θ1, θ2, θ3). Axis 5 is then
+//! sub-problem ([`super::pieper`], Pieper 1968) gives up to four (θ1, θ2, θ3) — in closed form
+//! (subproblem 4 and a planar 2R) when axes 2 and 3 are parallel, else by its quartic. Axis 5 is then
 //! known twice — from frame 5 (`R05·(0, sin α5, cos α5)`) and as a direction that must make
 //! the constant angle α4 with axis 4 (`z3 = R03·ẑ`) — so `e(θ6) = z3·z4 − cos α4` vanishes at
 //! the solutions (Paden–Kahan subproblem 4's condition). θ6 is sampled over one turn, each
@@ -13,15 +14,26 @@
 //! change refined by the Illinois variant of regula falsi, and θ4, θ5 read off as two
 //! subproblem-1 rotations. Every candidate is checked on the full pose before it is returned.
 //!
-//! Where a branch is born or ends between two samples (the axis-4/5 point crossing the reach
-//! boundary of joints 1–3) the edge is found by bisection on the candidate count and the
-//! branch's two halves are searched from it; an interval whose ends are both near zero is
-//! subdivided for a pair of close roots. Limits of the method: a root where `e` touches zero
-//! without changing sign (a double root: a singular configuration) and two roots closer than
-//! one sub-sample are not found.
+//! The grid (256 samples) only separates the branches; roots that hide between samples are
+//! found by adaptive refinement where they can hide:
+//! * a branch born or ending between two samples (the axis-4/5 point crossing the reach boundary
+//!   of joints 1–3): the edge is found by bisection on the candidate count and the branch walked
+//!   from the sample to the edge over sub-samples denser towards it (near the stretched elbow e
+//!   can cross zero twice there — most misses of the plain 512-sample grid);
+//! * a local minimum of |e| on a branch (two close roots, or a tangency: a double root at a
+//!   singular configuration): golden-section search for the minimum of `sign·e` between the
+//!   neighbouring points; a crossing gives two brackets, a touch within `TANGENT` one root;
+//! * a branch that moves more than `JUMP` between samples (near a singularity of joints 1–3,
+//!   where nearest-neighbour matching could swap branches): followed over halved intervals.
+//!
+//! Limits: two roots closer than the refinement resolves near a singularity are still missed
+//! (0.05 % of random offset-wrist configurations, σ_min ≤ 6.4e-3; tests/tests/ik/search.rs).
 
 // Matrix code indexes rows and columns explicitly.
 #![allow(clippy::needless_range_loop)]
+
+mod refine;
+use refine::{chase, dip, edge, is_dip, refine, walk_to_edge, CHASE_DEPTH, JUMP};
 
 use super::kernels::{angle, mul3, rzrx, M3};
 use super::pieper::arm_candidates;
@@ -41,32 +53,45 @@ const ITERATIONS: usize = 80;
 /// Accepted orientation residual of a solution (rotation-matrix entries).
 const ROT_TOL: f64 = 1e-11;
 
+/// (θ1, θ2, θ3) as `(cos, sin)` pairs: the search never needs the angles themselves.
+type Arm = [(f64, f64); 3];
+
 /// Arm candidates at one θ6: (θ1, θ2, θ3) and the residual e.
 #[derive(Clone, Copy)]
 struct Sample {
     th6: f64,
     n: usize,
-    th: [[f64; 3]; 8],
+    th: [Arm; 8],
     e: [f64; 8],
 }
 
-/// `Σ |Δθ|` with angles compared modulo 2π.
+/// `Σ |Δθ|` measured by chords, `2 sin(|Δθ|/2)` per joint (modulo 2π by construction, no
+/// trigonometric call): only compared with other distances and with [`MAX_STEP`].
 #[inline(always)]
-fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    let w = |d: f64| {
-        let d = (d + PI).rem_euclid(TAU) - PI;
-        d.abs()
-    };
-    w(a[0] - b[0]) + w(a[1] - b[1]) + w(a[2] - b[2])
+fn dist(a: &Arm, b: &Arm) -> f64 {
+    let w = |x: (f64, f64), y: (f64, f64)| (x.0 - y.0).hypot(x.1 - y.1);
+    w(a[0], b[0]) + w(a[1], b[1]) + w(a[2], b[2])
 }
 
 #[inline(always)]
-fn r03(k: &PieperParams, th: &[f64; 3]) -> M3 {
-    let m = |i: usize| {
-        let (s, c) = th[i].sin_cos();
-        rzrx(c, s, k.ca[i], k.sa[i])
-    };
+fn r03(k: &PieperParams, th: &Arm) -> M3 {
+    let m = |i: usize| rzrx(th[i].0, th[i].1, k.ca[i], k.sa[i]);
     mul3(&mul3(&m(0), &m(1)), &m(2))
+}
+
+/// Axis 4 (`z3 = R03·ẑ`) alone: three rotations of a vector instead of two matrix products.
+#[inline(always)]
+fn z3(k: &PieperParams, th: &Arm) -> [f64; 3] {
+    let mut v = [0.0, 0.0, 1.0];
+    for i in (0..3).rev() {
+        let (c, s) = th[i];
+        let (ca, sa) = (k.ca[i], k.sa[i]);
+        // Rz(θ)·Rx(α)·v.
+        let y = ca * v[1] - sa * v[2];
+        let z = sa * v[1] + ca * v[2];
+        v = [c * v[0] - s * y, s * v[0] + c * y, z];
+    }
+    v
 }
 
 /// `R05`, and the candidates with their residuals, at θ6.
@@ -95,7 +120,7 @@ fn evaluate(p: &Search1dParams, t: &Rigid, th6: f64) -> (M3, Sample) {
     let mut s = Sample {
         th6,
         n: 0,
-        th: [[0.0; 3]; 8],
+        th: [[(1.0, 0.0); 3]; 8],
         e: [0.0; 8],
     };
     s.n = arm_candidates(k, &pp, &mut s.th);
@@ -103,15 +128,15 @@ fn evaluate(p: &Search1dParams, t: &Rigid, th6: f64) -> (M3, Sample) {
     let (sa5, ca5) = (k.sa[4], k.ca[4]);
     let z4 = [0, 1, 2].map(|i| r05[i][1] * sa5 + r05[i][2] * ca5);
     for c in 0..s.n {
-        let r = r03(k, &s.th[c]);
-        s.e[c] = r[0][2] * z4[0] + r[1][2] * z4[1] + r[2][2] * z4[2] - k.ca[3];
+        let z = z3(k, &s.th[c]);
+        s.e[c] = z[0] * z4[0] + z[1] * z4[1] + z[2] * z4[2] - k.ca[3];
     }
     (r05, s)
 }
 
 /// The candidate of `s` nearest to `th` within [`MAX_STEP`].
 #[inline(always)]
-fn follow(s: &Sample, th: &[f64; 3]) -> Option<usize> {
+fn follow(s: &Sample, th: &Arm) -> Option<usize> {
     let mut best = None;
     let mut bd = MAX_STEP;
     for c in 0..s.n {
@@ -155,7 +180,10 @@ pub fn solve(
     let step = TAU / n as f64;
     let first = evaluate(p, &t, -PI).1;
     let mut prev = first;
-    for i in 1..=n {
+    // e one sample before `prev` on the branch of each of its candidates (NaN: unknown).
+    let mut prev_back = [(f64::NAN, 0.0); 8];
+    // One sample past the turn: a dip at the first sample is seen only there.
+    for i in 1..=n + 1 {
         let cur = if i == n {
             let mut f = first;
             f.th6 = PI;
@@ -163,11 +191,32 @@ pub fn solve(
         } else {
             evaluate(p, &t, -PI + step * i as f64).1
         };
+        let mut cur_back = [(f64::NAN, 0.0); 8];
         for a in 0..prev.n {
-            let Some(b) = follow(&cur, &prev.th[a]) else {
+            let b = follow(&cur, &prev.th[a]);
+            if b.is_none_or(|b| dist(&cur.th[b], &prev.th[a]) > JUMP) {
+                // The branch moves fast here (near a singularity of joints 1–3) or ends: follow
+                // it over halved intervals so that its sign changes are not lost by matching
+                // it to another branch (a branch's end is handled below as well).
+                if i <= n {
+                    let start = (prev.th6, prev.th[a], prev.e[a]);
+                    chase(p, joints, seed, &t, start, cur.th6, CHASE_DEPTH, &mut out);
+                }
                 continue;
-            };
+            }
+            let Some(b) = b else { continue };
             let (ea, eb) = (prev.e[a], cur.e[b]);
+            cur_back[b] = (ea, prev.th6);
+            let (eback, xback) = prev_back[a];
+            if is_dip(eback, ea, eb, cur.th6 - xback) {
+                // |e| has a local minimum at `prev` on this branch: a pair of close roots or a
+                // tangency (double root) may lie between its neighbours.
+                let mid = (prev.th6, prev.th[a], ea);
+                dip(p, joints, seed, &t, xback, mid, cur.th6, &mut out);
+            }
+            if i > n {
+                continue;
+            }
             if ea == 0.0 || (ea > 0.0) != (eb > 0.0) {
                 let root = refine(
                     p,
@@ -179,45 +228,31 @@ pub fn solve(
                 if let Some((th6, th)) = root {
                     finish(p, joints, seed, &t, th6, th, &mut out);
                 }
-            } else if ea.abs() < NEAR * step && eb.abs() < NEAR * step {
-                // Both ends near zero: two close roots may hide in the interval.
-                let (a, b) = ((prev.th6, prev.th[a], ea), (cur.th6, cur.th[b], eb));
-                subdivide(p, joints, seed, &t, a, b, &mut out);
             }
+        }
+        if i > n {
+            break;
         }
         if cur.n > prev.n {
             for b in unmatched(&cur, &prev) {
                 // A branch pair born between the samples: its root may lie next to the birth.
                 if let Some(start) = edge(p, &t, (prev.th6, cur.th6), prev.n, &cur.th[b]) {
-                    bracket(
-                        p,
-                        joints,
-                        seed,
-                        &t,
-                        start,
-                        (cur.th6, cur.th[b], cur.e[b]),
-                        cur.th[b],
-                        &mut out,
-                    );
+                    let sample = (cur.th6, cur.th[b], cur.e[b]);
+                    // The walk's point next to the sample is the branch's sample before it.
+                    cur_back[b] = walk_to_edge(p, joints, seed, &t, None, sample, start, &mut out);
                 }
             }
         } else if cur.n < prev.n {
             for a in unmatched(&prev, &cur) {
                 if let Some(end) = edge(p, &t, (cur.th6, prev.th6), cur.n, &prev.th[a]) {
-                    bracket(
-                        p,
-                        joints,
-                        seed,
-                        &t,
-                        (prev.th6, prev.th[a], prev.e[a]),
-                        end,
-                        prev.th[a],
-                        &mut out,
-                    );
+                    let sample = (prev.th6, prev.th[a], prev.e[a]);
+                    let back = Some(prev_back[a]).filter(|b| b.0.is_finite());
+                    walk_to_edge(p, joints, seed, &t, back, sample, end, &mut out);
                 }
             }
         }
         prev = cur;
+        prev_back = cur_back;
     }
     out.nearest(seed)
 }
@@ -257,7 +292,7 @@ impl Found {
     }
 }
 
-type End = (f64, [f64; 3], f64);
+type End = (f64, Arm, f64);
 
 /// The candidates of `s` that have no counterpart in `o` (`s.n − o.n` of them, the farthest
 /// from every candidate of `o`): the branches born or ending between the two samples.
@@ -274,134 +309,6 @@ fn unmatched(s: &Sample, o: &Sample) -> impl Iterator<Item = usize> {
     (0..extra).map(move |i| far[i].1)
 }
 
-/// Where a branch begins or ends between `absent.0` (fewer than `n_absent + 1` candidates) and
-/// `absent.1` (the branch present, near `th`): bisection on the candidate count, then the
-/// branch's point nearest the edge.
-fn edge(
-    p: &Search1dParams,
-    t: &Rigid,
-    absent: (f64, f64),
-    n_absent: usize,
-    th: &[f64; 3],
-) -> Option<End> {
-    let (mut out, mut inside) = absent;
-    for _ in 0..48 {
-        let mid = 0.5 * (out + inside);
-        if evaluate(p, t, mid).1.n > n_absent {
-            inside = mid;
-        } else {
-            out = mid;
-        }
-    }
-    let s = evaluate(p, t, inside).1;
-    let c = follow(&s, th)?;
-    Some((inside, s.th[c], s.e[c]))
-}
-
-/// An interval whose ends are both within `NEAR × step` of zero (e is a cosine difference; its
-/// slope is of order 1 per rad) without a sign change is subdivided.
-const NEAR: f64 = 1.0;
-/// Sub-intervals of an interval whose ends are both near zero without a sign change.
-const SUBDIVISIONS: usize = 16;
-
-/// Follows the branch from `a` to `b` over [`SUBDIVISIONS`] sub-samples and refines every sign
-/// change found (a pair of roots closer than one sample).
-fn subdivide(
-    p: &Search1dParams,
-    joints: &[JointSpec],
-    seed: Option<&[f64; 6]>,
-    t: &Rigid,
-    a: End,
-    b: End,
-    out: &mut Found,
-) {
-    let mut last = a;
-    for k in 1..=SUBDIVISIONS {
-        let next = if k == SUBDIVISIONS {
-            b
-        } else {
-            let x = a.0 + (b.0 - a.0) * k as f64 / SUBDIVISIONS as f64;
-            let s = evaluate(p, t, x).1;
-            let Some(c) = follow(&s, &last.1) else {
-                return;
-            };
-            (x, s.th[c], s.e[c])
-        };
-        if (last.2 > 0.0) != (next.2 > 0.0) {
-            if let Some((th6, th)) = refine(p, t, last, next, None) {
-                finish(p, joints, seed, t, th6, th, out);
-            }
-        }
-        last = next;
-    }
-}
-
-/// Refines and finishes a bracket whose ends differ in sign.
-#[allow(clippy::too_many_arguments)]
-fn bracket(
-    p: &Search1dParams,
-    joints: &[JointSpec],
-    seed: Option<&[f64; 6]>,
-    t: &Rigid,
-    a: End,
-    b: End,
-    anchor: [f64; 3],
-    out: &mut Found,
-) {
-    if a.2 == 0.0 || (a.2 > 0.0) != (b.2 > 0.0) {
-        if let Some((th6, th)) = refine(p, t, a, b, Some(anchor)) {
-            finish(p, joints, seed, t, th6, th, out);
-        }
-    }
-}
-
-/// Illinois regula falsi on one branch between two samples of opposite sign.
-///
-/// `anchor`: the arm to follow the branch by (the sample end when the other end is a branch's
-/// birth or end, where its two halves meet); otherwise the moving end nearest the new point.
-fn refine(
-    p: &Search1dParams,
-    t: &Rigid,
-    mut a: End,
-    mut b: End,
-    anchor: Option<[f64; 3]>,
-) -> Option<(f64, [f64; 3])> {
-    if a.2 == 0.0 {
-        return Some((a.0, a.1));
-    }
-    let mut side = 0i8;
-    for _ in 0..ITERATIONS {
-        let mut x = (a.0 * b.2 - b.0 * a.2) / (b.2 - a.2);
-        if !(x > a.0.min(b.0) && x < a.0.max(b.0)) {
-            x = 0.5 * (a.0 + b.0);
-        }
-        let s = evaluate(p, t, x).1;
-        let c = match anchor {
-            Some(r) => follow(&s, &r)?,
-            None => follow(&s, &a.1).or_else(|| follow(&s, &b.1))?,
-        };
-        let m: End = (x, s.th[c], s.e[c]);
-        if m.2 == 0.0 || (b.0 - a.0).abs() < 1e-15 {
-            return Some((m.0, m.1));
-        }
-        if (m.2 > 0.0) == (a.2 > 0.0) {
-            a = m;
-            if side == -1 {
-                b.2 *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = m;
-            if side == 1 {
-                a.2 *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    let best = if a.2.abs() < b.2.abs() { a } else { b };
-    Some((best.0, best.1))
-}
-
 /// θ4, θ5 for a root, the full-pose check and the joint limits; pushes the solution.
 fn finish(
     p: &Search1dParams,
@@ -409,7 +316,7 @@ fn finish(
     seed: Option<&[f64; 6]>,
     t: &Rigid,
     th6: f64,
-    arm: [f64; 3],
+    arm: Arm,
     out: &mut Found,
 ) {
     let k = &p.arm;
@@ -436,7 +343,14 @@ fn finish(
     let x = [r35[0][0], r35[1][0], r35[2][0]];
     let xc = r34[0][0] * x[0] + r34[1][0] * x[1] + r34[2][0] * x[2];
     let xs = r34[0][1] * x[0] + r34[1][1] * x[1] + r34[2][1] * x[2];
-    let th = [th123[0], th123[1], th123[2], th4, angle(xc, xs), th6];
+    let th = [
+        angle(th123[0].0, th123[0].1),
+        angle(th123[1].0, th123[1].1),
+        angle(th123[2].0, th123[2].1),
+        th4,
+        angle(xc, xs),
+        th6,
+    ];
     // The full pose of DH frame 6.
     let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut o = [0.0; 3];
