@@ -99,10 +99,15 @@ fn counts<M: ErrorModel>() -> Option<(usize, usize)> {
 
 /// The descriptions whose scaffolded crate CI builds and runs (all of them are scaffolded and
 /// checked; see the loop).
-const BUILT_IN_CI: [&str; 3] = [
+const BUILT_IN_CI: [&str; 6] = [
     // A 7-joint URDF arm, as cobot7 (which it replaced here at the same cost), whose chain also
     // runs through coupled (`<mimic>`) joints.
     "urdf/mimic_gripper.urdf",
+    // A 6R with an offset wrist (KUKA/ABB style), a prismatic lift in a larger tree, π written
+    // with 9 digits.
+    "urdf/offset_wrist6.urdf",
+    "urdf/lift_tree.urdf",
+    "urdf/pi_rounded.urdf",
     "urdf/puma560_tool.dh.yaml",
     "ta40-codegen/tests/fixtures/repro/near_antiparallel_1e-9.urdf",
 ];
@@ -207,7 +212,7 @@ fn new_then_demo_works_for_real_arms_and_the_reproductions() {
         }
         assert!(out.contains("cargo run --release -- demo"), "{out}");
         // Building is what costs (a cold `target/scaffold` compiles every dependency once):
-        // CI builds and runs three representatives — a URDF arm, a DH table, a reproduction —
+        // CI builds and runs six — URDF arms of four classes, a DH table, a reproduction —
         // and `TA40_SCAFFOLD_ALL=1` all fourteen.
         let all = std::env::var_os("TA40_SCAFFOLD_ALL").is_some();
         if !all && !BUILT_IN_CI.contains(&c.file) {
