@@ -5,6 +5,11 @@
 //!
 //! Every variant evaluates the same 64 seeded random configurations in turn; the inputs and the
 //! outputs go through `black_box`. Before timing, the three are checked to agree (1e-12).
+//!
+//! `generated_pinocchio_inputs` feeds the generated FK the configurations Pinocchio's benchmark
+//! loop uses (`/work/shared/tools/pinocchio-fk`: q_i = 0.1·i, only q_1 cycling through 100
+//! values, so every branch in `sincos` and the quaternion conversion is predicted):
+//! `bench/fk_vs_pinocchio.sh` compares both with Pinocchio in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -80,6 +85,16 @@ fn bench_fk(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % N_Q;
             black_box(Ta40::fk(black_box(&qs[i])))
+        })
+    });
+    g.bench_function("generated_pinocchio_inputs", |b| {
+        // Joint 6 is continuous: Pinocchio's q holds (cos, sin) = (0.6, 0.7) for it.
+        let mut q = [0.0, 0.2, 0.3, 0.4, 0.5, 0.7f64.atan2(0.6)];
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % 100;
+            q[0] = 1e-3 * i as f64;
+            black_box(Ta40::fk(black_box(&q)))
         })
     });
     g.bench_function("runtime_dh_loop", |b| {
