@@ -23,26 +23,22 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 /// assert!((r[0][1] + 1.0).abs() < 1e-15 && (r[1][0] - 1.0).abs() < 1e-15);
 /// assert!((jl[2][2] - 1.0).abs() < 1e-15);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn exp_and_left_jacobian(w: [f64; 3]) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
     let t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     let (a, b, c) = coefficients(t2);
-    // [ω]× and [ω]×² = ωωᵀ − θ² I.
-    let k = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
-    let mut r = [[0.0; 3]; 3];
-    let mut jl = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let (id, k2) = if i == j {
-                (1.0, w[i] * w[j] - t2)
-            } else {
-                (0.0, w[i] * w[j])
-            };
-            r[i][j] = id + a * k[i][j] + b * k2;
-            jl[i][j] = id + b * k[i][j] + c * k2;
-        }
-    }
-    (r, jl)
+    // I + u·[ω]× + v·[ω]×², with [ω]×² = ωωᵀ − θ² I, written out: the zeros of [ω]× cost nothing
+    // (a product with 0.0 is not folded away in IEEE arithmetic); inlined at every generated use.
+    let (xy, xz, yz) = (w[0] * w[1], w[0] * w[2], w[1] * w[2]);
+    let (xx, yy, zz) = (w[0] * w[0] - t2, w[1] * w[1] - t2, w[2] * w[2] - t2);
+    let m = |u: f64, v: f64| {
+        [
+            [1.0 + v * xx, -(u * w[2]) + v * xy, u * w[1] + v * xz],
+            [u * w[2] + v * xy, 1.0 + v * yy, -(u * w[0]) + v * yz],
+            [-(u * w[1]) + v * xz, u * w[0] + v * yz, 1.0 + v * zz],
+        ]
+    };
+    (m(a, b), m(b, c))
 }
 
 /// `a = sin θ/θ`, `b = (1 − cos θ)/θ²`, `c = (θ − sin θ)/θ³` at `t2 = θ²`.

@@ -22,7 +22,6 @@ mod error_model;
 mod fixed;
 pub mod ik;
 mod joint;
-mod lanes;
 mod pose;
 mod robot;
 pub mod spatial;
@@ -45,7 +44,6 @@ pub mod __private {
     pub use crate::ik::reversed::solve_search1d as search1d_reversed_solve;
     pub use crate::ik::search1d::solve as search1d_solve;
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
-    pub use crate::lanes::F64x4;
     pub use crate::pose::{pose_from_columns, sin_cos};
     pub use ta40_core::exp_and_left_jacobian;
     pub use ta40_core::ik_family::{Search1dParams, ThreeParallelParams};

@@ -6,9 +6,7 @@
 //! `cargo bench -p ta40-tests --bench error_model -- --warm-up-time 1 --measurement-time 3`
 //!
 //! Each result is left in place and only its address goes through `black_box` (passing a 2 KB
-//! `J_e` by value to `black_box` copied it once more, a fifth of the time measured). The batch
-//! cases (`x4`) evaluate four configurations per call against four single calls on the same
-//! four; both are checked to agree bit for bit before timing.
+//! `J_e` by value to `black_box` copied it once more, a fifth of the time measured).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -51,10 +49,6 @@ fn fd_jacobian(q: &[f64; 6]) -> SMatrix<f64, 6, 42> {
     j
 }
 
-fn one_by_one(q: &[[f64; 6]; 4]) -> [SMatrix<f64, 6, 30>; 4] {
-    q.map(|q| Ta40::independent_jacobian_pose(&q))
-}
-
 fn bench(c: &mut Criterion) {
     let qs = sample::random_qs::<Ta40>(0x3e, N_Q);
     let model = runtime_model();
@@ -66,25 +60,14 @@ fn bench(c: &mut Criterion) {
         assert!(diff < 1e-12, "runtime and generated J_e differ by {diff:e}");
         assert!((fd_jacobian(q) - g).norm() < 1e-6 * g.norm());
     }
-    let q4: Vec<[[f64; 6]; 4]> = qs
-        .chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
-        .collect();
-    for q in &q4 {
-        let (b, s) = (Ta40::independent_jacobian_pose_x4(q), one_by_one(q));
-        assert!((0..4).all(|l| b[l].as_slice() == s[l].as_slice()));
-    }
     let mut grp = c.benchmark_group("ta40_error_model");
     macro_rules! case {
         ($name:literal, $f:expr) => {
-            case!($name, $f, qs)
-        };
-        ($name:literal, $f:expr, $inputs:ident) => {
             grp.bench_function($name, |b| {
                 let mut i = 0;
                 b.iter(|| {
-                    i = (i + 1) % $inputs.len();
-                    let r = $f(black_box(&$inputs[i]));
+                    i = (i + 1) % N_Q;
+                    let r = $f(black_box(&qs[i]));
                     black_box(&r);
                 })
             });
@@ -105,28 +88,6 @@ fn bench(c: &mut Criterion) {
         analysis::error_jacobian(&model, q, None)
     });
     case!("J_e finite differences", fd_jacobian);
-    case!("G_e pose, 4 configurations one by one", one_by_one, q4);
-    case!(
-        "G_e pose x4 (generated batch)",
-        Ta40::independent_jacobian_pose_x4,
-        q4
-    );
-    case!(
-        "G_e position, 4 configurations one by one",
-        |q: &[[f64; 6]; 4]| q.map(|q| Ta40::independent_jacobian_position(&q)),
-        q4
-    );
-    case!(
-        "G_e position x4 (generated batch)",
-        Ta40::independent_jacobian_position_x4,
-        q4
-    );
-    case!(
-        "J_e, 4 configurations one by one",
-        |q: &[[f64; 6]; 4]| q.map(|q| Ta40::error_jacobian(&q)),
-        q4
-    );
-    case!("J_e x4 (generated batch)", Ta40::error_jacobian_x4, q4);
     grp.finish();
 }
 

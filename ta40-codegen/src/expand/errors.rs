@@ -86,12 +86,8 @@ fn rotate(e: &mut Emitter, r: &SymFrame, v: &[Lin; 3], hint: &str) -> [Lin; 3] {
 }
 
 /// Unrolls the chain for `J_e`: nominal (`with_eps = false`) or with the errors applied.
-fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool, batch: bool) -> JacFrames {
-    let mut e = if batch {
-        Emitter::new_batch("")
-    } else {
-        Emitter::new("")
-    };
+fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> JacFrames {
+    let mut e = Emitter::new("");
     q_prologue(&mut e, m);
     let mut out = Vec::new();
     let mut f = SymFrame::constant(&m.base);
@@ -144,7 +140,7 @@ fn jacobian_body(
     rows: usize,
     with_eps: bool,
 ) -> TokenStream {
-    let (stmts, entries) = jacobian_entries(m, lay, cols, rows, with_eps, false);
+    let (stmts, entries) = jacobian_entries(m, lay, cols, rows, with_eps);
     let entries: Vec<_> = entries.iter().map(Lin::to_tokens).collect();
     let nc = cols.len();
     // The array literal is built in the return slot: `from_column_slice(&[…])` built it on the
@@ -158,40 +154,6 @@ fn jacobian_body(
     }
 }
 
-/// The body of a batch function: the nominal Jacobian's columns `cols` at the four
-/// configurations `q: &[[f64; n]; 4]`, returned as `[SMatrix<f64, rows, cols>; 4]`. The same
-/// statements as [`jacobian_body`] over `F64x4` lanes.
-fn jacobian_body_x4(m: &DhModel, lay: &ErrorLayout, cols: &[usize], rows: usize) -> TokenStream {
-    let (mut stmts, entries) = jacobian_entries(m, lay, cols, rows, false, true);
-    let mut e = Emitter::new_batch("j");
-    let lanes: Vec<Option<proc_macro2::Ident>> = entries
-        .iter()
-        .map(|v| (v.as_const().is_none()).then(|| e.bind_always(v, "e")))
-        .collect();
-    stmts.extend(e.stmts);
-    let nc = cols.len();
-    let mats = (0..super::symbolic::LANES).map(|l| {
-        let vals: Vec<_> = entries
-            .iter()
-            .zip(&lanes)
-            .map(|(v, id)| match id {
-                Some(id) => quote!(#id.0[#l]),
-                None => v.to_tokens(),
-            })
-            .collect();
-        let columns = vals.chunks(rows).map(|c| quote!([#(#c),*]));
-        quote! {
-            ::ta40_model::nalgebra::SMatrix::<f64, #rows, #nc>::from_array_storage(
-                ::ta40_model::nalgebra::ArrayStorage([#(#columns),*]),
-            )
-        }
-    });
-    quote! {
-        #(#stmts)*
-        [#(#mats),*]
-    }
-}
-
 /// The statements and the symbolic entries (column-major) of the Jacobian columns `cols`.
 fn jacobian_entries(
     m: &DhModel,
@@ -199,9 +161,8 @@ fn jacobian_entries(
     cols: &[usize],
     rows: usize,
     with_eps: bool,
-    batch: bool,
 ) -> (Vec<TokenStream>, Vec<Lin>) {
-    let mut jf = jac_frames(m, lay, with_eps, batch);
+    let mut jf = jac_frames(m, lay, with_eps);
     let mut e = std::mem::take(&mut jf.e);
     // p_t − o_k is shared by the three rotation columns of frame k: bind it once per frame.
     let mut cache: std::collections::BTreeMap<usize, [Lin; 3]> = Default::default();
@@ -293,9 +254,6 @@ pub fn error_items(
     let gp_at = jacobian_body(m, lay, &pose.kept, 6, true);
     let gq = jacobian_body(m, lay, &position.kept, 3, false);
     let gq_at = jacobian_body(m, lay, &position.kept, 3, true);
-    let je_x4 = jacobian_body_x4(m, lay, &all, 6);
-    let gp_x4 = jacobian_body_x4(m, lay, &pose.kept, 6);
-    let gq_x4 = jacobian_body_x4(m, lay, &position.kept, 3);
     let red_p = reduce_body(lay, pose);
     let red_q = reduce_body(lay, position);
     let exp_p = expand_body(lay, pose, ne);
@@ -355,24 +313,6 @@ pub fn error_items(
         #[allow(unused_variables, clippy::all)]
         pub fn independent_jacobian_position_at(q: &[f64; #n], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
             #gq_at
-        }
-        /// [`Self::error_jacobian`] at four configurations at once (structure of arrays: the
-        /// same arithmetic, lane by lane, so each result equals the single call's bit for bit).
-        #[allow(unused_variables, clippy::all)]
-        pub fn error_jacobian_x4(q: &[[f64; #n]; 4]) -> [::ta40_model::nalgebra::SMatrix<f64, 6, #ne>; 4] {
-            #je_x4
-        }
-        /// [`Self::independent_jacobian_pose`] at four configurations at once (see
-        /// [`Self::error_jacobian_x4`]).
-        #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_pose_x4(q: &[[f64; #n]; 4]) -> [::ta40_model::nalgebra::SMatrix<f64, 6, #kp>; 4] {
-            #gp_x4
-        }
-        /// [`Self::independent_jacobian_position`] at four configurations at once (see
-        /// [`Self::error_jacobian_x4`]).
-        #[allow(unused_variables, clippy::all)]
-        pub fn independent_jacobian_position_x4(q: &[[f64; #n]; 4]) -> [::ta40_model::nalgebra::SMatrix<f64, 3, #kq>; 4] {
-            #gq_x4
         }
         /// `ε* = M ε`, full pose (Eq. 2.5.7–2.5.8 generalised, DESIGN.md §4).
         #[allow(clippy::all)]

@@ -104,11 +104,7 @@ impl SymFrame {
                     let t = lit(j.theta);
                     quote!((#qi + #t))
                 };
-                e.push(if e.batch {
-                    quote!(let (#si, #ci) = ::ta40_model::__private::F64x4::sin_cos(#arg);)
-                } else {
-                    quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);)
-                });
+                e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
                 (Lin::var(&cn), Lin::var(&sn))
             }
             JointKind::Prismatic => {
@@ -179,15 +175,10 @@ pub struct ChainCode {
 
 /// The joint-value locals `q1…qn` every generated function starts with (read from `q[i]`):
 /// the one place that says how a joint's value is obtained.
-/// In a batch function `q` is `&[[f64; n]; 4]` and `q_i` holds joint i of the four.
 pub fn q_prologue(e: &mut Emitter, model: &crate::dh::DhModel) {
     for i in 0..model.joints.len() {
         let qi = ident(&format!("q{}", i + 1));
-        e.push(if e.batch {
-            quote!(let #qi = ::ta40_model::__private::F64x4::gather(q, #i);)
-        } else {
-            quote!(let #qi: f64 = q[#i];)
-        });
+        e.push(quote!(let #qi: f64 = q[#i];));
     }
 }
 

@@ -154,13 +154,7 @@ pub struct Emitter {
     pub stmts: Vec<TokenStream>,
     counter: usize,
     prefix: String,
-    /// Whether the locals are `F64x4` (four configurations at once, the `*_x4` functions)
-    /// rather than `f64`: the same statements, evaluated lane by lane.
-    pub batch: bool,
 }
-
-/// Configurations per batch call (the lanes of `::ta40_model::__private::F64x4`).
-pub const LANES: usize = 4;
 
 impl Emitter {
     /// An emitter whose temporaries start with `prefix`.
@@ -169,31 +163,6 @@ impl Emitter {
             stmts: Vec::new(),
             counter: 0,
             prefix: prefix.to_owned(),
-            batch: false,
-        }
-    }
-
-    /// An emitter of `F64x4` locals (see [`Emitter::batch`]).
-    pub fn new_batch(prefix: &str) -> Self {
-        Emitter {
-            batch: true,
-            ..Emitter::new(prefix)
-        }
-    }
-
-    /// Binds `v` to a fresh local even when atomic (a batch output entry), returning its name.
-    pub fn bind_always(&mut self, v: &Lin, hint: &str) -> Ident {
-        let id = Ident::new(&self.fresh(hint), Span::call_site());
-        let e = v.to_tokens();
-        self.stmts.push(self.let_stmt(&id, e));
-        id
-    }
-
-    fn let_stmt(&self, id: &Ident, e: TokenStream) -> TokenStream {
-        if self.batch {
-            quote!(let #id: ::ta40_model::__private::F64x4 = #e;)
-        } else {
-            quote!(let #id: f64 = #e;)
         }
     }
 
@@ -211,7 +180,7 @@ impl Emitter {
         let name = self.fresh(hint);
         let id = Ident::new(&name, Span::call_site());
         let e = v.to_tokens();
-        self.stmts.push(self.let_stmt(&id, e));
+        self.stmts.push(quote!(let #id: f64 = #e;));
         Lin::var(&name)
     }
 
