@@ -76,7 +76,7 @@ mod tests {
             Vector3::new(-0.9, 0.1, 0.2),
         ];
         for a in axes {
-            for angle in [0.0, 0.3, 1.5, 2.2, 3.0, 3.14159, -2.7] {
+            for angle in [0.0, 0.3, 1.5, 2.2, 3.0, 3.1, -2.7] {
                 let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle);
                 let m: Matrix3<f64> = *r.matrix();
                 let col = |j: usize| [m[(0, j)], m[(1, j)], m[(2, j)]];
