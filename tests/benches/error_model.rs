@@ -4,6 +4,9 @@
 //! the generated FK as the yardstick.
 //!
 //! `cargo bench -p ta40-tests --bench error_model -- --warm-up-time 1 --measurement-time 3`
+//!
+//! Each result is left in place and only its address goes through `black_box` (passing a 2 KB
+//! `J_e` by value to `black_box` copied it once more, a fifth of the time measured).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -64,7 +67,8 @@ fn bench(c: &mut Criterion) {
                 let mut i = 0;
                 b.iter(|| {
                     i = (i + 1) % N_Q;
-                    black_box($f(black_box(&qs[i])))
+                    let r = $f(black_box(&qs[i]));
+                    black_box(&r);
                 })
             });
         };

@@ -140,6 +140,28 @@ fn jacobian_body(
     rows: usize,
     with_eps: bool,
 ) -> TokenStream {
+    let (stmts, entries) = jacobian_entries(m, lay, cols, rows, with_eps);
+    let entries: Vec<_> = entries.iter().map(Lin::to_tokens).collect();
+    let nc = cols.len();
+    // The array literal is built in the return slot: `from_column_slice(&[…])` built it on the
+    // stack and copied the 2 KB of J_e.
+    let columns = entries.chunks(rows).map(|c| quote!([#(#c),*]));
+    quote! {
+        #(#stmts)*
+        ::ta40_model::nalgebra::SMatrix::<f64, #rows, #nc>::from_array_storage(
+            ::ta40_model::nalgebra::ArrayStorage([#(#columns),*]),
+        )
+    }
+}
+
+/// The statements and the symbolic entries (column-major) of the Jacobian columns `cols`.
+fn jacobian_entries(
+    m: &DhModel,
+    lay: &ErrorLayout,
+    cols: &[usize],
+    rows: usize,
+    with_eps: bool,
+) -> (Vec<TokenStream>, Vec<Lin>) {
     let mut jf = jac_frames(m, lay, with_eps);
     let mut e = std::mem::take(&mut jf.e);
     // p_t − o_k is shared by the three rotation columns of frame k: bind it once per frame.
@@ -156,14 +178,9 @@ fn jacobian_body(
             Some(w) if full % 6 >= 3 => rotation_column(&jf, lay, full, w),
             _ => translation_column(&jf, lay, full),
         };
-        entries.extend(c.into_iter().take(rows).map(|v| v.to_tokens()));
+        entries.extend(c.into_iter().take(rows));
     }
-    let stmts = &e.stmts;
-    let nc = cols.len();
-    quote! {
-        #(#stmts)*
-        ::ta40_model::nalgebra::SMatrix::<f64, #rows, #nc>::from_column_slice(&[#(#entries),*])
-    }
+    (e.stmts, entries)
 }
 
 /// A rotation column: `[a × (p_t − o_k); a]` with world axis `a` and `w = p_t − o_k`.
