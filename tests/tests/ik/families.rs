@@ -112,6 +112,7 @@ fn families_are_decided_at_compile_time() {
             ThreeParallelSkew::IK_FAMILY,
             IkFamily::ThreeParallelUr
         ));
+        assert!(matches!(Z1Type::IK_FAMILY, IkFamily::ThreeParallelUr) && Z1Type::HAS_ANALYTIC_IK);
         assert!(matches!(Ta40::IK_FAMILY, IkFamily::SphericalWristEnd));
         assert!(matches!(Puma::IK_FAMILY, IkFamily::SphericalWristEnd));
         assert!(matches!(Stanford::IK_FAMILY, IkFamily::NotSixR) && !Stanford::HAS_ANALYTIC_IK);
@@ -137,6 +138,9 @@ fn ur_type_fk_of_ik_and_completeness() {
     report::<Ur10BaseTool>(&s);
     let s = round_trip::<ThreeParallelSkew>(n / 2, 23);
     report::<ThreeParallelSkew>(&s);
+    // A Z1-type arm (Unitree Z1's layout: axes z, y, y, y, z, x; joint limits one-sided).
+    let s = round_trip::<Z1Type>(n, 27);
+    report::<Z1Type>(&s);
 }
 
 #[test]

@@ -53,6 +53,10 @@ struct Ur10BaseTool;
 struct ThreeParallelSkew;
 
 #[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(urdf = "tests/ik_z1_type.urdf")]
+struct Z1Type;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
 #[robot(dh = "tests/ik_wrist_start.dh.yaml")]
 struct WristStart;
 
