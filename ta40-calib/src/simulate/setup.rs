@@ -290,13 +290,15 @@ impl<R: ErrorModel> Simulator<R> {
         h: f64,
     ) -> Option<R::Joints> {
         let f = |q: &R::Joints| n.dot(&self.true_point(q, setup, t)) - h;
-        let slope = |q: &R::Joints, j: usize| {
+        // Forward difference from the known value `v = f(q)`.
+        let slope = |q: &R::Joints, v: f64, j: usize| {
             let mut qh = *q;
             qh.as_mut()[j] += 1e-7;
-            (f(&qh) - f(q)) / 1e-7
+            (f(&qh) - v) / 1e-7
         };
-        let joint =
-            (0..R::DOF).max_by(|&a, &b| slope(q0, a).abs().total_cmp(&slope(q0, b).abs()))?;
+        let v0 = f(q0);
+        let slopes: Vec<f64> = (0..R::DOF).map(|j| slope(q0, v0, j).abs()).collect();
+        let joint = (0..R::DOF).max_by(|&a, &b| slopes[a].total_cmp(&slopes[b]))?;
         let mut q = *q0;
         for _ in 0..40 {
             let v = f(&q);
@@ -307,7 +309,7 @@ impl<R: ErrorModel> Simulator<R> {
                     .all(|(j, &v)| j.within_limits(v));
                 return within.then_some(q);
             }
-            let d = slope(&q, joint);
+            let d = slope(&q, v, joint);
             if d.abs() < 1e-3 {
                 return None;
             }
