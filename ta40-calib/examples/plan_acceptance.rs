@@ -4,8 +4,12 @@
 //!
 //! `cargo run --release -p ta40-calib --example plan_acceptance -- [seeds] [position|pose] [planned] [candidates]
 //! `[criterion]` (defaults: 20 seeds, position, 30 planned poses, 10,000 candidates, d).
+//!
+//! It also prints the certified bound of `plan::bound`: the best predicted accuracy any set of
+//! that many poses from the same candidates can have (the continuous test-pose optimum), and
+//! how many random poses reach it — the largest pose-count ratio any planner could show here.
 
-use ta40_calib::plan::{self, check, CandidateRows, Criterion, PlanOptions};
+use ta40_calib::plan::{self, bound, check, CandidateRows, Criterion, PlanOptions, TestWeights};
 use ta40_calib::simulate::{SimConfig, Simulator};
 use ta40_model::{Measurement, Ta40};
 
@@ -30,6 +34,8 @@ fn main() -> Result<(), ta40_calib::Error> {
     };
     let randoms = [30usize, 50, 75, 100, 150, 200, 300, 400, 600];
     let mut acc_plan = 0.0;
+    let mut best = 0.0;
+    let mut gap = 0.0f64;
     let mut pred_plan = 0.0;
     let mut ho_plan = (0.0, 0.0);
     let mut acc_rand = vec![0.0; randoms.len()];
@@ -54,6 +60,12 @@ fn main() -> Result<(), ta40_calib::Error> {
         // Test-pose: the working poses are random ones (not the evaluation poses).
         let working = check::fresh::<Ta40>(1000, seed + 1_000_000);
         let w = (criterion == Criterion::TestPose).then_some(working.as_slice());
+        // The bound over the same candidates, for the random working poses.
+        let rows = CandidateRows::build::<Ta40>(&cands, &kind, &options.noise)?;
+        let test = TestWeights::build::<Ta40>(&working, kind, rows.scale());
+        let b = bound::test_pose_bound(&rows, &test, 1e-3, 2000)?;
+        best += b.best_rms(planned) / seeds as f64;
+        gap = gap.max(b.gap());
         let p = plan::plan::<Ta40>(cands, &kind, w, &options)?;
         let eps = check::calibrate_at(&sim, &p.configurations, 0, kind)?;
         let a = check::model_error(&sim, &eps, &fresh);
@@ -105,25 +117,34 @@ fn main() -> Result<(), ta40_calib::Error> {
             ho_rand[i].1 / ho_rand[i].0
         );
     }
-    // Random poses needed for the planned accuracy: log-log interpolation between the
-    // random sizes that bracket it.
-    let needed = randoms
-        .windows(2)
-        .zip(acc_rand.windows(2))
-        .find_map(|(n, a)| {
-            (a[0] >= acc_plan && a[1] <= acc_plan).then(|| {
-                let t = (acc_plan.ln() - a[0].ln()) / (a[1].ln() - a[0].ln());
-                ((n[0] as f64).ln() + t * ((n[1] as f64).ln() - (n[0] as f64).ln())).exp()
-            })
-        });
-    match needed {
+    let report = |what: &str, target: f64, curve: &[f64]| match needed(&randoms, curve, target) {
         Some(n) => println!(
-            "random poses for the planned accuracy: {n:.0} (ratio {:.1}×)",
+            "random poses for {what}: {n:.0} (ratio {:.2}×)",
             n / planned as f64
         ),
-        None => println!("the planned accuracy is outside the random sizes measured"),
-    }
+        None => println!("{what} is outside the random sizes measured"),
+    };
+    report("the planned accuracy", acc_plan, &acc_rand);
+    println!(
+        "bound: no {planned} poses from these candidates predict better than {:.2} µm \
+         (certified, largest gap to the continuous optimum {:.2} %)",
+        best * 1e6,
+        100.0 * gap
+    );
+    report("the bound (predicted random curve)", best, &pred_rand);
+    report("the bound (simulated random curve)", best, &acc_rand);
     Ok(())
+}
+
+/// Random poses needed for accuracy `target`: log-log interpolation between the random sizes
+/// that bracket it.
+fn needed(randoms: &[usize], acc: &[f64], target: f64) -> Option<f64> {
+    randoms.windows(2).zip(acc.windows(2)).find_map(|(n, a)| {
+        (a[0] >= target && a[1] <= target).then(|| {
+            let t = (target.ln() - a[0].ln()) / (a[1].ln() - a[0].ln());
+            ((n[0] as f64).ln() + t * ((n[1] as f64).ln() - (n[0] as f64).ln())).exp()
+        })
+    })
 }
 
 fn holdout_rms(

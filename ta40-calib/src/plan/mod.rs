@@ -13,6 +13,7 @@
 //! | the recompute-from-scratch reference of the exchange (tests, benchmark) | `naive.rs` |
 //! | the predicted σ, model error and held-out RMS | `predict.rs` |
 //! | the report page | `report.rs` |
+//! | the best any design can do: the continuous optimum and its certified bound | `bound.rs` |
 //! | checking a plan by simulation (calibrated model against the truth) | `check.rs` |
 //!
 //! ```
@@ -27,6 +28,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+pub mod bound;
 pub mod candidates;
 pub mod check;
 pub mod constraints;
