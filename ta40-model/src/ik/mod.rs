@@ -8,6 +8,7 @@
 //! | several branches numerically (multi-start; the general 6R, which has no analytic solver) | [`solve_all`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
 //! | analytic, generated for Pieper (wrist at the end or, reversed, the start), UR-type and (1D search) offset-wrist arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`], [`Search1dParams`] |
+//! | singular continua: which joints a representative took freely, the continuum's direction | [`Solutions::free_joints`], [`continuum_tangent`] |
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
 //!
@@ -31,6 +32,7 @@
 //! ```
 
 mod calibrated;
+mod continuum;
 mod jacobian;
 mod kernels;
 mod multistart;
@@ -43,6 +45,7 @@ mod solutions;
 pub(crate) mod three_parallel;
 
 pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, CalibratedIk};
+pub use continuum::{continuum_tangent, NULL_RELATIVE};
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
 pub use multistart::solve_all;
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};

@@ -215,6 +215,8 @@ pub fn solve(
                 cs1s[0] = unit(kx * pp[0] + ky * pp[1], kx * pp[1] - ky * pp[0]);
                 n1 = 1;
             }
+            // Candidates from index `first_free` on are chosen, not solved: θ1 is free.
+            let first_free = n1;
             if kxy2 < NEAR_AXIS2 {
                 if seed.is_some() {
                     cs1s[n1] = seed_theta(0).sin_cos().swap();
@@ -243,7 +245,8 @@ pub fn solve(
                     n1 += 3;
                 }
             }
-            for &(c1, s1) in &cs1s[..n1] {
+            for (i1, &(c1, s1)) in cs1s[..n1].iter().enumerate() {
+                let free = u32::from(i1 >= first_free);
                 let mut th = th;
                 th[0] = angle(c1, s1);
                 let ex = c1 * kx - s1 * ky - pp[0];
@@ -269,7 +272,7 @@ pub fn solve(
                         .is_some()
                 });
                 if inside {
-                    wrist(k, joints, seed, &rt, q123, cs1, cs2v, cs3, &mut out);
+                    wrist(k, joints, seed, &rt, q123, (cs1, cs2v, cs3), free, &mut out);
                 }
             }
         }
@@ -485,9 +488,8 @@ fn wrist(
     seed: Option<&[f64; 6]>,
     rt: &[[f64; 3]; 3],
     q123: [f64; 3],
-    (c1, s1): (f64, f64),
-    (c2, s2): (f64, f64),
-    (c3, s3): (f64, f64),
+    ((c1, s1), (c2, s2), (c3, s3)): ((f64, f64), (f64, f64), (f64, f64)),
+    free: u32,
     out: &mut Solutions<[f64; 6]>,
 ) {
     let r01 = rzrx(c1, s1, k.ca[0], k.sa[0]);
@@ -511,6 +513,8 @@ fn wrist(
     let vy = -ca4 * sa5 * c5 - sa4 * ca5;
     let s5abs = (rho2 - vy * vy).max(0.0).sqrt() / sa5.abs();
     let singular = rho2 < TINY2;
+    // Axes 4 and 6 aligned: θ4 is chosen (bit 3), only θ4 ± θ6 is determined.
+    let free = free | if singular { 1 << 3 } else { 0 };
     let push = |th4: f64, th5: f64, th6: f64, out: &mut Solutions<[f64; 6]>| {
         let th = [0.0, 0.0, 0.0, th4, th5, th6];
         let mut q = [q123[0], q123[1], q123[2], 0.0, 0.0, 0.0];
@@ -522,7 +526,7 @@ fn wrist(
             }
         }
         // Near-duplicates (the halves of a double root split by rounding) count once.
-        out.push_unique(q, DUPLICATE);
+        out.push_unique_free(q, DUPLICATE, free);
     };
     // θ6 as the fit of Rz(θ6) = Qᵀ·M, Q = Rz(θ4)·Rx(α4)·Rz(θ5)·Rx(α5), first column of M.
     let fit6 = |c4: f64, s4: f64, c5: f64, s5: f64| -> (f64, f64) {

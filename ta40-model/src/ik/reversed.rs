@@ -30,9 +30,11 @@ pub fn solve(
     let rseed = seed.map(reverse);
     let rs = pieper_solve(k, reversed_joints, &target.inverse(), rseed.as_ref());
     let mut out = Solutions::new();
-    for q in rs.iter() {
-        out.push(reverse(q));
+    for (i, q) in rs.iter().enumerate() {
+        out.push_free(reverse(q), rs.free_joints(i));
     }
+    // Joint k′ of the reversed arm is joint 5 − k (0-based).
+    out.remap_free(|k| 5 - k);
     out
 }
 
@@ -47,8 +49,10 @@ pub fn solve_search1d(
     let rseed = seed.map(reverse);
     let rs = super::search1d::solve(p, reversed_joints, &target.inverse(), rseed.as_ref());
     let mut out = Solutions::new();
-    for q in rs.iter() {
-        out.push(reverse(q));
+    for (i, q) in rs.iter().enumerate() {
+        out.push_free(reverse(q), rs.free_joints(i));
     }
+    // Joint k′ of the reversed arm is joint 5 − k (0-based).
+    out.remap_free(|k| 5 - k);
     out
 }

@@ -7,9 +7,16 @@ use core::f64::consts::{PI, TAU};
 pub const MAX_SOLUTIONS: usize = 8;
 
 /// Up to [`MAX_SOLUTIONS`] joint vectors, without heap allocation. Derefs to a slice.
+///
+/// A solution at a singularity where the target leaves joints free (a continuum of solutions:
+/// the wrist's axes 4 and 6 aligned, the wrist centre on axis 1, …) is returned once, as one
+/// representative — the free joints take the seed's value, else their θ⁰ — and says so:
+/// [`Self::free_joints`] names the joints chosen freely, [`Self::is_continuum`] whether there
+/// are any. [`super::continuum_tangent`] gives the continuum's direction at it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Solutions<J: FixedVector> {
     items: [J; MAX_SOLUTIONS],
+    free: [u32; MAX_SOLUTIONS],
     len: usize,
 }
 
@@ -24,29 +31,69 @@ impl<J: FixedVector> Solutions<J> {
     pub fn new() -> Self {
         Solutions {
             items: [J::zeros(); MAX_SOLUTIONS],
+            free: [0; MAX_SOLUTIONS],
             len: 0,
         }
     }
 
     /// Appends `q`; returns false (and drops it) when the list is full.
     pub fn push(&mut self, q: J) -> bool {
+        self.push_free(q, 0)
+    }
+
+    /// Appends `q`, a representative of a continuum whose free joints are the bits of `free`
+    /// (bit `i` = joint `i`, 0-based); returns false when the list is full.
+    pub fn push_free(&mut self, q: J, free: u32) -> bool {
         if self.len == MAX_SOLUTIONS {
             return false;
         }
         self.items[self.len] = q;
+        self.free[self.len] = free;
         self.len += 1;
         true
     }
 
     /// Appends `q` unless an entry already equals it within `tol` (max-abs, joint units).
     pub fn push_unique(&mut self, q: J, tol: f64) -> bool {
+        self.push_unique_free(q, tol, 0)
+    }
+
+    /// [`Self::push_unique`] for a representative of a continuum ([`Self::push_free`]).
+    pub fn push_unique_free(&mut self, q: J, tol: f64, free: u32) -> bool {
         let dup = self.as_slice().iter().any(|p| {
             p.as_ref()
                 .iter()
                 .zip(q.as_ref())
                 .all(|(a, b)| (a - b).abs() <= tol)
         });
-        !dup && self.push(q)
+        !dup && self.push_free(q, free)
+    }
+
+    /// The joints solution `i` took freely (bit `j` = joint `j`, 0-based): non-zero when the
+    /// solution is one representative of a continuum at a singularity; 0 otherwise and for an
+    /// index out of range.
+    pub fn free_joints(&self, i: usize) -> u32 {
+        if i < self.len {
+            self.free[i]
+        } else {
+            0
+        }
+    }
+
+    /// Whether solution `i` is one representative of a continuum ([`Self::free_joints`]).
+    pub fn is_continuum(&self, i: usize) -> bool {
+        self.free_joints(i) != 0
+    }
+
+    /// The same solutions with joint `j`'s flag moved to joint `map(j)` (a solver on a
+    /// re-indexed chain, such as the chain read backwards).
+    pub fn remap_free(&mut self, map: impl Fn(usize) -> usize) {
+        for f in &mut self.free[..self.len] {
+            let old = *f;
+            *f = (0..32)
+                .filter(|j| old & (1 << j) != 0)
+                .fold(0, |m, j| m | 1 << map(j));
+        }
     }
 
     /// The solutions found.
@@ -70,6 +117,7 @@ impl<J: FixedVector> Solutions<J> {
             let mut j = i;
             while j > 0 && d[j] < d[j - 1] {
                 self.items.swap(j, j - 1);
+                self.free.swap(j, j - 1);
                 d.swap(j, j - 1);
                 j -= 1;
             }

@@ -99,6 +99,8 @@ pub fn solve(
     let kk = (k.h - ca1 * z) / sa1;
     let rho = x.hypot(y);
     let mut cs1 = [(1.0, 0.0); 2];
+    // Joints chosen rather than solved (bit i = joint i): a continuum's representative.
+    let free1 = u32::from(rho <= tol);
     let n1 = if rho <= tol {
         if kk.abs() > tol {
             return out;
@@ -168,6 +170,7 @@ pub fn solve(
             let w0 = sb * s5;
             let w1 = sb * c5 * ca5 + cb * sa5;
             let ww = w0 * w0 + w1 * w1;
+            let free6 = free1 | if ww < WRIST_SINGULAR2 { 1 << 5 } else { 0 };
             let (c6, s6, th6) = if ww < WRIST_SINGULAR2 {
                 let t = seed_theta(5);
                 let (s, c) = t.sin_cos();
@@ -217,6 +220,7 @@ pub fn solve(
             // One atan2 each for the elbow angle and its offset, shared by both elbows.
             let gamma = angle(cg, sg_abs);
             let folded = p2 <= tol * tol;
+            let free = free6 | if folded { 1 << 1 } else { 0 };
             let (cp, sp) = unit(px, py);
             let tp = if folded { 0.0 } else { angle(px, py) };
             let (ce, se) = (a2 + a3 * cg, a3 * sg_abs);
@@ -254,7 +258,7 @@ pub fn solve(
                         .is_some()
                 });
                 if inside {
-                    out.push_unique(qv, DUPLICATE);
+                    out.push_unique_free(qv, DUPLICATE, free);
                 }
             }
         }

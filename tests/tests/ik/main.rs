@@ -60,6 +60,10 @@ struct Z1Type;
 #[robot(dh = "tests/ik_wrist_start.dh.yaml")]
 struct WristStart;
 
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_wrist_start_orthogonal.dh.yaml")]
+struct WristStartOrthogonal;
+
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
 
@@ -149,6 +153,7 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 mod analytic;
 mod calibrated;
 mod completeness;
+mod continuum;
 mod families;
 mod general;
 mod numerical;
