@@ -31,6 +31,7 @@
 //! ```
 
 mod calibrated;
+pub mod general6r;
 mod jacobian;
 mod kernels;
 mod multistart;

@@ -3,8 +3,9 @@
 use crate::{FixedVector, JointSpec};
 use core::f64::consts::{PI, TAU};
 
-/// Most solutions an analytic solver returns (a 6R arm with a spherical wrist has ≤ 8).
-pub const MAX_SOLUTIONS: usize = 8;
+/// Most solutions an analytic solver returns: a general 6R arm has up to 16 (Raghavan & Roth
+/// 1993; [`super::general6r`]), one with a spherical wrist or of UR type up to 8.
+pub const MAX_SOLUTIONS: usize = 16;
 
 /// Up to [`MAX_SOLUTIONS`] joint vectors, without heap allocation. Derefs to a slice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,7 +66,7 @@ impl<J: FixedVector> Solutions<J> {
                 .map(|(a, b)| (a - b) * (a - b))
                 .sum();
         }
-        // Insertion sort on the distances computed once: at most 8 entries.
+        // Insertion sort on the distances computed once: at most 16 entries.
         for i in 1..self.len {
             let mut j = i;
             while j > 0 && d[j] < d[j - 1] {

@@ -151,6 +151,7 @@ mod calibrated;
 mod completeness;
 mod families;
 mod general;
+mod general6r;
 mod numerical;
 mod puma_misses;
 mod search;
