@@ -25,7 +25,9 @@ pub enum IkFamily {
     /// Two consecutive intersecting axes (IK-Geo: a 1D search; generated when the pair is 4, 5
     /// or 2, 3).
     TwoIntersecting,
-    /// No special axes (IK-Geo: a 2D search; not yet generated).
+    /// No special axes (IK-Geo would need a 2D search): generated as the complete algebraic
+    /// solver, Raghavan–Roth elimination as Manocha & Canny (1994) compute it (a 24×24
+    /// companion eigenproblem; up to 16 solutions; `ta40_model::ik::general6r`).
     General,
     /// Not a 6R arm (fewer or more joints, or a prismatic joint): no analytic family.
     NotSixR,

@@ -12,8 +12,9 @@
 //! `ta40_model`'s three-parallel solver likewise. A spherical wrist at the start (axes 1, 2, 3
 //! meeting) is solved as the reversed chain's Pieper problem ([`reversed`]); arms with axes 4
 //! and 5 (or, reversed, 2 and 3) intersecting and no closed form get the 1D-search solver
-//! ([`search1d`], IK-Geo's 1D search). Other descriptions get `HAS_ANALYTIC_IK = false` and docs
-//! that say why, and every description its `IK_FAMILY`.
+//! ([`search1d`], IK-Geo's 1D search); the general 6R (no special consecutive axes) gets the
+//! complete Raghavan–Roth / Manocha–Canny elimination ([`general6r`]). Other descriptions get
+//! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
 use crate::expand::frames::exact_cos_sin;
@@ -25,6 +26,7 @@ use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 use ta40_core::ThreeParallelParams;
 
 pub mod family;
+pub mod general6r;
 pub mod reversed;
 pub mod search1d;
 pub use family::{classify, Classification, IkFamily};
@@ -304,6 +306,7 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
         IkFamily::SphericalWristStart => reversed::wrist_start(m),
         IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
         IkFamily::NotSixR => Err(c.reason.clone()),
+        IkFamily::General => general6r::solver(m),
         f => search1d::solver(m).map_err(|e| {
             format!(
                 "its IK family is {} ({}); no closed form is generated for it and {e}",

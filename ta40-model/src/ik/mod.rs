@@ -5,7 +5,8 @@
 //! | what | items |
 //! |---|---|
 //! | numerical (damped least squares / Levenberg–Marquardt, any `R: Robot`) | [`solve`], [`solve_with`], [`IkOptions`], [`IkTarget`] |
-//! | several branches numerically (multi-start; the general 6R, which has no analytic solver) | [`solve_all`] |
+//! | several branches numerically (multi-start, any `R: Robot`; no completeness guarantee) | [`solve_all`] |
+//! | all solutions of the general 6R (Raghavan–Roth / Manocha–Canny elimination), generated for arms without special consecutive axes | [`general6r::General6r`] |
 //! | geometric Jacobian from the DH frames | [`Jacobian`], [`geometric_jacobian`] |
 //! | analytic, generated for Pieper (wrist at the end or, reversed, the start), UR-type and (1D search) offset-wrist arms | [`AnalyticIk`], [`IkFamily`], [`Solutions`], [`PieperParams`], [`ThreeParallelParams`], [`Search1dParams`] |
 //! | polynomial root finding | [`poly`] |
@@ -63,7 +64,10 @@ use nalgebra::Isometry3;
 /// `sin α5 ≠ 0`; Pieper), whose first three do (the reversed chain's Pieper problem), or whose
 /// axes 2, 3, 4 are parallel and axes 5, 6 meet (UR type) — closed forms — or, by a 1D search
 /// over one joint (IK-Geo), whose axes 4 and 5 (or 2 and 3) intersect without a closed form
-/// (an offset wrist). Other descriptions (the general 6R) return `None` and use [`solve`].
+/// (an offset wrist), or — the general 6R, no special consecutive axes — by Raghavan–Roth
+/// elimination as Manocha & Canny (1994) compute it ([`general6r`], up to 16 solutions). Other
+/// descriptions (not 6R; two parallel axes elsewhere than 2, 3 / 4, 5 without an intersecting
+/// pair there) return `None` and use [`solve`].
 pub trait AnalyticIk: Robot {
     /// Whether [`Self::ik_analytic`] solves (closed form or the 1D search; see the trait docs).
     const HAS_ANALYTIC_IK: bool;

@@ -1,6 +1,7 @@
-//! Several IK branches for an arm without an analytic solver (the general 6R: no special
-//! consecutive axes, where IK-Geo would need a 2D search): the numerical solver ([`solve`])
-//! from many deterministic starts, the distinct converged configurations kept.
+//! Several IK branches of any arm numerically: the numerical solver ([`solve`]) from many
+//! deterministic starts, the distinct converged configurations kept. It was the general 6R's
+//! answer before the complete elimination ([`super::general6r`]), which the tests and the
+//! benchmark now compare it with.
 //!
 //! This is a multi-start, not a search with a completeness guarantee: a branch is found when one
 //! of the starts lies in its basin of attraction. The tests state the measured share of targets

@@ -32,6 +32,11 @@ struct PumaBaseTool;
 #[robot(dh = "tests/ik_skew_general.dh.yaml")]
 struct SkewGeneral;
 
+/// Synthetic general 6R (random DH values; tests/ik_general_random.dh.yaml).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_general_random.dh.yaml")]
+struct GeneralRandom;
+
 #[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
 #[robot(dh = "tests/ik_parallel_shoulder.dh.yaml")]
 struct ParallelShoulder;

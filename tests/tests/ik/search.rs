@@ -44,8 +44,8 @@ fn continuous6_is_solved_by_the_1d_search() {
     use ta40_tests::models::{Continuous6, SkewTilted};
     const {
         assert!(Continuous6::HAS_ANALYTIC_IK);
-        // The general 6R (no special consecutive axes) stays numerical.
-        assert!(!SkewTilted::HAS_ANALYTIC_IK);
+        // The general 6R (no special consecutive axes) gets the elimination (general.rs).
+        assert!(SkewTilted::HAS_ANALYTIC_IK);
     };
     let o = Oracle::for_model::<Continuous6>();
     let s = round_trip_oracle::<Continuous6>(&|q| o.fk(q), 300, 52);
