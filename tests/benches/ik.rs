@@ -1,8 +1,10 @@
 //! TA-40 inverse kinematics: the generated analytic all-solutions IK vs `rs-opw-kinematics`
 //! (same arm through its OPW parameters, see tests/tests/ik_opw.rs) vs the numerical solver, and
-//! calibrated IK (source Fig. 6); the UR5's generated UR-type (three-parallel) IK.
+//! calibrated IK (source Fig. 6); the UR5's generated UR-type (three-parallel) IK; the general
+//! 6R's generated elimination vs the numerical multi-start.
 //!
 //! `cargo bench -p ta40-tests --bench ik -- --warm-up-time 1 --measurement-time 3`
+//! (the general 6R alone: `cargo bench -p ta40-tests --bench ik -- general`)
 //!
 //! Every variant runs over the same 64 seeded random reachable poses (FK of configurations
 //! inside the limits) in turn; inputs and outputs go through `black_box`. Before timing, the
@@ -416,11 +418,69 @@ fn cpu_time_report(_: &mut Criterion) {
     }
 }
 
+/// 64 seeded poses of urdf/skew_tilted.urdf (general 6R) inside its limits, checked: every
+/// solution of the generated elimination reproduces the pose, and the configuration is found.
+fn general_cases() -> Vec<Isometry3<f64>> {
+    use ta40_tests::models::SkewTilted;
+    let mut r = Rng::new(0x5eed_0008);
+    (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(SkewTilted::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                *v = lo + (hi - lo) * r.unit();
+            }
+            let x = SkewTilted::fk(&q);
+            let sols = SkewTilted::ik_all(&x, None);
+            assert!(sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| {
+                let d = (a - b).rem_euclid(2.0 * PI);
+                d.min(2.0 * PI - d) < 1e-8
+            })));
+            for s in sols.iter() {
+                let f = SkewTilted::fk(s);
+                assert!((f.translation.vector - x.translation.vector).norm() < 1e-10);
+                assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
+            }
+            x
+        })
+        .collect()
+}
+
+/// The general 6R: the generated complete elimination (`ik::general6r`) vs the numerical
+/// 64-start multi-start (`ik::solve_all`, its answer before), the same poses in the same run.
+fn bench_general(c: &mut Criterion) {
+    use ta40_tests::models::SkewTilted;
+    let poses = general_cases();
+    let opts = IkOptions::default();
+    let mut g = c.benchmark_group("general_6r_ik");
+    g.bench_function("elimination_all_solutions", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(SkewTilted::ik_all(black_box(&poses[i]), None))
+        })
+    });
+    g.bench_function("multistart_64_starts", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(ik::solve_all::<SkewTilted>(
+                black_box(&poses[i]),
+                &opts,
+                64,
+                None,
+            ))
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench_ik,
     bench_ur5,
     bench_families,
+    bench_general,
     cpu_time_report
 );
 criterion_main!(benches);

@@ -5,7 +5,7 @@
 
 use super::fit::{basis, eval2, fit2, point_dir, rz, EQ};
 use super::General6r;
-use nalgebra::{Complex, Matrix4, SMatrix, SVector, Vector3};
+use nalgebra::{Complex, Matrix4, SMatrix, SVector, Schur, Vector3, SVD};
 
 /// `(1, sin ψ, cos ψ)·(1 + x²)` with `x = tan(ψ/2)`: `(1 + x², 2x, 1 − x²)`, as coefficients of
 /// `x⁰, x¹, x²` per basis function.
@@ -26,9 +26,10 @@ pub(super) struct Eliminated {
     /// The left-hand side with the right-hand side's constant moved over: `P'(ψ3, ψ4, ψ5)`,
     /// trilinear coefficients (`fit::fit3` layout).
     pub p: [[f64; 27]; EQ],
-    /// `Q`: the right-hand side's coefficients of the 8 non-constant monomials of θ1, θ2
-    /// (`3a + b − 1` for basis indices a of θ1, b of θ2).
-    pub q: SMatrix<f64, EQ, 8>,
+    /// The SVD of `Q`, the right-hand side's coefficients of the 8 non-constant monomials of
+    /// θ1, θ2 (column `3a + b − 1` for basis indices a of θ1, b of θ2): the least-squares θ1,
+    /// θ2 of every root.
+    pub q_svd: SVD<f64, nalgebra::Const<EQ>, nalgebra::Const<8>>,
     /// `N·P'`: 6 equations, rows of the left null space of `Q` times `P'`.
     pub np: [[f64; 27]; 6],
     /// The target in DH frames, `M = B⁻¹·X·T_tool⁻¹`.
@@ -72,7 +73,12 @@ pub(super) fn eliminate(g: &General6r, m: &Matrix4<f64>) -> Eliminated {
             *v = (0..EQ).map(|e| u[(e, col)] * p[e][k]).sum();
         }
     }
-    Eliminated { p, q, np, m: *m }
+    Eliminated {
+        p,
+        q_svd: q.svd(true, true),
+        np,
+        m: *m,
+    }
 }
 
 /// The 12×12 matrix of the 6 equations and the 6 multiplied by `x4`, in the monomials
@@ -152,64 +158,87 @@ fn rcond(m: &M12) -> f64 {
     }
 }
 
-/// The (nearly) real roots of `det Σ(x3) = 0` as values of ψ3 (step 4), at most 24.
-///
-/// `Σ(x) = Σ0 + Σ1 x + Σ2 x²` is linearised as `y·[v; y v] = [0 I; −A2⁻¹A0 −A2⁻¹A1]·[v; y v]`
-/// in the variable whose leading coefficient `A2` is best conditioned: `y = x3` (A2 = Σ2),
-/// `y = 1/x3` (A2 = Σ0; a root at ψ3 = π is y = 0), or the Möbius shift
-/// `x3 = (y + t)/(1 − t y)` (ψ3 = 2 atan y + 2 atan t) when both are nearly singular. The
-/// eigenvalues are nalgebra's `complex_eigenvalues` (real Schur form).
-pub(super) fn psi3_roots(e: &Eliminated, out: &mut Vec<f64>) {
-    let [s0, s1, s2] = sigma_coefficients(e);
-    // (A0, A1, A2) and the map from y to ψ3 of each choice.
-    let t = (0.61f64 / 2.0).tan();
-    let mobius = {
-        // Σ(x)(1 − t y)² with x = (y + t)/(1 − t y).
-        let a0 = s0 + s1 * t + s2 * (t * t);
-        let a1 = s0 * (-2.0 * t) + s1 * (1.0 - t * t) + s2 * (2.0 * t);
-        let a2 = s0 * (t * t) - s1 * t + s2;
-        (a0, a1, a2)
-    };
-    let choices = [(s0, s1, s2), (s2, s1, s0), mobius];
-    let conds = [rcond(&s2), rcond(&s0), rcond(&choices[2].2)];
-    let (best, &rc) = conds
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .expect("three choices");
-    if !(rc > MIN_RCOND) {
-        return;
+/// A leading coefficient this well conditioned is used without looking at the others.
+const GOOD_RCOND: f64 = 1e-6;
+/// Total QR iterations allowed to nalgebra's real Schur form of the 24×24 companion (a few per
+/// eigenvalue converge; without a limit a matrix it cannot deflate would loop forever).
+const SCHUR_ITERATIONS: usize = 3000;
+
+/// The eigenvalues `y` of `A0 + A1 y + A2 y²` by its companion matrix; `None` when `A2` cannot
+/// be inverted or the Schur iteration does not converge. `y = s·z` with
+/// `s = √(‖A0‖/‖A2‖)` first (the scaling of Fan, Lin & Van Dooren 2004: both end
+/// coefficients of equal norm, which keeps the companion's entries balanced).
+fn companion_roots(a0: &M12, a1: &M12, a2: &M12) -> Option<SVector<Complex<f64>, 24>> {
+    let (n0, n2) = (a0.norm(), a2.norm());
+    if !(n0 > 0.0 && n2 > 0.0) {
+        return None;
     }
-    let (a0, a1, a2) = &choices[best];
-    let lu = a2.lu();
-    let (Some(b0), Some(b1)) = (lu.solve(a0), lu.solve(a1)) else {
-        return;
-    };
+    let sc = (n0 / n2).sqrt();
+    let lu = (a2 * (sc * sc)).lu();
+    let b0 = lu.solve(a0)?;
+    let b1 = lu.solve(&(a1 * sc))?;
+    if !(b0.iter().chain(b1.iter()).all(|v| v.is_finite())) {
+        return None;
+    }
     let mut c = SMatrix::<f64, 24, 24>::zeros();
     c.fixed_view_mut::<12, 12>(0, 12)
         .copy_from(&M12::identity());
     c.fixed_view_mut::<12, 12>(12, 0).copy_from(&(-b0));
     c.fixed_view_mut::<12, 12>(12, 12).copy_from(&(-b1));
-    let ev: SVector<Complex<f64>, 24> = c.complex_eigenvalues();
-    for l in ev.iter() {
-        if !(l.re.is_finite() && l.im.is_finite()) || l.im.abs() > REAL_TOL * (1.0 + l.norm()) {
+    let schur = Schur::try_new(c, f64::EPSILON, SCHUR_ITERATIONS)?;
+    Some(schur.complex_eigenvalues() * Complex::new(sc, 0.0))
+}
+
+/// The (nearly) real roots of `det Σ(x3) = 0` as values of ψ3 (step 4), at most 24.
+///
+/// `Σ(x) = Σ0 + Σ1 x + Σ2 x²` is linearised as `y·[v; y v] = [0 I; −A2⁻¹A0 −A2⁻¹A1]·[v; y v]`
+/// in a variable whose leading coefficient `A2` is well conditioned: `y = x3` (A2 = Σ2),
+/// `y = 1/x3` (A2 = Σ0; a root at ψ3 = π is y = 0), or the Möbius shift
+/// `x3 = (y + t)/(1 − t y)` (ψ3 = 2 atan y + 2 atan t) — the best conditioned first, the next
+/// if the eigenvalue iteration fails. The eigenvalues are those of nalgebra's real Schur form.
+pub(super) fn psi3_roots(e: &Eliminated, out: &mut Vec<f64>) {
+    let [s0, s1, s2] = sigma_coefficients(e);
+    let t = (0.61f64 / 2.0).tan();
+    // Σ(x)(1 − t y)² with x = (y + t)/(1 − t y).
+    let mobius = (
+        s0 + s1 * t + s2 * (t * t),
+        s0 * (-2.0 * t) + s1 * (1.0 - t * t) + s2 * (2.0 * t),
+        s0 * (t * t) - s1 * t + s2,
+    );
+    let choices = [(s0, s1, s2), (s2, s1, s0), mobius];
+    let mut order = [(rcond(&s2), 0usize), (0.0, 1), (0.0, 2)];
+    if order[0].0 < GOOD_RCOND {
+        order[1].0 = rcond(&s0);
+        order[2].0 = rcond(&choices[2].2);
+        order.sort_by(|a, b| b.0.total_cmp(&a.0));
+    }
+    for &(rc, best) in &order {
+        if !(rc > MIN_RCOND) {
             continue;
         }
-        let y = l.re;
-        let psi = match best {
-            0 => 2.0 * y.atan(),
-            1 => 2.0 * 1.0f64.atan2(y),
-            _ => 2.0 * y.atan() + 2.0 * t.atan(),
+        let (a0, a1, a2) = &choices[best];
+        let Some(ev) = companion_roots(a0, a1, a2) else {
+            continue;
         };
-        out.push(psi);
+        for l in ev.iter() {
+            if !(l.re.is_finite() && l.im.is_finite()) || l.im.abs() > REAL_TOL * (1.0 + l.norm()) {
+                continue;
+            }
+            let y = l.re;
+            out.push(match best {
+                0 => 2.0 * y.atan(),
+                1 => 2.0 * 1.0f64.atan2(y),
+                _ => 2.0 * y.atan() + 2.0 * t.atan(),
+            });
+        }
+        return;
     }
 }
 
 /// The right-hand side's θ1, θ2 monomials are read back by least squares (step 5).
 pub(super) fn theta12(e: &Eliminated, b: &[f64; EQ]) -> Option<(f64, f64)> {
-    let svd = e.q.svd(true, true);
     let rhs = SVector::<f64, EQ>::from_column_slice(b);
-    let v = svd.solve(&rhs, 1e-12).ok()?;
+    let v = e.q_svd.solve(&rhs, 1e-12).ok()?;
     // Basis index 3a + b − 1: s2 = 1 − 1, c2 = 2 − 1, s1 = 3 − 1, c1 = 6 − 1.
     let (s1, c1, s2, c2) = (v[2], v[5], v[0], v[1]);
     Some((s1.atan2(c1), s2.atan2(c2)))
