@@ -345,8 +345,10 @@ fn cpu_time_report(_: &mut Criterion) {
     let (ur5_qs, ur5_poses) = ur5_cases();
     let ws = family_cases::<WristStart>(0x5eed_0006);
     let ow = family_cases::<OffsetWrist6>(0x5eed_0007);
+    let gen = general_cases();
+    let opts = IkOptions::default();
     let reps = 200_000;
-    let rows: [(&str, Option<f64>); 8] = [
+    let rows: [(&str, Option<f64>); 10] = [
         (
             "analytic_all_solutions",
             cpu_per_call(reps, |i| {
@@ -378,6 +380,26 @@ fn cpu_time_report(_: &mut Criterion) {
             "offset-wrist 1D search, all",
             cpu_per_call(reps / 100, |i| {
                 black_box(OffsetWrist6::ik_all(black_box(&ow[i % N]), None));
+            }),
+        ),
+        (
+            "general 6R elimination, all",
+            cpu_per_call(reps / 200, |i| {
+                black_box(ta40_tests::models::SkewTilted::ik_all(
+                    black_box(&gen[i % N]),
+                    None,
+                ));
+            }),
+        ),
+        (
+            "general 6R multi-start, 64 starts",
+            cpu_per_call(reps / 2000, |i| {
+                black_box(ik::solve_all::<ta40_tests::models::SkewTilted>(
+                    black_box(&gen[i % N]),
+                    &opts,
+                    64,
+                    None,
+                ));
             }),
         ),
         (
