@@ -37,7 +37,7 @@ pub(super) fn angles(g: &General6r, e: &Eliminated, psi3: f64) -> Option<[f64; 6
     let k = svd.singular_values.imin();
     let v: Vec<f64> = vt.row(k).iter().copied().collect();
     // Monomial x4^i x5^j at 3i + j (i ≤ 3, j ≤ 2).
-    let psi4 = ratio_angle(&v, (0..9).map(|m| m), 3);
+    let psi4 = ratio_angle(&v, 0..9, 3);
     let psi5 = ratio_angle(&v, (0..4).flat_map(|i| [3 * i, 3 * i + 1]), 1);
     let b = eval3(&e.p, psi3, psi4, psi5);
     let (t1, t2) = theta12(e, &b)?;

@@ -213,7 +213,7 @@ pub(super) fn psi3_roots(e: &Eliminated, out: &mut Vec<f64>) {
         order.sort_by(|a, b| b.0.total_cmp(&a.0));
     }
     for &(rc, best) in &order {
-        if !(rc > MIN_RCOND) {
+        if rc.is_nan() || rc <= MIN_RCOND {
             continue;
         }
         let (a0, a1, a2) = &choices[best];
