@@ -216,7 +216,7 @@ mod tests {
         assert!(!s.push_unique([1.0, 1e-12], 1e-9));
         s.sort_by_distance(&[0.0, 0.0]);
         assert_eq!(s.as_slice(), &[[1.0, 0.0], [3.0, 0.0]]);
-        for _ in 0..10 {
+        for _ in 0..MAX_SOLUTIONS + 2 {
             s.push([0.0; 2]);
         }
         assert_eq!(s.len(), MAX_SOLUTIONS);
