@@ -53,14 +53,6 @@ pub fn pose_from_columns(x: [f64; 3], y: [f64; 3], z: [f64; 3], p: [f64; 3]) -> 
     Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), r)
 }
 
-/// `(sin x, cos x)` with one shared argument reduction (musl's `sincos` via `libm`): the
-/// generated FK calls it once per revolute joint. `f64::sin_cos` makes two separate libm calls;
-/// this is about 1.7× faster and equally accurate (< 1 ulp).
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
-}
-
 #[cfg(test)]
 mod tests {
     use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -86,17 +78,6 @@ mod tests {
                 assert!((g.coords - w.coords).norm() < 1e-15, "{a:?} {angle}");
                 assert_eq!(got.translation.vector, Vector3::new(1.0, 2.0, 3.0));
             }
-        }
-    }
-
-    #[test]
-    fn sin_cos_agrees_with_std() {
-        for x in [0.0, 0.5, -2.0, 3.0, 1e-9, 100.0] {
-            let (s, c) = super::sin_cos(x);
-            assert!(
-                (s - x.sin()).abs() <= 2e-16 && (c - x.cos()).abs() <= 2e-16,
-                "{x}"
-            );
         }
     }
 }

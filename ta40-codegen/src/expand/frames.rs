@@ -93,20 +93,14 @@ impl SymFrame {
 
     /// `self · A_i(q_i)` (Eq. 2.3.2), `q` naming the local that holds q_i; a row with a
     /// constant `K_i` ([`DhJoint::post`], a snapped nearly parallel pair) ends with `· K_i`.
+    /// A revolute row's `c{index+1}`, `s{index+1}` are bound by [`q_lets`].
     pub fn dh_step(&self, e: &mut Emitter, j: &DhJoint, q: &str, index: usize) -> SymFrame {
         let (c, s) = match j.kind {
-            JointKind::Revolute => {
-                let (sn, cn) = (format!("s{}", index + 1), format!("c{}", index + 1));
-                let (si, ci, qi) = (ident(&sn), ident(&cn), ident(q));
-                let arg = if j.theta == 0.0 {
-                    quote!(#qi)
-                } else {
-                    let t = lit(j.theta);
-                    quote!((#qi + #t))
-                };
-                e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
-                (Lin::var(&cn), Lin::var(&sn))
-            }
+            // Bound by `q_lets` (all joints' sines and cosines in one call).
+            JointKind::Revolute => (
+                Lin::var(&format!("c{}", index + 1)),
+                Lin::var(&format!("s{}", index + 1)),
+            ),
             JointKind::Prismatic => {
                 let (c, s) = exact_cos_sin(j.theta);
                 (Lin::constant(c), Lin::constant(s))
@@ -174,7 +168,10 @@ pub struct ChainCode {
 }
 
 /// Binds row r's value to `q{r+1}`: an independent row reads the next entry of `q` (the
-/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads.
+/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads. Then
+/// binds `s{r+1}`, `c{r+1}` = sin, cos of every revolute row's angle `q{r+1} + θ⁰_r` with one
+/// `sin_cos_array` call (bit for bit `libm::sincos`, four angles per AVX2 register): the six
+/// evaluations overlap instead of each waiting in the chain.
 pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
     let mut next = 0usize;
     for (r, j) in model.joints.iter().enumerate() {
@@ -191,6 +188,26 @@ pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
             let (mul, off) = (lit(m.multiplier), lit(m.offset));
             e.push(quote!(let #qi: f64 = #mul * #ql + #off;));
         }
+    }
+    let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
+    for (r, j) in model.joints.iter().enumerate() {
+        if j.kind == JointKind::Revolute {
+            let qi = ident(&format!("q{}", r + 1));
+            sines.push(ident(&format!("s{}", r + 1)));
+            cosines.push(ident(&format!("c{}", r + 1)));
+            args.push(if j.theta == 0.0 {
+                quote!(#qi)
+            } else {
+                let t = lit(j.theta);
+                quote!(#qi + #t)
+            });
+        }
+    }
+    if !args.is_empty() {
+        e.push(quote!(
+            let ([#(#sines),*], [#(#cosines),*]) =
+                ::ta40_model::__private::sin_cos_array([#(#args),*]);
+        ));
     }
 }
 
