@@ -24,7 +24,6 @@ pub mod ik;
 mod joint;
 mod pose;
 mod robot;
-mod sincos;
 pub mod spatial;
 
 pub use error_model::ErrorModel;
@@ -46,10 +45,7 @@ pub mod __private {
     pub use crate::ik::reversed::solve_search1d as search1d_reversed_solve;
     pub use crate::ik::search1d::solve as search1d_solve;
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
-    pub use crate::pose::pose_from_columns;
-    #[cfg(target_arch = "x86_64")]
-    pub use crate::sincos::{has_avx2, sin_cos_array_avx2};
-    pub use crate::sincos::{sin_cos_array, sin_cos_array_libm};
+    pub use crate::pose::{pose_from_columns, sin_cos};
     pub use ta40_core::exp_and_left_jacobian;
     pub use ta40_core::ik_family::{Search1dParams, ThreeParallelParams};
     pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};

@@ -45,6 +45,8 @@ pub trait Robot: 'static {
     fn urdf_frames() -> &'static [UrdfFrame];
     /// Tool pose in the world (Eq. 2.3.1 with B and T_tool).
     fn fk(q: &Self::Joints) -> Isometry3<f64>;
+    /// The same tool pose as the homogeneous matrix `[R p; 0 1]` (no quaternion conversion).
+    fn fk_matrix(q: &Self::Joints) -> nalgebra::Matrix4<f64>;
     /// World poses of all DH frames 0…n (frame 0 = B).
     fn frames(q: &Self::Joints) -> Self::Frames;
 }

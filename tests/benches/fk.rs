@@ -1,5 +1,6 @@
-//! TA-40 forward kinematics: the generated straight-line `Ta40::fk` vs a plain runtime DH loop
-//! over the same table (nalgebra isometries) vs the `k` crate on the same URDF.
+//! TA-40 forward kinematics: the generated straight-line `Ta40::fk` (and `Ta40::fk_matrix`, the
+//! same pose as a homogeneous matrix, no quaternion) vs a plain runtime DH loop over the same
+//! table (nalgebra isometries) vs the `k` crate on the same URDF.
 //!
 //! `cargo bench -p ta40-tests --bench fk -- --warm-up-time 1 --measurement-time 3`
 //!
@@ -61,6 +62,9 @@ fn check(kc: &KChain, qs: &[[f64; 6]]) {
                 ta40_model::nalgebra::Quaternion::new(kq.w, kq.i, kq.j, kq.k),
             ),
         );
+        let m = Ta40::fk_matrix(q);
+        let dm = (m - g.to_homogeneous()).abs().max();
+        assert!(dm < 1e-14, "fk_matrix differs from fk at {q:?}: {dm:e}");
         for (what, other) in [("runtime DH loop", r), ("k", k_as_ours)] {
             let dp = (g.translation.vector - other.translation.vector).norm();
             let dr = g.rotation.angle_to(&other.rotation);
@@ -85,6 +89,13 @@ fn bench_fk(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % N_Q;
             black_box(Ta40::fk(black_box(&qs[i])))
+        })
+    });
+    g.bench_function("generated_matrix", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N_Q;
+            black_box(Ta40::fk_matrix(black_box(&qs[i])))
         })
     });
     g.bench_function("generated_pinocchio_inputs", |b| {

@@ -1,6 +1,7 @@
 //! For every description: generated `fk` = the independent oracle (the URDF's own chain, or the
 //! YAML's DH product) = a plain runtime DH product over the emitted table, at 1,000 seeded random
-//! configurations inside the limits, to 1e-12 m and 1e-12 rad.
+//! configurations inside the limits, to 1e-12 m and 1e-12 rad; `fk_matrix` (the same pose as a
+//! homogeneous matrix) = the oracle too.
 
 use ta40_tests::compare::{assert_pose_eq, matrix};
 use ta40_tests::oracle::{dh::dh_product, Oracle};
@@ -17,6 +18,7 @@ fn check<M: Model>(checked: &mut Vec<&'static str>) {
         let q = sample::random_q::<M>(&mut rng);
         let q_s: &[f64] = q.as_ref();
         let generated = matrix(&M::fk(&q));
+        let generated_matrix = M::fk_matrix(&q);
         let from_file = oracle.fk(q_s);
         // The table walks one value per DH row (a `<mimic>` row follows its leader).
         let rows = ta40_model::row_values(M::row_joints(), q_s);
@@ -28,6 +30,19 @@ fn check<M: Model>(checked: &mut Vec<&'static str>) {
             TOL_M,
             TOL_RAD,
             &at("generated fk vs oracle"),
+        );
+        assert_pose_eq(
+            &generated_matrix,
+            &from_file,
+            TOL_M,
+            TOL_RAD,
+            &at("generated fk_matrix vs oracle"),
+        );
+        assert_eq!(
+            generated_matrix.fixed_view::<1, 4>(3, 0),
+            nalgebra::Matrix1x4::new(0.0, 0.0, 0.0, 1.0),
+            "{}",
+            at("fk_matrix's last row")
         );
         assert_pose_eq(
             &from_table,

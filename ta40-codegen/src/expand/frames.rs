@@ -93,14 +93,20 @@ impl SymFrame {
 
     /// `self · A_i(q_i)` (Eq. 2.3.2), `q` naming the local that holds q_i; a row with a
     /// constant `K_i` ([`DhJoint::post`], a snapped nearly parallel pair) ends with `· K_i`.
-    /// A revolute row's `c{index+1}`, `s{index+1}` are bound by [`q_lets`].
     pub fn dh_step(&self, e: &mut Emitter, j: &DhJoint, q: &str, index: usize) -> SymFrame {
         let (c, s) = match j.kind {
-            // Bound by `q_lets` (all joints' sines and cosines in one call).
-            JointKind::Revolute => (
-                Lin::var(&format!("c{}", index + 1)),
-                Lin::var(&format!("s{}", index + 1)),
-            ),
+            JointKind::Revolute => {
+                let (sn, cn) = (format!("s{}", index + 1), format!("c{}", index + 1));
+                let (si, ci, qi) = (ident(&sn), ident(&cn), ident(q));
+                let arg = if j.theta == 0.0 {
+                    quote!(#qi)
+                } else {
+                    let t = lit(j.theta);
+                    quote!((#qi + #t))
+                };
+                e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
+                (Lin::var(&cn), Lin::var(&sn))
+            }
             JointKind::Prismatic => {
                 let (c, s) = exact_cos_sin(j.theta);
                 (Lin::constant(c), Lin::constant(s))
@@ -150,6 +156,21 @@ impl SymFrame {
         let (x, y, z, p) = (col(x), col(y), col(z), col(&self.p));
         quote!(::ta40_model::__private::pose_from_columns(#x, #y, #z, #p))
     }
+
+    /// `::ta40_model::nalgebra::Matrix4::new(…)`: the homogeneous transform `[R p; 0 1]`.
+    pub fn to_homogeneous(&self) -> TokenStream {
+        let [x, y, z] = &self.cols;
+        let rows = (0..3).map(|i| {
+            let (a, b, c, d) = (
+                x[i].to_tokens(),
+                y[i].to_tokens(),
+                z[i].to_tokens(),
+                self.p[i].to_tokens(),
+            );
+            quote!(#a, #b, #c, #d,)
+        });
+        quote!(::ta40_model::nalgebra::Matrix4::new(#(#rows)* 0.0f64, 0.0f64, 0.0f64, 1.0f64))
+    }
 }
 
 /// An identifier at the call site.
@@ -168,10 +189,7 @@ pub struct ChainCode {
 }
 
 /// Binds row r's value to `q{r+1}`: an independent row reads the next entry of `q` (the
-/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads. Then
-/// binds `s{r+1}`, `c{r+1}` = sin, cos of every revolute row's angle `q{r+1} + θ⁰_r` with one
-/// `sin_cos_array` call (bit for bit `libm::sincos`, four angles per AVX2 register): the six
-/// evaluations overlap instead of each waiting in the chain.
+/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads.
 pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
     let mut next = 0usize;
     for (r, j) in model.joints.iter().enumerate() {
@@ -189,29 +207,10 @@ pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
             e.push(quote!(let #qi: f64 = #mul * #ql + #off;));
         }
     }
-    let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
-    for (r, j) in model.joints.iter().enumerate() {
-        if j.kind == JointKind::Revolute {
-            let qi = ident(&format!("q{}", r + 1));
-            sines.push(ident(&format!("s{}", r + 1)));
-            cosines.push(ident(&format!("c{}", r + 1)));
-            args.push(if j.theta == 0.0 {
-                quote!(#qi)
-            } else {
-                let t = lit(j.theta);
-                quote!(#qi + #t)
-            });
-        }
-    }
-    if !args.is_empty() {
-        e.push(quote!(
-            let ([#(#sines),*], [#(#cosines),*]) =
-                ::ta40_model::__private::sin_cos_array([#(#args),*]);
-        ));
-    }
 }
 
 /// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q` ([`q_lets`]).
+
 pub fn unroll(model: &crate::dh::DhModel, with_frames: bool) -> ChainCode {
     let mut e = Emitter::new("");
     q_lets(&mut e, model);

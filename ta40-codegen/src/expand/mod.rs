@@ -114,6 +114,7 @@ pub fn expand_robot(
     let fk = unroll(m, false);
     let fk_stmts = &fk.emitter.stmts;
     let fk_out = fk.tool.to_isometry();
+    let fk_hom = fk.tool.to_homogeneous();
 
     let fr = unroll(m, true);
     let fr_stmts = &fr.emitter.stmts;
@@ -170,6 +171,17 @@ pub fn expand_robot(
                 #fk_out
             }
 
+            /// The tool pose of [`Self::fk`] as the homogeneous matrix `[R p; 0 1]`: the same
+            /// straight-line chain, without the rotation-matrix-to-quaternion conversion (a
+            /// rotation matrix and a translation, what Pinocchio's `forwardKinematics` stores
+            /// per joint).
+            #[inline]
+            #[allow(unused_variables, clippy::all)]
+            pub fn fk_matrix(q: &[f64; #n]) -> ::ta40_model::nalgebra::Matrix4<f64> {
+                #(#fk_stmts)*
+                #fk_hom
+            }
+
             /// World poses of DH frames 0…n (frame 0 = B), unrolled.
             #[inline]
             #[allow(unused_variables, clippy::all)]
@@ -217,6 +229,10 @@ pub fn expand_robot(
             #[inline]
             fn fk(q: &[f64; #n]) -> ::ta40_model::nalgebra::Isometry3<f64> {
                 #ident::fk(q)
+            }
+            #[inline]
+            fn fk_matrix(q: &[f64; #n]) -> ::ta40_model::nalgebra::Matrix4<f64> {
+                #ident::fk_matrix(q)
             }
             #[inline]
             fn frames(q: &[f64; #n]) -> Self::Frames {
