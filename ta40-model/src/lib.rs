@@ -24,6 +24,7 @@ pub mod ik;
 mod joint;
 mod pose;
 mod robot;
+mod sincos;
 pub mod spatial;
 
 pub use error_model::ErrorModel;
@@ -46,6 +47,8 @@ pub mod __private {
     pub use crate::ik::search1d::solve as search1d_solve;
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
     pub use crate::pose::{pose_from_columns, sin_cos};
+    #[cfg(target_arch = "x86_64")]
+    pub use crate::sincos::{has_avx2_fma, sin_cos_array_fma};
     pub use ta40_core::exp_and_left_jacobian;
     pub use ta40_core::ik_family::{Search1dParams, ThreeParallelParams};
     pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};

@@ -104,7 +104,9 @@ impl SymFrame {
                     let t = lit(j.theta);
                     quote!((#qi + #t))
                 };
-                e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
+                if !e.batch_sincos {
+                    e.push(quote!(let (#si, #ci) = ::ta40_model::__private::sin_cos(#arg);));
+                }
                 (Lin::var(&cn), Lin::var(&sn))
             }
             JointKind::Prismatic => {
@@ -189,7 +191,9 @@ pub struct ChainCode {
 }
 
 /// Binds row r's value to `q{r+1}`: an independent row reads the next entry of `q` (the
-/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads.
+/// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads. With
+/// [`Emitter::batch_sincos`], then binds `s{r+1}`, `c{r+1}` of every revolute row with one
+/// `sin_cos_array_fma` call (four angles per AVX2 register, within 1 ulp of `libm::sincos`).
 pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
     let mut next = 0usize;
     for (r, j) in model.joints.iter().enumerate() {
@@ -207,12 +211,35 @@ pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
             e.push(quote!(let #qi: f64 = #mul * #ql + #off;));
         }
     }
+    if e.batch_sincos {
+        let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
+        for (r, j) in model.joints.iter().enumerate() {
+            if j.kind == JointKind::Revolute {
+                let qi = ident(&format!("q{}", r + 1));
+                sines.push(ident(&format!("s{}", r + 1)));
+                cosines.push(ident(&format!("c{}", r + 1)));
+                args.push(if j.theta == 0.0 {
+                    quote!(#qi)
+                } else {
+                    let t = lit(j.theta);
+                    quote!(#qi + #t)
+                });
+            }
+        }
+        if !args.is_empty() {
+            e.push(quote!(
+                let ([#(#sines),*], [#(#cosines),*]) =
+                    ::ta40_model::__private::sin_cos_array_fma([#(#args),*]);
+            ));
+        }
+    }
 }
 
-/// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q` ([`q_lets`]).
-
-pub fn unroll(model: &crate::dh::DhModel, with_frames: bool) -> ChainCode {
+/// Unrolls `B·A_1⋯A_n·T_tool`; joint values are read from `q` ([`q_lets`]); `batch_sincos`
+/// as [`Emitter::batch_sincos`].
+pub fn unroll(model: &crate::dh::DhModel, with_frames: bool, batch_sincos: bool) -> ChainCode {
     let mut e = Emitter::new("");
+    e.batch_sincos = batch_sincos;
     q_lets(&mut e, model);
     let mut f = SymFrame::constant(&model.base);
     let mut frames = vec![f.clone()];

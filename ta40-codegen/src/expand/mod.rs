@@ -111,12 +111,26 @@ pub fn expand_robot(
         ));
     }
 
-    let fk = unroll(m, false);
+    let fk = unroll(m, false, false);
     let fk_stmts = &fk.emitter.stmts;
     let fk_out = fk.tool.to_isometry();
     let fk_hom = fk.tool.to_homogeneous();
+    let fast = unroll(m, false, true);
+    let fast_stmts = &fast.emitter.stmts;
+    let fast_fk = fast_copy(
+        quote!(::ta40_model::nalgebra::Isometry3<f64>),
+        n,
+        fast_stmts,
+        &fast.tool.to_isometry(),
+    );
+    let fast_hom = fast_copy(
+        quote!(::ta40_model::nalgebra::Matrix4<f64>),
+        n,
+        fast_stmts,
+        &fast.tool.to_homogeneous(),
+    );
 
-    let fr = unroll(m, true);
+    let fr = unroll(m, true, false);
     let fr_stmts = &fr.emitter.stmts;
     let fr_out = fr.frames.iter().map(|f| f.to_isometry());
 
@@ -164,9 +178,13 @@ pub fn expand_robot(
             pub const TOOL: ::ta40_model::nalgebra::Isometry3<f64> = #tool;
 
             /// Tool pose in the world, `B·A_1(q_1)⋯A_n(q_n)·T_tool` (Eq. 2.3.1), unrolled.
+            ///
+            /// On a CPU with AVX2 and FMA the joints' sines and cosines come from one
+            /// `sin_cos_array_fma` call (within 1 ulp of `libm::sincos`), else from `libm`.
             #[inline]
             #[allow(unused_variables, clippy::all)]
             pub fn fk(q: &[f64; #n]) -> ::ta40_model::nalgebra::Isometry3<f64> {
+                #fast_fk
                 #(#fk_stmts)*
                 #fk_out
             }
@@ -178,6 +196,7 @@ pub fn expand_robot(
             #[inline]
             #[allow(unused_variables, clippy::all)]
             pub fn fk_matrix(q: &[f64; #n]) -> ::ta40_model::nalgebra::Matrix4<f64> {
+                #fast_hom
                 #(#fk_stmts)*
                 #fk_hom
             }
@@ -237,6 +256,28 @@ pub fn expand_robot(
             #[inline]
             fn frames(q: &[f64; #n]) -> Self::Frames {
                 #ident::frames(q)
+            }
+        }
+    }
+}
+
+/// The AVX2 + FMA copy of an FK body, run when the CPU has both: the same chain, all sines and
+/// cosines from one `sin_cos_array_fma` call at the start. The body is compiled inside a
+/// `#[target_feature]` function so that call inlines and its results stay in registers (a
+/// plain call to it was slower than six `libm` calls: the FK is latency-bound).
+fn fast_copy(ret: TokenStream, n: usize, stmts: &[TokenStream], out: &TokenStream) -> TokenStream {
+    quote! {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2,fma")]
+            #[allow(unused_variables, clippy::all)]
+            unsafe fn fast(q: &[f64; #n]) -> #ret {
+                #(#stmts)*
+                #out
+            }
+            if ::ta40_model::__private::has_avx2_fma() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { fast(q) };
             }
         }
     }

@@ -152,6 +152,9 @@ pub fn lit(v: f64) -> proc_macro2::Literal {
 pub struct Emitter {
     /// The statements emitted so far.
     pub stmts: Vec<TokenStream>,
+    /// Bind all revolute rows' sines and cosines with one `sin_cos_array_fma` call in
+    /// `q_lets` (the AVX2 + FMA copy of the FK) instead of one `sin_cos` per row in `dh_step`.
+    pub batch_sincos: bool,
     counter: usize,
     prefix: String,
 }
@@ -161,6 +164,7 @@ impl Emitter {
     pub fn new(prefix: &str) -> Self {
         Emitter {
             stmts: Vec::new(),
+            batch_sincos: false,
             counter: 0,
             prefix: prefix.to_owned(),
         }
