@@ -74,7 +74,9 @@ mod avx2 {
     // musl's constants (src/math/__rem_pio2.c, __sin.c, __cos.c), as the `libm` crate has them.
     /// 1.5·2⁵²: adding and subtracting it rounds to an integer (round to nearest).
     const TO_INT: f64 = 6755399441055744.0;
-    const INV_PIO2: f64 = 6.36619772367581382433e-01;
+    /// 2/π rounded to nearest (musl's `invpio2`, 0x3FE45F306DC9C883).
+    const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
+    const _: () = assert!(INV_PIO2.to_bits() == 0x3FE4_5F30_6DC9_C883);
     /// The first 33 bits of π/2 (n·PIO2_1 is exact for |n| < 2²⁰) and the rest.
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_1T: f64 = 6.07710050650619224932e-11;
