@@ -69,6 +69,48 @@ struct WristStart;
 #[robot(dh = "tests/ik_wrist_start_orthogonal.dh.yaml")]
 struct WristStartOrthogonal;
 
+/// Synthetic arms of the special families without a dedicated solver (tests/ik_fam_*.dh.yaml;
+/// ik/fam_general6r.rs).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par12.dh.yaml")]
+struct FamPar12;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par34.dh.yaml")]
+struct FamPar34;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_meet56.dh.yaml")]
+struct FamMeet56;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_meet12.dh.yaml")]
+struct FamMeet12;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par123.dh.yaml")]
+struct FamPar123;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par234.dh.yaml")]
+struct FamPar234;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par23.dh.yaml")]
+struct FamPar23;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par45.dh.yaml")]
+struct FamPar45;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_meet34.dh.yaml")]
+struct FamMeet34;
+
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_fam_par345.dh.yaml")]
+struct FamPar345;
+
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
 
@@ -160,6 +202,7 @@ mod calibrated;
 mod completeness;
 mod continuum;
 mod families;
+mod fam_general6r;
 mod general;
 mod general6r;
 mod numerical;

@@ -31,7 +31,7 @@ mod fit;
 
 use super::jacobian::{geometric_jacobian, Jacobian};
 use super::solutions::{wrap_into_limits, Solutions};
-use crate::{JointKind, JointSpec, Robot};
+use crate::{DhRow, JointKind, JointSpec, Robot};
 use core::f64::consts::{PI, TAU};
 use nalgebra::{Isometry3, Matrix4, Vector3};
 
@@ -53,6 +53,9 @@ pub enum Unsupported {
     NotSix,
     /// A prismatic joint or a coupled (`<mimic>`) row.
     NotRevolute,
+    /// The chain read backwards was asked for an arm with a residual row `K_i` (a nearly
+    /// parallel pair kept exact, `DhRow::post`), which the reversed DH table cannot carry.
+    ResidualRow,
 }
 
 impl core::fmt::Display for Unsupported {
@@ -64,6 +67,10 @@ impl core::fmt::Display for Unsupported {
             Unsupported::NotRevolute => {
                 f.write_str("the general-6R solver needs six independent revolute joints")
             }
+            Unsupported::ResidualRow => f.write_str(
+                "the chain read backwards needs a plain DH table (no residual K_i of a nearly \
+                 parallel pair)",
+            ),
         }
     }
 }
@@ -89,6 +96,10 @@ pub struct General6r {
     /// The left side's trilinear coefficients in ψ3, ψ4, ψ5 ([`fit::fit3`]).
     lhs: [[f64; 27]; fit::EQ],
     joints: &'static [JointSpec],
+    /// Whether the elimination runs on the chain read backwards ([`Self::reversed`]): `c`,
+    /// `theta0`, `base_inv`, `tool_inv` are then the reversed arm's, the target is inverted
+    /// and the joints mapped back (`q_k = −q′_{7−k}`) before the polish on the arm itself.
+    reversed: bool,
     /// The arm's tool pose and geometric Jacobian (the Newton steps and the FK check).
     jacobian: fn(&[f64; 6]) -> (Isometry3<f64>, Jacobian),
 }
@@ -105,17 +116,66 @@ impl core::fmt::Debug for General6r {
 impl General6r {
     /// The solver of `R`, with the target-free coefficients (27 evaluations of `T_3 T_4 T_5`).
     pub fn new<R: Robot<Joints = [f64; 6]>>() -> Result<Self, Unsupported> {
-        let rows = R::dh();
-        if R::DOF != 6 || rows.len() != 6 || R::row_joints().len() != 6 {
+        Self::build::<R>(false)
+    }
+
+    /// The solver of `R`'s chain read backwards (tool to base): the elimination runs on the
+    /// reversed DH table `A′_k = DH(θ′ = −θ_{7−k}, d′ = −d_{7−k}, a′ = −a_{6−k}, α′ = −α_{6−k})`
+    /// (`a_0 = α_0 = 0`; base `B′ = T_tool⁻¹·Tx(−a6)·Rx(−α6)`, tool `T′ = B⁻¹`: the derivation
+    /// of `ta40_model::ik::reversed`), for the inverted target; the joints are mapped back by
+    /// `q_k = −q′_{7−k}` and polished and checked on `R` itself. This moves the arm's special
+    /// pairs to the other end of the chain: a pair 1, 2 (θ1, θ2 on the right-hand side, where
+    /// it makes `Q` rank deficient) becomes the pair 5′, 6′.
+    pub fn reversed<R: Robot<Joints = [f64; 6]>>() -> Result<Self, Unsupported> {
+        Self::build::<R>(true)
+    }
+
+    fn build<R: Robot<Joints = [f64; 6]>>(reversed: bool) -> Result<Self, Unsupported> {
+        let fwd = R::dh();
+        if R::DOF != 6 || fwd.len() != 6 || R::row_joints().len() != 6 {
             return Err(Unsupported::NotSix);
         }
         let coupled = R::row_joints()
             .iter()
             .enumerate()
             .any(|(i, r)| r.joint != i || r.multiplier != 1.0 || r.offset != 0.0);
-        if coupled || rows.iter().any(|r| r.kind != JointKind::Revolute) {
+        if coupled || fwd.iter().any(|r| r.kind != JointKind::Revolute) {
             return Err(Unsupported::NotRevolute);
         }
+        if reversed && fwd.iter().any(|r| r.post.is_some()) {
+            return Err(Unsupported::ResidualRow);
+        }
+        let rows: [DhRow; 6] = core::array::from_fn(|k| {
+            if !reversed {
+                return fwd[k];
+            }
+            let orig = &fwd[5 - k];
+            let (a, alpha) = if k < 5 {
+                (-fwd[4 - k].a, -fwd[4 - k].alpha)
+            } else {
+                (0.0, 0.0)
+            };
+            DhRow {
+                kind: JointKind::Revolute,
+                theta: -orig.theta,
+                d: -orig.d,
+                a,
+                alpha,
+                post: None,
+            }
+        });
+        let (base_inv, tool_inv) = if reversed {
+            // B′⁻¹ = Rx(α6)·Tx(a6)·T_tool, T′⁻¹ = B.
+            let last = &fwd[5];
+            let k6 = crate::spatial::dh_matrix(0.0, 0.0, last.a, last.alpha);
+            let k6 = Isometry3::from_parts(
+                nalgebra::Translation3::new(k6[(0, 3)], k6[(1, 3)], k6[(2, 3)]),
+                nalgebra::UnitQuaternion::from_matrix(&k6.fixed_view::<3, 3>(0, 0).into_owned()),
+            );
+            (k6 * R::tool(), R::base())
+        } else {
+            (R::base().inverse(), R::tool().inverse())
+        };
         let c: [Matrix4<f64>; 6] = core::array::from_fn(|i| {
             let r = &rows[i];
             let a = crate::spatial::dh_matrix(0.0, r.d, r.a, r.alpha);
@@ -143,11 +203,12 @@ impl General6r {
             c6_inv: inv(&c[5]),
             theta0: core::array::from_fn(|i| rows[i].theta),
             delta: DELTA,
-            base_inv: R::base().inverse(),
-            tool_inv: R::tool().inverse(),
+            base_inv,
+            tool_inv,
             scale,
             lhs: [[0.0; 27]; fit::EQ],
             joints: R::joints(),
+            reversed,
             jacobian: geometric_jacobian::<R>,
         };
         g.lhs = fit::fit3(|a, b, cc| g.lhs_direct(a, b, cc));
@@ -166,9 +227,14 @@ impl General6r {
         fit::equations(&p, &l, self.scale)
     }
 
-    /// `M = B⁻¹·X·T_tool⁻¹` as a homogeneous matrix.
+    /// `M = B⁻¹·X·T_tool⁻¹` as a homogeneous matrix (of `X⁻¹` and the reversed arm's `B′`,
+    /// `T′` on the chain read backwards).
     fn dh_target(&self, target: &Isometry3<f64>) -> Matrix4<f64> {
-        (self.base_inv * target * self.tool_inv).to_homogeneous()
+        if self.reversed {
+            (self.base_inv * target.inverse() * self.tool_inv).to_homogeneous()
+        } else {
+            (self.base_inv * target * self.tool_inv).to_homogeneous()
+        }
     }
 
     /// The structure check of step 2: the largest difference, relative to the largest value,
@@ -219,7 +285,10 @@ impl General6r {
             let Some(th) = back::angles(self, &e, psi3) else {
                 continue;
             };
-            let q0: [f64; 6] = core::array::from_fn(|i| th[i] - self.theta0[i]);
+            let mut q0: [f64; 6] = core::array::from_fn(|i| th[i] - self.theta0[i]);
+            if self.reversed {
+                q0 = [-q0[5], -q0[4], -q0[3], -q0[2], -q0[1], -q0[0]];
+            }
             let Some(q) = back::polish(self, target, q0, tol, ROT_TOL) else {
                 continue;
             };
