@@ -307,12 +307,14 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
         IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
         IkFamily::NotSixR => Err(c.reason.clone()),
         IkFamily::General => general6r::solver(m),
-        f => search1d::solver(m).map_err(|e| {
-            format!(
-                "its IK family is {} ({}); no closed form is generated for it and {e}",
-                f.name(),
-                c.reason
-            )
+        f => search1d::solver(m).or_else(|e| {
+            general6r::special(m).map_err(|g| {
+                format!(
+                    "its IK family is {} ({}); no closed form is generated for it, {e}, and {g}",
+                    f.name(),
+                    c.reason
+                )
+            })
         }),
     };
     match solver {
