@@ -11,7 +11,7 @@
 use super::general::{run, Figures};
 use super::*;
 use ta40_model::ik::general6r::General6r;
-use ta40_model::ik::{AnalyticIk, IkFamily};
+use ta40_model::ik::{solve_all, AnalyticIk, IkFamily};
 use ta40_tests::oracle::{yaml::YamlDh, Oracle};
 
 fn oracle(file: &str) -> Oracle {
@@ -148,6 +148,61 @@ fn special_families_degenerate_directions() {
     // And the directions used do find them.
     assert!(found::<FamPar12>(true) >= 20);
     assert!(found::<FamMeet56>(false) >= 20);
+}
+
+/// Every distinct solution of the 64-start multi-start is among the generated ones (the share
+/// of the original configuration alone would not see a lost branch).
+fn superset<R: Robot<Joints = [f64; 6]> + AnalyticIk>(count: usize) -> (usize, usize) {
+    let opts = IkOptions::default();
+    let mut rng = Rng::new(73);
+    let (mut numeric, mut algebraic) = (0, 0);
+    for k in 0..count {
+        let x = R::fk(&random_q::<R>(&mut rng));
+        let a = R::ik_analytic(&x, None).expect("generated");
+        let m = solve_all::<R>(&x, &opts, 64, None);
+        numeric += m.len();
+        algebraic += a.len();
+        for s in m.iter() {
+            assert!(
+                a.iter().any(|t| joint_dist::<R>(s, t) < 1e-7),
+                "{} #{k}: multi-start solution {s:?} not among the {} generated ones",
+                R::NAME,
+                a.len()
+            );
+        }
+    }
+    println!(
+        "{}: superset over {count} poses: {numeric} multi-start solutions, {algebraic} generated",
+        R::NAME
+    );
+    (numeric, algebraic)
+}
+
+fn superset_all(count: usize) {
+    let r = [
+        superset::<FamPar12>(count),
+        superset::<FamPar23>(count),
+        superset::<FamPar34>(count),
+        superset::<FamPar45>(count),
+        superset::<FamMeet12>(count),
+        superset::<FamMeet34>(count),
+        superset::<FamMeet56>(count),
+        superset::<FamPar234>(count),
+        superset::<FamPar345>(count),
+    ];
+    assert!(r.iter().all(|&(n, a)| n > 0 && a >= n));
+}
+
+#[test]
+fn special_families_contain_the_multi_start_solutions() {
+    // Debug build: the multi-start costs ~0.1 s per call; 200 poses per arm in release below.
+    superset_all(3);
+}
+
+#[test]
+#[ignore = "200 poses per arm with the 64-start multi-start: run in release"]
+fn special_families_superset_200() {
+    superset_all(200);
 }
 
 fn both<R: Robot<Joints = [f64; 6]> + AnalyticIk>(file: &str, count: usize) {
