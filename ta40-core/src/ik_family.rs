@@ -17,13 +17,17 @@ pub enum IkFamily {
     /// Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR3/5/10/16 type; closed form, generated).
     ThreeParallelUr,
     /// Three consecutive parallel axes in another arrangement (closed form not yet generated; the
-    /// 1D search when axes 4, 5 or 2, 3 intersect).
+    /// 1D search when axes 4, 5 or 2, 3 intersect, else the general-6R elimination when the
+    /// parallel axes are 2–4 or 3–5 and no other pair is special; axes 1–3 or 4–6 parallel
+    /// degenerate the elimination and stay numerical).
     ThreeParallel,
     /// Two consecutive parallel axes (IK-Geo: a 1D search; generated when axes 4, 5 or 2, 3
-    /// intersect).
+    /// intersect, else, as the only special pair, the general-6R elimination — on the chain
+    /// read backwards for the pair 1, 2).
     TwoParallel,
     /// Two consecutive intersecting axes (IK-Geo: a 1D search; generated when the pair is 4, 5
-    /// or 2, 3).
+    /// or 2, 3, else, as the only special pair, the general-6R elimination — on the chain read
+    /// backwards for the pair 1, 2).
     TwoIntersecting,
     /// No special axes (IK-Geo would need a 2D search): generated as the complete algebraic
     /// solver, Raghavan–Roth elimination as Manocha & Canny (1994) compute it (a 24×24

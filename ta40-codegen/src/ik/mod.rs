@@ -13,7 +13,9 @@
 //! meeting) is solved as the reversed chain's Pieper problem ([`reversed`]); arms with axes 4
 //! and 5 (or, reversed, 2 and 3) intersecting and no closed form get the 1D-search solver
 //! ([`search1d`], IK-Geo's 1D search); the general 6R (no special consecutive axes) gets the
-//! complete Raghavan–Roth / Manocha–Canny elimination ([`general6r`]). Other descriptions get
+//! complete Raghavan–Roth / Manocha–Canny elimination ([`general6r`]), and so do the special
+//! families left without a solver when measured complete (`general6r::special`: on the arm's
+//! chain or on the chain read backwards; axes 1, 2, 3 parallel excluded). Other descriptions get
 //! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
