@@ -99,8 +99,12 @@ pub fn special(m: &DhModel) -> Result<(String, TokenStream), String> {
         ));
     }
     let pair = |k: usize| r.parallel[k] || r.meet[k];
-    let forward = !pair(0) && !(r.parallel[3] && r.parallel[4]);
-    let backward = !pair(4) && !(r.parallel[0] && r.parallel[1]);
+    let (first3, last3) = (
+        r.parallel[0] && r.parallel[1],
+        r.parallel[3] && r.parallel[4],
+    );
+    let forward = !(pair(0) || last3);
+    let backward = !(pair(4) || first3);
     let reversed = match (forward, backward) {
         (true, _) => false,
         (false, true) => true,

@@ -50,7 +50,7 @@ pub fn continuum_tangent<R: Robot>(q: &R::Joints) -> Option<R::Joints> {
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(b.1))?;
     let smax = svd.singular_values.max();
-    if !(smax > 0.0) || *smin > NULL_RELATIVE * smax {
+    if smax.is_nan() || smax <= 0.0 || *smin > NULL_RELATIVE * smax {
         return None;
     }
     let row = v_t.row(imin);
