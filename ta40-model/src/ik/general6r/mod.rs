@@ -21,6 +21,12 @@
 //!    orientation ([`back`]); Newton steps on the full FK and the FK check (spurious roots fail
 //!    it); duplicates removed, joint limits applied, nearest to the seed first.
 //!
+//! Special geometry: the equations keep their form, and the solver is also complete (measured,
+//! tests/tests/ik/fam_general6r.rs) on arms with one special pair or three parallel axes 2–4 /
+//! 3–5, except when axes 1, 2 are parallel or intersect (`Q` rank deficient) or axes 4, 5, 6
+//! are parallel (`det Σ ≡ 0`): both give no solution at all. [`General6r::reversed`] runs on
+//! the chain read backwards, which moves a special pair 1, 2 to 5′, 6′.
+//!
 //! Limits: two solutions whose ψ3 are nearly equal (close to a singular configuration, where
 //! two branches merge) share one null vector only approximately; the Newton steps recover
 //! both in most cases (tests/tests/ik/general.rs states the measured misses).
