@@ -13,7 +13,9 @@
 //! meeting) is solved as the reversed chain's Pieper problem ([`reversed`]); arms with axes 4
 //! and 5 (or, reversed, 2 and 3) intersecting and no closed form get the 1D-search solver
 //! ([`search1d`], IK-Geo's 1D search); the general 6R (no special consecutive axes) gets the
-//! complete Raghavan–Roth / Manocha–Canny elimination ([`general6r`]). Other descriptions get
+//! complete Raghavan–Roth / Manocha–Canny elimination ([`general6r`]), and so do the special
+//! families left without a solver when measured complete (`general6r::special`: on the arm's
+//! chain or on the chain read backwards; axes 1, 2, 3 parallel excluded). Other descriptions get
 //! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
@@ -307,12 +309,14 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
         IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
         IkFamily::NotSixR => Err(c.reason.clone()),
         IkFamily::General => general6r::solver(m),
-        f => search1d::solver(m).map_err(|e| {
-            format!(
-                "its IK family is {} ({}); no closed form is generated for it and {e}",
-                f.name(),
-                c.reason
-            )
+        f => search1d::solver(m).or_else(|e| {
+            general6r::special(m).map_err(|g| {
+                format!(
+                    "its IK family is {} ({}); no closed form is generated for it, {e}, and {g}",
+                    f.name(),
+                    c.reason
+                )
+            })
         }),
     };
     match solver {
