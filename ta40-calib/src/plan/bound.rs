@@ -114,9 +114,7 @@ pub fn test_pose_bound(
         }
         w.iter_mut().for_each(|v| *v /= sum);
     }
-    let mut b = best.expect("max_iterations ≥ 1");
-    b.iterations = b.iterations.max(1);
-    Ok(b)
+    best.ok_or_else(|| Error::invalid("max_iterations", "must be at least 1"))
 }
 
 /// `M(w) = Σ_j w_j X_jᵀX_j`, skipping weights that no longer matter.

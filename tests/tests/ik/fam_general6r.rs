@@ -9,17 +9,10 @@
 //! numerical IK.
 
 use super::general::{run, Figures};
+use super::general6r::{superset, yaml_oracle};
 use super::*;
 use ta40_model::ik::general6r::General6r;
-use ta40_model::ik::{solve_all, AnalyticIk, IkFamily};
-use ta40_tests::oracle::{yaml::YamlDh, Oracle};
-
-fn oracle(file: &str) -> Oracle {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests")
-        .join(file);
-    Oracle::Yaml(Box::new(YamlDh::from_file(&path).expect("reads")))
-}
+use ta40_model::ik::{AnalyticIk, IkFamily};
 
 #[test]
 fn special_families_are_classified_and_generated() {
@@ -56,7 +49,7 @@ fn special_families_are_classified_and_generated() {
 
 /// The generated solver of `R` over `count` random configurations (seed 71).
 fn generated<R: Robot<Joints = [f64; 6]> + AnalyticIk>(file: &str, count: usize) -> Figures {
-    let o = oracle(file);
+    let o = yaml_oracle(file);
     run::<R>("(special family, elimination)", &o, count, 71, |x| {
         R::ik_analytic(x, None).expect("generated")
     })
@@ -150,45 +143,17 @@ fn special_families_degenerate_directions() {
     assert!(found::<FamMeet56>(false) >= 20);
 }
 
-/// Every distinct solution of the 64-start multi-start is among the generated ones (the share
-/// of the original configuration alone would not see a lost branch).
-fn superset<R: Robot<Joints = [f64; 6]> + AnalyticIk>(count: usize) -> (usize, usize) {
-    let opts = IkOptions::default();
-    let mut rng = Rng::new(73);
-    let (mut numeric, mut algebraic) = (0, 0);
-    for k in 0..count {
-        let x = R::fk(&random_q::<R>(&mut rng));
-        let a = R::ik_analytic(&x, None).expect("generated");
-        let m = solve_all::<R>(&x, &opts, 64, None);
-        numeric += m.len();
-        algebraic += a.len();
-        for s in m.iter() {
-            assert!(
-                a.iter().any(|t| joint_dist::<R>(s, t) < 1e-7),
-                "{} #{k}: multi-start solution {s:?} not among the {} generated ones",
-                R::NAME,
-                a.len()
-            );
-        }
-    }
-    println!(
-        "{}: superset over {count} poses: {numeric} multi-start solutions, {algebraic} generated",
-        R::NAME
-    );
-    (numeric, algebraic)
-}
-
 fn superset_all(count: usize) {
     let r = [
-        superset::<FamPar12>(count),
-        superset::<FamPar23>(count),
-        superset::<FamPar34>(count),
-        superset::<FamPar45>(count),
-        superset::<FamMeet12>(count),
-        superset::<FamMeet34>(count),
-        superset::<FamMeet56>(count),
-        superset::<FamPar234>(count),
-        superset::<FamPar345>(count),
+        superset::<FamPar12>(count, 73),
+        superset::<FamPar23>(count, 73),
+        superset::<FamPar34>(count, 73),
+        superset::<FamPar45>(count, 73),
+        superset::<FamMeet12>(count, 73),
+        superset::<FamMeet34>(count, 73),
+        superset::<FamMeet56>(count, 73),
+        superset::<FamPar234>(count, 73),
+        superset::<FamPar345>(count, 73),
     ];
     assert!(r.iter().all(|&(n, a)| n > 0 && a >= n));
 }
@@ -212,7 +177,7 @@ fn both<R: Robot<Joints = [f64; 6]> + AnalyticIk>(file: &str, count: usize) {
         R::IK_FAMILY,
         R::HAS_ANALYTIC_IK
     );
-    let o = oracle(file);
+    let o = yaml_oracle(file);
     let g = General6r::new::<R>().expect("6R");
     run::<R>("(elimination, forward)", &o, count, 71, |x| {
         g.solve(x, None)

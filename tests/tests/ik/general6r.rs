@@ -7,14 +7,20 @@
 use super::general::run;
 use super::*;
 use ta40_model::ik::general6r::{General6r, Unsupported};
-use ta40_model::ik::{solve_all, IkFamily};
+use ta40_model::ik::{solve_all, AnalyticIk, IkFamily};
 use ta40_tests::models::SkewTilted;
 use ta40_tests::oracle::{yaml::YamlDh, Oracle};
 
+/// The DH-YAML oracle of `tests/FILE` (the synthetic arms).
+pub(super) fn yaml_oracle(file: &str) -> Oracle {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join(file);
+    Oracle::Yaml(Box::new(YamlDh::from_file(&path).expect("reads")))
+}
+
 fn random_arm_oracle() -> Oracle {
-    let file =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ik_general_random.dh.yaml");
-    Oracle::Yaml(Box::new(YamlDh::from_file(&file).expect("reads")))
+    yaml_oracle("ik_general_random.dh.yaml")
 }
 
 /// Step 2's assumption: both sides' interpolants reproduce the functions at random off-grid
@@ -86,38 +92,51 @@ fn general6r_bad_input_and_seed() {
     );
 }
 
-/// Every distinct solution of the 64-start multi-start is among the algebraic ones.
-fn superset(count: usize) {
-    let g = General6r::new::<SkewTilted>().expect("6R");
+/// Every distinct solution of the 64-start multi-start is among the generated ones (the share
+/// of the original configuration alone would not see a lost branch).
+pub(super) fn superset<R: Robot<Joints = [f64; 6]> + AnalyticIk>(
+    count: usize,
+    seed: u64,
+) -> (usize, usize) {
     let opts = IkOptions::default();
-    let mut rng = Rng::new(63);
+    let mut rng = Rng::new(seed);
     let (mut numeric, mut algebraic) = (0, 0);
     for k in 0..count {
-        let q = random_q::<SkewTilted>(&mut rng);
-        let x = SkewTilted::fk(&q);
-        let a = g.solve(&x, None);
-        let m = solve_all::<SkewTilted>(&x, &opts, 64, None);
+        let x = R::fk(&random_q::<R>(&mut rng));
+        let a = R::ik_analytic(&x, None).expect("generated");
+        let m = solve_all::<R>(&x, &opts, 64, None);
         numeric += m.len();
         algebraic += a.len();
         for s in m.iter() {
             assert!(
-                a.iter().any(|t| joint_dist::<SkewTilted>(s, t) < 1e-7),
-                "#{k}: multi-start solution {s:?} not among the {} algebraic ones",
+                a.iter().any(|t| joint_dist::<R>(s, t) < 1e-7),
+                "{} #{k}: multi-start solution {s:?} not among the {} generated ones",
+                R::NAME,
                 a.len()
             );
         }
     }
-    println!("superset over {count} poses: {numeric} multi-start solutions, {algebraic} algebraic");
+    println!(
+        "{}: superset over {count} poses: {numeric} multi-start solutions, {algebraic} generated",
+        R::NAME
+    );
+    (numeric, algebraic)
+}
+
+/// The generated solver of `SkewTilted` is the elimination ([`General6r::new`]).
+fn superset_skew(count: usize) {
+    let (n, a) = superset::<SkewTilted>(count, 63);
+    assert!(n > 0 && a >= n);
 }
 
 #[test]
 fn general6r_contains_the_multi_start_solutions() {
     // Debug build: the multi-start costs ~0.1 s per call; general6r_superset_300 in release.
-    superset(30);
+    superset_skew(30);
 }
 
 #[test]
 #[ignore = "300 poses with the 64-start multi-start: run in release"]
 fn general6r_superset_300() {
-    superset(300);
+    superset_skew(300);
 }

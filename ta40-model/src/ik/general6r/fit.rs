@@ -95,20 +95,25 @@ pub fn fit3(f: impl Fn(f64, f64, f64) -> [f64; EQ]) -> [[f64; 27]; EQ] {
         }
     }
     for row in &mut v {
-        // Invert the Kronecker product one axis at a time (stride 1, 3, 9).
-        for stride in [1, 3, 9] {
-            for base in 0..27 {
-                if (base / stride) % 3 != 0 {
-                    continue;
-                }
-                let x = inv_v([row[base], row[base + stride], row[base + 2 * stride]]);
-                for (k, xk) in x.into_iter().enumerate() {
-                    row[base + k * stride] = xk;
-                }
+        invert_kronecker(row, &[1, 3, 9]);
+    }
+    v
+}
+
+/// Inverts the Kronecker product of the per-angle matrices `[1, sin, cos]` on the grid in
+/// place, one axis at a time (`strides`: 1, 3, 9, … for the axes from the last).
+fn invert_kronecker(row: &mut [f64], strides: &[usize]) {
+    for &stride in strides {
+        for base in 0..row.len() {
+            if (base / stride) % 3 != 0 {
+                continue;
+            }
+            let x = inv_v([row[base], row[base + stride], row[base + 2 * stride]]);
+            for (k, xk) in x.into_iter().enumerate() {
+                row[base + k * stride] = xk;
             }
         }
     }
-    v
 }
 
 /// The bilinear coefficients (index `3a + b`) of `f` in `(1, sin, cos)` of two angles.
@@ -123,17 +128,7 @@ pub fn fit2(f: impl Fn(f64, f64) -> [f64; EQ]) -> [[f64; 9]; EQ] {
         }
     }
     for row in &mut v {
-        for stride in [1, 3] {
-            for base in 0..9 {
-                if (base / stride) % 3 != 0 {
-                    continue;
-                }
-                let x = inv_v([row[base], row[base + stride], row[base + 2 * stride]]);
-                for (k, xk) in x.into_iter().enumerate() {
-                    row[base + k * stride] = xk;
-                }
-            }
-        }
+        invert_kronecker(row, &[1, 3]);
     }
     v
 }
