@@ -21,18 +21,21 @@
 //! ```
 
 use crate::campaign::{Campaign, CampaignKind};
+use crate::data::Sample;
 use crate::data::{MeasurementSet, Samples, Transformed};
 use crate::eliminate::{identify_eliminating, Elimination};
-use crate::identify::{Identification, IdentifyOptions, IterationRecord};
+use crate::identify::{identify_source, Identification, IdentifyOptions, IterationRecord};
 use crate::measure::MeasurementKind;
 use crate::model_io::CalibratedModel;
-use crate::param::ParamSpec;
+use crate::param::{ModelErrors, Parametrisation};
+use crate::prepare::{ParamSpec, ParametrisationSpec, Prepared};
 use crate::register::{register_source, register_targets, Registration};
+use crate::residual::Residual;
 use crate::robust::RobustLoss;
-use crate::validate::{compare_kind, compare_source, Comparison, ErrorStats};
+use crate::validate::{compare_at, Comparison, ErrorStats, GroupedStats, PoseHook};
 use crate::Error;
 use std::fmt::Write;
-use ta40_model::{ErrorModel, FixedVector};
+use ta40_model::{ErrorModel, Measurement};
 
 /// Options of [`calibrate`].
 #[derive(Debug, Clone, PartialEq)]
@@ -135,6 +138,33 @@ pub struct Calibration<R: ErrorModel> {
     pub outliers: OutlierReport,
     /// The run-time setup and what was identified of it, for a campaign.
     pub setup: Option<SetupEstimate>,
+    /// The parametrisation as prepared from the data ([`crate::prepare`]).
+    pub parametrisation: Box<dyn Prepared<R>>,
+    /// Measured configurations of the identification set: consecutive rows at the same joint
+    /// values (several targets read at one pose) count once.
+    pub configurations: usize,
+    /// All of its unknowns at the estimate (the identified ones of [`Identification::unknowns`]).
+    pub theta: Vec<f64>,
+    /// The parametrisation's reference models on both sets (the geometric part of a
+    /// generalized model).
+    pub references: Vec<Reference>,
+    /// Held-out statistics of the calibrated model per group of the parametrisation (e.g. per
+    /// payload), groups ascending.
+    pub holdout_groups: Vec<(String, ErrorStats)>,
+    /// The values the report plots the held-out residuals against, per pose
+    /// ([`Prepared::covariates`]; empty for streamed data).
+    pub holdout_covariates: Vec<Vec<f64>>,
+}
+
+/// A reference model of the parametrisation on both sets ([`Prepared::references`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Its name (`geometric`).
+    pub name: String,
+    /// Its statistics on the identification set.
+    pub training: ErrorStats,
+    /// The held-out set before (nominal) and at the reference model.
+    pub holdout: Option<Comparison>,
 }
 
 impl SetupEstimate {
@@ -256,122 +286,301 @@ impl<R: ErrorModel> Samples<R> for Without<'_, R> {
     }
 }
 
-/// [`calibrate`] over any [`Samples`] (e.g. a [`crate::data::CsvSource`], read once per pass):
-/// with `per_pose` false the comparisons keep only their statistics (no per-pose residual
-/// tables), so memory does not grow with the data beyond the identification's ≈ 24 bytes per
-/// pose (and 48 more while registering).
-pub fn calibrate_source<R: ErrorModel>(
-    data: &dyn Samples<R>,
-    holdout: Option<&dyn Samples<R>>,
-    options: &CalibrationOptions,
-    per_pose: bool,
-    progress: &mut dyn FnMut(&IterationRecord),
-) -> Result<Calibration<R>, Error> {
-    // Unknown target offsets get their first guess from the positions (setup::guess).
-    let campaign = options
-        .campaign
-        .with_guessed_targets::<R>(data, options.register)?
-        .kind::<R>(data)?;
-    if campaign.is_some() && options.register && !data.reading().has_position() {
-        return Err(Error::invalid(
-            "--register",
-            format!(
-                "{} data has no tracker frame to register",
-                data.reading().name()
-            ),
-        ));
-    }
-    // The plausibility checks compare the data with the compiled tool point: not for targets
-    // elsewhere on the tool, distances or contacts.
-    let plausibility = options.plausibility && campaign.is_none();
-    if plausibility {
-        crate::plausibility::check_before_registration(data, &options.lines)?;
-    }
-    let registration = match (&campaign, options.register) {
-        (_, false) => None,
-        (Some(c), true) => Some(register_targets(data, c.targets())?),
-        (None, true) => Some(register_source(data)?),
-    };
-    let train = world(data, registration.as_ref());
-    let train = train.as_ref();
-    let kind = options.identify.kind;
-    if plausibility {
-        crate::plausibility::check_misfit(train, kind, options.register)?;
-    }
-    let measurement: &dyn MeasurementKind<R> = match &campaign {
-        Some(c) => c.as_kind::<R>(),
-        None => &options.identify.kind,
-    };
-    let params = options.params.build::<R>(measurement.observation())?;
-    let run = |set: &dyn Samples<R>,
-               progress: &mut dyn FnMut(&IterationRecord)|
-     -> Result<Fit<R>, Error> {
-        match &campaign {
-            Some(_) => {
-                let out = identify_eliminating(
-                    set,
-                    measurement,
-                    params.as_ref(),
-                    &options.identify,
-                    progress,
-                )?;
-                Ok((out.identification, Some((out.elimination, out.setup))))
-            }
-            None if options.params.is_geometric() => Ok((
-                identify_source_with_progress(set, &options.identify, progress)?,
-                None,
+/// Where the rows come from: the compiled model's own observation, or a measurement setup
+/// known at run time (whose unknowns the data must be tested for: [`crate::eliminate`]).
+enum Observation {
+    /// The tool pose or the tool point, with the compiled kept errors.
+    Compiled(Measurement),
+    /// Targets, a ballbar or planes of a campaign.
+    RunTime(CampaignKind),
+}
+
+/// An identification with, for a run-time setup, its elimination and full setup vector.
+struct Fit<R: ErrorModel> {
+    identification: Identification<R>,
+    setup: Option<(Elimination, Vec<f64>)>,
+}
+
+impl Observation {
+    /// The campaign of the options (unknown target offsets guessed from the positions,
+    /// [`crate::setup::guess`]), or the compiled observation without one.
+    fn resolve<R: ErrorModel>(
+        data: &dyn Samples<R>,
+        options: &CalibrationOptions,
+    ) -> Result<Self, Error> {
+        let campaign = options
+            .campaign
+            .with_guessed_targets::<R>(data, options.register)?
+            .kind::<R>(data)?;
+        match campaign {
+            None => Ok(Observation::Compiled(options.identify.kind)),
+            Some(_) if options.register && !data.reading().has_position() => Err(Error::invalid(
+                "--register",
+                format!(
+                    "{} data has no tracker frame to register",
+                    data.reading().name()
+                ),
             )),
-            None => Ok((
-                crate::identify::identify_source(
-                    set,
-                    measurement,
-                    params.as_ref(),
-                    &options.identify,
-                    progress,
-                )?,
-                None,
-            )),
+            Some(c) => Ok(Observation::RunTime(c)),
         }
+    }
+
+    /// The kind whose rows are identified.
+    fn kind<R: ErrorModel>(&self) -> &dyn MeasurementKind<R> {
+        match self {
+            Observation::Compiled(m) => m,
+            Observation::RunTime(c) => c.as_kind::<R>(),
+        }
+    }
+
+    /// The plausibility checks compare the data with the compiled tool point: not for targets
+    /// elsewhere on the tool, distances or contacts.
+    fn checks_plausibility(&self, options: &CalibrationOptions) -> bool {
+        options.plausibility && matches!(self, Observation::Compiled(_))
+    }
+
+    /// The tracker → world registration, when asked for.
+    fn register<R: ErrorModel>(
+        &self,
+        data: &dyn Samples<R>,
+        register: bool,
+    ) -> Result<Option<Registration>, Error> {
+        if !register {
+            return Ok(None);
+        }
+        match self {
+            Observation::Compiled(_) => register_source(data).map(Some),
+            Observation::RunTime(c) => register_targets(data, c.targets()).map(Some),
+        }
+    }
+
+    /// Identifies the unknowns of `params` (and the setup's) from `set`.
+    fn identify<R: ErrorModel>(
+        &self,
+        set: &dyn Samples<R>,
+        params: &dyn Parametrisation<R>,
+        options: &IdentifyOptions,
+        progress: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<Fit<R>, Error> {
+        match self {
+            Observation::Compiled(m) => Ok(Fit {
+                identification: identify_source(set, m, params, options, progress)?,
+                setup: None,
+            }),
+            Observation::RunTime(c) => {
+                let out = identify_eliminating(set, c.as_kind::<R>(), params, options, progress)?;
+                Ok(Fit {
+                    identification: out.identification,
+                    setup: Some((out.elimination, out.setup)),
+                })
+            }
+        }
+    }
+
+    /// What was identified of a run-time setup.
+    fn setup_estimate<R: ErrorModel>(
+        self,
+        fit: Option<(Elimination, Vec<f64>)>,
+    ) -> Option<SetupEstimate> {
+        match (self, fit) {
+            (Observation::RunTime(kind), Some((elimination, values))) => Some(SetupEstimate {
+                family: match &kind {
+                    CampaignKind::Targets(t) => {
+                        crate::setup::family::FamilyCheck::of::<R>(&t.targets)
+                    }
+                    _ => None,
+                },
+                kind,
+                values,
+                elimination,
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// The identification of the final model and the screening fit whose flags are reported.
+struct Screened<R: ErrorModel> {
+    /// The result (the refit without the flagged poses when they were excluded).
+    fit: Fit<R>,
+    /// The first fit, when the result is a refit.
+    first: Option<Identification<R>>,
+}
+
+impl<R: ErrorModel> Screened<R> {
+    /// The fit whose flags, standardised residuals and weights are reported.
+    fn screening(&self) -> &Identification<R> {
+        self.first.as_ref().unwrap_or(&self.fit.identification)
+    }
+}
+
+/// Identifies, and with [`CalibrationOptions::exclude_outliers`] identifies again without the
+/// flagged poses.
+fn identify_screened<R: ErrorModel>(
+    train: &dyn Samples<R>,
+    observation: &Observation,
+    prepared: &dyn Prepared<R>,
+    options: &CalibrationOptions,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Screened<R>, Error> {
+    let identify = IdentifyOptions {
+        initial: prepared
+            .initial()
+            .or_else(|| options.identify.initial.clone()),
+        ..options.identify.clone()
     };
-    let (first, first_setup) = run(train, progress)?;
-    // `first` stays the screening fit (its flags, standardised residuals and weights).
-    let (identification, setup_fit, screened) =
-        if options.exclude_outliers && !first.outliers.is_empty() {
-            let rest = Without {
-                inner: train,
-                skip: &first.outliers,
-            };
-            let (refit, refit_setup) = run(&rest, progress)?;
-            (refit, refit_setup, Some(first))
-        } else {
-            (first, first_setup, None)
+    let params = prepared.parametrisation();
+    let first = observation.identify(train, params, &identify, progress)?;
+    if !(options.exclude_outliers && !first.identification.outliers.is_empty()) {
+        return Ok(Screened {
+            fit: first,
+            first: None,
+        });
+    }
+    let rest = Without {
+        inner: train,
+        skip: &first.identification.outliers,
+    };
+    let refit = observation.identify(&rest, params, &identify, progress)?;
+    Ok(Screened {
+        fit: refit,
+        first: Some(first.identification),
+    })
+}
+
+/// The errors of the identified model: one vector, or per sample for a parametrisation that
+/// depends on it (`theta`: all of its unknowns).
+fn model_errors<'a, R: ErrorModel>(
+    prepared: &'a dyn Prepared<R>,
+    theta: &'a [f64],
+    id: &Identification<R>,
+) -> Result<ModelErrors<'a, R>, Error> {
+    let params = prepared.parametrisation();
+    Ok(if params.depends_on_sample() {
+        ModelErrors::PerSample {
+            params,
+            theta,
+            observation: id.kind,
+        }
+    } else {
+        ModelErrors::Constant(id.errors()?)
+    })
+}
+
+/// The models a set is evaluated against: the nominal one with the setup as given, the
+/// calibrated one with the identified setup.
+struct Models<'a, R: ErrorModel> {
+    kind: &'a dyn MeasurementKind<R>,
+    /// The compiled observation, when the rows are its own (the comparison is labelled so).
+    compiled: Option<Measurement>,
+    calibrated: ModelErrors<'a, R>,
+    setup0: Vec<f64>,
+    setup: Vec<f64>,
+}
+
+/// What a pass over a set collects besides its comparison.
+struct Extras<R: ErrorModel> {
+    /// The held-out set's: statistics by group and covariates of the parametrisation.
+    holdout: bool,
+    groups: GroupedStats,
+    covariates: Vec<Vec<f64>>,
+    /// Configurations (consecutive rows at the same joints count once) and the last one.
+    configurations: usize,
+    last: Option<R::Joints>,
+}
+
+impl<R: ErrorModel> Extras<R> {
+    fn new(holdout: bool) -> Self {
+        Extras {
+            holdout,
+            groups: GroupedStats::default(),
+            covariates: Vec::new(),
+            configurations: 0,
+            last: None,
+        }
+    }
+}
+
+impl<R: ErrorModel> Models<'_, R> {
+    /// Before (nominal) and after (calibrated) on `set`; `extras`: also the held-out groups
+    /// and covariates of `prepared`.
+    fn compare(
+        &self,
+        set: &dyn Samples<R>,
+        per_pose: bool,
+        prepared: &dyn Prepared<R>,
+        extras: &mut Extras<R>,
+    ) -> Result<Comparison, Error> {
+        let nominal = ModelErrors::<R>::nominal();
+        let x = extras;
+        let mut hook = |s: &Sample<R>, r: &Residual| {
+            if x.last.as_ref() != Some(&s.q) {
+                x.configurations += 1;
+                x.last = Some(s.q);
+            }
+            if x.holdout {
+                if let Some(key) = prepared.group(s) {
+                    x.groups.add(key, r);
+                }
+                if per_pose && !prepared.covariate_names().is_empty() {
+                    let mut v = Vec::new();
+                    prepared.covariates(s, &mut v);
+                    x.covariates.push(v);
+                }
+            }
         };
-    let excluded = screened.is_some();
-    let first = screened.as_ref().unwrap_or(&identification);
-    let eps = identification.errors()?;
-    let setup0 = measurement.setup_initial();
-    let setup = setup_fit
-        .as_ref()
-        .map_or(setup0.clone(), |(_, v)| v.clone());
-    let zero = R::Errors::zeros();
-    let compare = |set: &dyn Samples<R>| match &campaign {
-        None => compare_source(set, kind, &eps, per_pose),
-        Some(_) => compare_kind(set, measurement, (&zero, &setup0), (&eps, &setup), per_pose),
-    };
-    let training = compare(train)?;
-    let holdout_world = holdout.map(|h| world(h, registration.as_ref()));
-    let holdout = holdout_world.as_deref().map(compare).transpose()?;
-    let scale = first.robust_scale;
-    let threshold = options.identify.outlier_threshold;
-    // The flagged poses' residuals at the calibrated model (one more pass).
-    let flags = |set: &dyn Samples<R>,
-                 lines: &[u64],
-                 z: &dyn Fn(usize) -> Option<(f64, f64)>|
-     -> Result<Vec<Flagged>, Error> {
+        let mut c = compare_at(
+            set,
+            self.kind,
+            (&nominal, &self.setup0),
+            (&self.calibrated, &self.setup),
+            per_pose,
+            Some(&mut hook as &mut PoseHook<'_, R>),
+        )?;
+        if let Some(k) = self.compiled {
+            c.kind = k;
+        }
+        Ok(c)
+    }
+
+    /// `set` against each of `prepared`'s reference models.
+    fn references(
+        &self,
+        set: &dyn Samples<R>,
+        per_pose: bool,
+        prepared: &dyn Prepared<R>,
+    ) -> Result<Vec<(String, Comparison)>, Error> {
+        let nominal = ModelErrors::<R>::nominal();
+        prepared
+            .references()
+            .into_iter()
+            .map(|(name, eps)| {
+                let c = compare_at(
+                    set,
+                    self.kind,
+                    (&nominal, &self.setup0),
+                    (&ModelErrors::Constant(eps), &self.setup0),
+                    per_pose,
+                    None,
+                )?;
+                Ok((name, c))
+            })
+            .collect()
+    }
+
+    /// The flagged poses' residuals at the calibrated model (one more pass): `z(i)` gives the
+    /// standardised residual and weight of a flagged pose.
+    fn flags(
+        &self,
+        set: &dyn Samples<R>,
+        lines: &[u64],
+        z: &dyn Fn(usize) -> Option<(f64, f64)>,
+    ) -> Result<Vec<Flagged>, Error> {
         let mut out = Vec::new();
         set.for_each(&mut |i, line, s| {
             if let Some((standardised, weight)) = z(i) {
-                let r = measurement.residual(s, &R::fk_with_errors(&s.q, &eps), &setup);
+                let model = R::fk_with_errors(&s.q, &self.calibrated.at(s)?);
+                let r = self.kind.residual(s, &model, &self.setup);
                 out.push(Flagged {
                     index: i,
                     line: line.or_else(|| lines.get(i).copied()),
@@ -384,64 +593,190 @@ pub fn calibrate_source<R: ErrorModel>(
             Ok(())
         })?;
         Ok(out)
-    };
-    let identification_flags = flags(train, &options.lines, &|i| {
-        first
+    }
+
+    /// The held-out poses beyond the threshold of the screening fit's robust σ.
+    fn holdout_flags(
+        &self,
+        set: &dyn Samples<R>,
+        lines: &[u64],
+        options: &IdentifyOptions,
+        scale: f64,
+    ) -> Result<Vec<Flagged>, Error> {
+        let z = crate::identify::standardised_kind(
+            set,
+            self.kind,
+            (&self.calibrated, &self.setup),
+            &options.weights,
+            scale,
+        )?;
+        let threshold = options.outlier_threshold;
+        self.flags(set, lines, &|i| {
+            z.get(i)
+                .filter(|z| z.is_nan() || **z > threshold)
+                .map(|&z| (z, 1.0))
+        })
+    }
+}
+
+/// The figures of a calibration beyond its identification: comparisons, references, flags.
+struct Validated {
+    configurations: usize,
+    training: Comparison,
+    holdout: Option<Comparison>,
+    references: Vec<Reference>,
+    holdout_groups: Vec<(String, ErrorStats)>,
+    holdout_covariates: Vec<Vec<f64>>,
+    identification_flags: Vec<Flagged>,
+    holdout_flags: Vec<Flagged>,
+}
+
+/// Compares the calibrated model with the nominal one (and the references) on both sets, and
+/// lists the flagged poses.
+fn validate_sets<R: ErrorModel>(
+    models: &Models<'_, R>,
+    prepared: &dyn Prepared<R>,
+    screening: &Identification<R>,
+    (train, holdout): (&dyn Samples<R>, Option<&dyn Samples<R>>),
+    options: &CalibrationOptions,
+    per_pose: bool,
+) -> Result<Validated, Error> {
+    let mut train_extras = Extras::new(false);
+    let training = models.compare(train, per_pose, prepared, &mut train_extras)?;
+    let mut extras = Extras::new(true);
+    let holdout_cmp = holdout
+        .map(|h| models.compare(h, per_pose, prepared, &mut extras))
+        .transpose()?;
+    let mut references: Vec<Reference> = models
+        .references(train, false, prepared)?
+        .into_iter()
+        .map(|(name, c)| Reference {
+            name,
+            training: c.after.stats,
+            holdout: None,
+        })
+        .collect();
+    if let Some(h) = holdout {
+        for (r, (_, c)) in references
+            .iter_mut()
+            .zip(models.references(h, per_pose, prepared)?)
+        {
+            r.holdout = Some(c);
+        }
+    }
+    let identification_flags = models.flags(train, &options.lines, &|i| {
+        screening
             .outliers
             .binary_search(&i)
             .is_ok()
-            .then(|| (first.standardised[i], first.pose_weights[i]))
+            .then(|| (screening.standardised[i], screening.pose_weights[i]))
     })?;
-    let holdout_flags = match &holdout_world {
-        Some(h) => {
-            let z = crate::identify::standardised_kind(
-                h.as_ref(),
-                measurement,
-                (&eps, &setup),
-                &options.identify.weights,
-                scale,
-            )?;
-            flags(h.as_ref(), &options.holdout_lines, &|i| {
-                z.get(i)
-                    .filter(|z| z.is_nan() || **z > threshold)
-                    .map(|&z| (z, 1.0))
-            })?
-        }
+    let holdout_flags = match holdout {
+        Some(h) => models.holdout_flags(
+            h,
+            &options.holdout_lines,
+            &options.identify,
+            screening.robust_scale,
+        )?,
         None => Vec::new(),
     };
-    Ok(Calibration {
-        registration,
-        identification,
+    Ok(Validated {
+        configurations: train_extras.configurations,
         training,
-        holdout,
-        outliers: OutlierReport {
-            loss: options.identify.robust,
-            threshold,
-            scale,
-            identification: identification_flags,
-            identification_poses: train.len(),
-            holdout: holdout_flags,
-            excluded,
-        },
-        setup: match (campaign, setup_fit) {
-            (Some(kind), Some((elimination, values))) => Some(SetupEstimate {
-                family: match &kind {
-                    CampaignKind::Targets(t) => {
-                        crate::setup::family::FamilyCheck::of::<R>(&t.targets)
-                    }
-                    _ => None,
-                },
-                kind,
-                values,
-                elimination,
-            }),
-            _ => None,
-        },
+        holdout: holdout_cmp,
+        references,
+        holdout_groups: extras.groups.stats(),
+        holdout_covariates: extras.covariates,
+        identification_flags,
+        holdout_flags,
     })
 }
 
-/// An identification with, for a campaign, its elimination and full setup vector.
-type Fit<R> = (Identification<R>, Option<(Elimination, Vec<f64>)>);
+/// [`calibrate`] over any [`Samples`] (e.g. a [`crate::data::CsvSource`], read once per pass):
+/// with `per_pose` false the comparisons keep only their statistics (no per-pose residual
+/// tables), so memory does not grow with the data beyond the identification's ≈ 24 bytes per
+/// pose (and 48 more while registering). The steps: the observation (compiled or a run-time
+/// setup), plausibility, registration, the parametrisation prepared from the data,
+/// identification with outlier screening, validation.
+pub fn calibrate_source<R: ErrorModel>(
+    data: &dyn Samples<R>,
+    holdout: Option<&dyn Samples<R>>,
+    options: &CalibrationOptions,
+    per_pose: bool,
+    progress: &mut dyn FnMut(&IterationRecord),
+) -> Result<Calibration<R>, Error> {
+    let observation = Observation::resolve(data, options)?;
+    let plausibility = observation.checks_plausibility(options);
+    if plausibility {
+        crate::plausibility::check_before_registration(data, &options.lines)?;
+    }
+    let registration = observation.register(data, options.register)?;
+    let train = world(data, registration.as_ref());
+    let train = train.as_ref();
+    if plausibility {
+        crate::plausibility::check_misfit(train, options.identify.kind, options.register)?;
+    }
+    let kind = observation.kind::<R>();
+    let prepared = options.params.prepare::<R>(
+        train,
+        kind,
+        matches!(observation, Observation::RunTime(_)),
+        &options.identify,
+    )?;
+    let screened = identify_screened(train, &observation, prepared.as_ref(), options, progress)?;
+    let id = &screened.fit.identification;
+    let theta: Vec<f64> = id.unknowns.iter().map(|u| u.value).collect();
+    let setup0 = kind.setup_initial();
+    let models = Models {
+        kind,
+        compiled: match observation {
+            Observation::Compiled(m) => Some(m),
+            Observation::RunTime(_) => None,
+        },
+        calibrated: model_errors(prepared.as_ref(), &theta, id)?,
+        setup: screened
+            .fit
+            .setup
+            .as_ref()
+            .map_or(setup0.clone(), |(_, v)| v.clone()),
+        setup0,
+    };
+    let holdout_world = holdout.map(|h| world(h, registration.as_ref()));
+    let v = validate_sets(
+        &models,
+        prepared.as_ref(),
+        screened.screening(),
+        (train, holdout_world.as_deref()),
+        options,
+        per_pose,
+    )?;
+    drop(models);
+    let identification_poses = train.len();
+    let scale = screened.screening().robust_scale;
+    let Screened { fit, first } = screened;
+    Ok(Calibration {
+        registration,
+        outliers: OutlierReport {
+            loss: options.identify.robust,
+            threshold: options.identify.outlier_threshold,
+            scale,
+            identification: v.identification_flags,
+            identification_poses,
+            holdout: v.holdout_flags,
+            excluded: first.is_some(),
+        },
+        identification: fit.identification,
+        training: v.training,
+        holdout: v.holdout,
+        setup: observation.setup_estimate::<R>(fit.setup),
+        theta,
+        references: v.references,
+        holdout_groups: v.holdout_groups,
+        holdout_covariates: v.holdout_covariates,
+        parametrisation: prepared,
+        configurations: v.configurations,
+    })
+}
 
 /// `set` in the world frame (with the registration's inverse, if any).
 fn world<'a, R: ErrorModel>(
@@ -475,18 +810,6 @@ impl<R: ErrorModel> Samples<R> for Borrowed<'_, R> {
     }
 }
 
-/// [`crate::identify::identify_with_progress`] over a source.
-fn identify_source_with_progress<R: ErrorModel>(
-    set: &dyn Samples<R>,
-    options: &IdentifyOptions,
-    progress: &mut dyn FnMut(&IterationRecord),
-) -> Result<Identification<R>, Error> {
-    let params = crate::param::Geometric {
-        observation: options.kind,
-    };
-    crate::identify::identify_source(set, &options.kind, &params, options, progress)
-}
-
 /// `huber (k = 3)`, `cauchy (c = 2.385)`, `l2`.
 pub fn loss_name(loss: RobustLoss) -> String {
     match loss {
@@ -494,6 +817,34 @@ pub fn loss_name(loss: RobustLoss) -> String {
         RobustLoss::Huber { k } => format!("huber (k = {k} robust σ)"),
         RobustLoss::Cauchy { c } => format!("cauchy (c = {c} robust σ)"),
     }
+}
+
+/// A before/after table in the layout of [`Calibration::summary_table`]: RMS / mean / max of
+/// the position (µm) and orientation (µrad) errors per row.
+pub fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{:<14} {:>6}  {:>27}  {:>27}",
+        "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
+    );
+    let cells = |s: &crate::validate::Stat| {
+        format!(
+            "{:>8.1} {:>8.1} {:>9.1}",
+            s.rms * 1e6,
+            s.mean * 1e6,
+            s.max * 1e6
+        )
+    };
+    for (name, s) in rows {
+        let o = s
+            .orientation
+            .as_ref()
+            .map(cells)
+            .unwrap_or_else(|| format!("{:>27}", "–"));
+        let _ = writeln!(t, "{name:<14} {:>6}  {}  {o}", s.poses, cells(&s.position));
+    }
+    t
 }
 
 /// At most this many flagged poses are listed in the summary (all are in `outliers.csv`).
@@ -577,10 +928,21 @@ impl<R: ErrorModel> Calibration<R> {
     pub fn model(&self) -> Result<CalibratedModel, crate::Error> {
         let mut m = CalibratedModel::from_identification(&self.identification)?;
         m.setup = self.setup.as_ref().map(|s| s.record(&self.identification));
+        self.parametrisation.store(&self.identification, &mut m)?;
         Ok(match &self.registration {
             Some(r) => m.with_registration(&r.tracker_from_world),
             None => m,
         })
+    }
+
+    /// The errors of the calibrated model (per sample for a parametrisation that depends on
+    /// it, such as the generalized model).
+    pub fn errors(&self) -> Result<ModelErrors<'_, R>, Error> {
+        model_errors(
+            self.parametrisation.as_ref(),
+            &self.theta,
+            &self.identification,
+        )
     }
 
     /// A plain-text table: RMS / mean / max of the position (µm) and orientation (µrad) errors
@@ -590,18 +952,21 @@ impl<R: ErrorModel> Calibration<R> {
         let id = &self.identification;
         let _ = writeln!(
             t,
-            "{}: {} parameters from {} poses ({:?}), {} iterations, {}; σ̂ = {:.3}, condition number {:.1}",
+            "{}: {} parameters from {} ({:?}), {} iterations, {}; σ̂ = {:.3}, condition number {:.1}",
             R::NAME,
             id.unknowns.len() + id.setup.len(),
-            id.diagnostics.poses,
+            self.rows_and_poses(),
             id.method,
             id.iterations,
             if id.converged { "converged" } else { "NOT converged" },
             id.sigma0,
             id.diagnostics.condition_number,
         );
+        if let Some(line) = self.parametrisation.headline(id) {
+            let _ = writeln!(t, "{line}");
+        }
         let kept = R::kept(id.kind);
-        if id.unknowns.len() != kept.len()
+        if self.parametrisation.lists_unknowns() && id.unknowns.len() != kept.len()
             || id
                 .unknowns
                 .iter()
@@ -613,7 +978,11 @@ impl<R: ErrorModel> Calibration<R> {
                 .iter()
                 .map(|u| format!("{} = {:.6e} ± {:.1e}", u.name, u.value, u.sigma))
                 .collect();
-            let _ = writeln!(t, "unknowns: {}", list.join(", "));
+            if list.is_empty() {
+                let _ = writeln!(t, "unknowns: none (every one held at its given value)");
+            } else {
+                let _ = writeln!(t, "unknowns: {}", list.join(", "));
+            }
         }
         if let Some(setup) = &self.setup {
             let _ = writeln!(t, "{}", setup.summary());
@@ -652,6 +1021,62 @@ impl<R: ErrorModel> Calibration<R> {
             row("held-out after", &h.after.stats);
         }
         t.push_str(&self.outliers.summary());
+        t.push_str(&self.parametrisation_summary());
+        t
+    }
+
+    /// `200 poses`, or `600 rows (200 poses)` when several rows (targets) share a
+    /// configuration.
+    fn rows_and_poses(&self) -> String {
+        let rows = self.identification.diagnostics.poses;
+        if self.configurations > 0 && self.configurations != rows {
+            format!("{rows} rows ({} poses)", self.configurations)
+        } else {
+            format!("{rows} poses")
+        }
+    }
+
+    /// The rows of the parametrisation's references beside the calibrated model, then each
+    /// held-out group, then its sections (see [`Prepared`]).
+    fn parametrisation_summary(&self) -> String {
+        let mut t = String::new();
+        let name = self.parametrisation.name();
+        if !self.references.is_empty() {
+            let mut rows: Vec<(String, ErrorStats)> = Vec::new();
+            for r in &self.references {
+                rows.push((format!("train {}", r.name), r.training));
+            }
+            rows.push((format!("train {name}"), self.training.after.stats));
+            if let Some(h) = &self.holdout {
+                rows.push(("held-out nominal".into(), h.before.stats));
+                for r in &self.references {
+                    if let Some(c) = &r.holdout {
+                        rows.push((format!("held-out {}", r.name), c.after.stats));
+                    }
+                }
+                rows.push((format!("held-out {name}"), h.after.stats));
+            }
+            let rows: Vec<(&str, &ErrorStats)> =
+                rows.iter().map(|(n, s)| (n.as_str(), s)).collect();
+            t.push_str(&stats_table(&rows));
+        }
+        if !self.holdout_groups.is_empty() {
+            let _ = writeln!(t, "held-out, {name} model, by group:");
+            let rows: Vec<(&str, &ErrorStats)> = self
+                .holdout_groups
+                .iter()
+                .map(|(n, s)| (n.as_str(), s))
+                .collect();
+            t.push_str(&stats_table(&rows));
+        }
+        for s in self.parametrisation.sections(&self.identification) {
+            if !s.title.is_empty() {
+                let _ = writeln!(t, "{}:", s.title);
+            }
+            for l in &s.lines {
+                let _ = writeln!(t, "{l}");
+            }
+        }
         t
     }
 }

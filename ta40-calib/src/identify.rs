@@ -27,7 +27,7 @@
 use crate::data::{MeasurementSet, Samples};
 use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
 use crate::measure::{MeasurementKind, MAX_ROWS};
-use crate::param::{Geometric, Parametrisation};
+use crate::param::{Geometric, ModelErrors, Parametrisation};
 use crate::robust::{robust_scale, RobustLoss};
 use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
 use crate::Error;
@@ -383,22 +383,28 @@ pub fn standardised_source<R: ErrorModel>(
     scale: f64,
 ) -> Result<Vec<f64>, Error> {
     check_kind(&MeasurementSet::<R>::empty(set.kind()), kind)?;
-    standardised_kind(set, &kind, (eps, &[]), weights, scale)
+    standardised_kind(
+        set,
+        &kind,
+        (&ModelErrors::Constant(*eps), &[]),
+        weights,
+        scale,
+    )
 }
 
-/// [`standardised_source`] for any [`MeasurementKind`] at errors `ε` with its setup
-/// unknowns.
+/// [`standardised_source`] for any [`MeasurementKind`] at a model's errors (one vector, or
+/// per sample: [`ModelErrors`]) with the kind's setup unknowns.
 pub fn standardised_kind<R: ErrorModel>(
     set: &dyn Samples<R>,
     kind: &dyn MeasurementKind<R>,
-    (eps, setup): (&R::Errors, &[f64]),
+    (eps, setup): (&ModelErrors<'_, R>, &[f64]),
     weights: &Weights,
     scale: f64,
 ) -> Result<Vec<f64>, Error> {
     weights.check()?;
     let mut out = Vec::with_capacity(set.len());
     set.for_each(&mut |_, _, s| {
-        let model = R::fk_with_errors(&s.q, eps);
+        let model = R::fk_with_errors(&s.q, &eps.at(s)?);
         let sr = kind.sample_rows(s, &model, setup, weights);
         let n = sr.rows.clamp(1, MAX_ROWS);
         let ss: f64 = (0..n)

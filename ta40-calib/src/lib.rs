@@ -72,6 +72,7 @@ pub mod output;
 pub mod param;
 pub mod plan;
 pub mod plausibility;
+pub mod prepare;
 mod qr;
 pub mod redundancy;
 pub mod register;

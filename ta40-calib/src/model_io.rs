@@ -14,7 +14,7 @@
 //! description: ta40.urdf
 //! description_sha256: 3f1c…
 //! written_by: ta40-calib 0.1.0
-//! kind: pose
+//! observation: pose
 //! base_errors: true
 //! method: levenberg-marquardt
 //! poses: 200
@@ -91,8 +91,10 @@ pub struct CalibratedModel {
     /// Program and version that wrote the file (information only).
     #[serde(default)]
     pub written_by: Option<String>,
-    #[serde(with = "serde_kind")]
-    /// The observation the parameters are the independent errors of.
+    /// The observation the parameters are the independent errors of (`observation: pose`; the
+    /// measurement kind of a run-time setup, e.g. target positions, is the setup's `kind`).
+    /// Files written before the key was renamed say `kind:`, which is read the same.
+    #[serde(with = "serde_kind", rename = "observation", alias = "kind")]
     pub kind: Measurement,
     /// Whether the model has the base frame's errors `E_0`.
     pub base_errors: bool,

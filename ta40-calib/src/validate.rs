@@ -4,10 +4,11 @@
 //! Evaluate on poses that were not used for identification: the identification set's own
 //! residuals shrink with every added parameter, held-out residuals do not.
 
-use crate::data::{MeasurementSet, Samples};
+use crate::data::{MeasurementSet, Sample, Samples};
 use crate::identify::{check_kind, identify, IdentifyOptions};
 use crate::measure::MeasurementKind;
 use crate::output::{self, Overwrite};
+use crate::param::ModelErrors;
 use crate::residual::Residual;
 use crate::Error;
 use rand::seq::SliceRandom;
@@ -169,6 +170,30 @@ pub fn compare_kind<R: ErrorModel>(
     after: (&R::Errors, &[f64]),
     per_pose: bool,
 ) -> Result<Comparison, Error> {
+    compare_at(
+        set,
+        kind,
+        (&ModelErrors::Constant(*before.0), before.1),
+        (&ModelErrors::Constant(*after.0), after.1),
+        per_pose,
+        None,
+    )
+}
+
+/// What [`compare_at`] calls with every sample and its residual at the `after` model.
+pub type PoseHook<'f, R> = dyn FnMut(&Sample<R>, &Residual) + 'f;
+
+/// [`compare_kind`] with models whose errors may depend on the sample ([`ModelErrors`]: a
+/// generalized model), calling `on_pose` (if any) with every sample and its `after` residual
+/// in the same pass (for statistics by group, or the values a report plots residuals against).
+pub fn compare_at<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: &dyn MeasurementKind<R>,
+    before: (&ModelErrors<'_, R>, &[f64]),
+    after: (&ModelErrors<'_, R>, &[f64]),
+    per_pose: bool,
+    mut on_pose: Option<&mut PoseHook<'_, R>>,
+) -> Result<Comparison, Error> {
     kind.accepts(set)?;
     let mut acc = [[Accumulator::default(); 2]; 2];
     let mut has_o = [true; 2];
@@ -181,11 +206,16 @@ pub fn compare_kind<R: ErrorModel>(
         })?;
         n += 1;
         for (k, (e, setup)) in [before, after].into_iter().enumerate() {
-            let r = kind.residual(s, &R::fk_with_errors(&s.q, e), setup);
+            let r = kind.residual(s, &R::fk_with_errors(&s.q, &e.at(s)?), setup);
             acc[k][0].add(r.position_error());
             match r.orientation_error() {
                 Some(o) => acc[k][1].add(o),
                 None => has_o[k] = false,
+            }
+            if k == 1 {
+                if let Some(hook) = on_pose.as_mut() {
+                    hook(s, &r);
+                }
             }
             if per_pose {
                 tables[k].push(r);
@@ -212,6 +242,63 @@ pub fn compare_kind<R: ErrorModel>(
         before: eval(0, before),
         after: eval(1, after),
     })
+}
+
+/// Running statistics of the residuals of several groups of samples (e.g. one per payload),
+/// groups in ascending order of their keys.
+#[derive(Default)]
+pub struct GroupedStats {
+    groups: Vec<(GroupKey, [Accumulator; 2], bool)>,
+}
+
+/// The key of a group: its label and the value it sorts by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroupKey {
+    /// Sorted by this (e.g. the payload in kg; NaN: a group without the value, first).
+    pub order: f64,
+    /// Shown as this (`payload 30 kg`).
+    pub label: String,
+}
+
+impl GroupedStats {
+    /// Adds one residual to its group.
+    pub fn add(&mut self, key: GroupKey, r: &Residual) {
+        let i = match self.groups.iter().position(|g| g.0 == key) {
+            Some(i) => i,
+            None => {
+                self.groups.push((key, [Accumulator::default(); 2], true));
+                self.groups.len() - 1
+            }
+        };
+        let g = &mut self.groups[i];
+        g.1[0].add(r.position_error());
+        match r.orientation_error() {
+            Some(o) => g.1[1].add(o),
+            None => g.2 = false,
+        }
+    }
+
+    /// The statistics of every group, keys ascending.
+    pub fn stats(&self) -> Vec<(String, ErrorStats)> {
+        let mut g: Vec<_> = self.groups.iter().collect();
+        g.sort_by(|a, b| match (a.0.order.is_nan(), b.0.order.is_nan()) {
+            (true, false) => std::cmp::Ordering::Less,
+            (false, true) => std::cmp::Ordering::Greater,
+            _ => a.0.order.total_cmp(&b.0.order),
+        });
+        g.into_iter()
+            .map(|(key, acc, has_o)| {
+                (
+                    key.label.clone(),
+                    ErrorStats {
+                        poses: acc[0].n,
+                        position: acc[0].stat(),
+                        orientation: (*has_o && acc[0].n > 0).then(|| acc[1].stat()),
+                    },
+                )
+            })
+            .collect()
+    }
 }
 
 impl Comparison {

@@ -387,3 +387,91 @@ fn every_command_has_help() {
     }
     assert!(top.contains("ta40"), "the robot is named: {top}");
 }
+
+/// `validate --residuals` writes the per-pose table for every kind of model (geometric full
+/// pose, position only, joint offsets, run-time targets, generalized): one row per data row,
+/// and the RMS of its `after_position` column is the printed `after` RMS.
+#[test]
+fn validate_writes_residuals_for_every_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let targets = ["--target", "0.1,0,0", "--target", "0,0.1,0.05"];
+    let elastic = ["--elastic", "--payload", "0,100"];
+    let sets: [(&str, &str, &[&str]); 3] = [
+        ("p", "80", &[]),
+        ("t", "60", &targets),
+        ("g", "120", &elastic),
+    ];
+    for (name, poses, extra) in sets {
+        let id = format!("{name}.csv");
+        let ho = format!("{name}h.csv");
+        ok(
+            &[&["simulate", "--poses", poses, "--out", &id][..], extra].concat(),
+            d,
+        );
+        ok(
+            &[
+                &["simulate", "--poses", "30", "--stream", "1", "--out", &ho][..],
+                extra,
+            ]
+            .concat(),
+            d,
+        );
+    }
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("pose", "p", &[]),
+        ("position", "p", &["--position-only"]),
+        ("offsets", "p", &["--params", "joint-offsets"]),
+        ("targets", "t", &targets),
+        ("generalized", "g", &["--model", "generalized"]),
+    ];
+    for (model, set, extra) in cases {
+        let data = format!("{set}.csv");
+        let calibrate = [
+            &["calibrate", "-q", "--data", &data, "--out", model][..],
+            extra,
+        ]
+        .concat();
+        ok(&calibrate, d);
+        let yaml = format!("{model}/calibrated.yaml");
+        let (holdout, residuals) = (format!("{set}h.csv"), format!("{model}.csv"));
+        let out = ok(
+            &[
+                "validate",
+                "--model",
+                &yaml,
+                "--data",
+                &holdout,
+                "--residuals",
+                &residuals,
+            ],
+            d,
+        );
+        let table = std::fs::read_to_string(d.join(&residuals))
+            .unwrap_or_else(|e| panic!("{model}: no residual file ({e})\n{out}"));
+        let rows = std::fs::read_to_string(d.join(&holdout))
+            .unwrap()
+            .lines()
+            .count()
+            - 1;
+        let mut lines = table.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = head.iter().position(|h| *h == "after_position").unwrap();
+        let after: Vec<f64> = lines
+            .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(after.len(), rows, "{model}");
+        let rms = (after.iter().map(|v| v * v).sum::<f64>() / rows as f64).sqrt() * 1e6;
+        let printed: f64 = out
+            .lines()
+            .find(|l| l.starts_with("after"))
+            .and_then(|l| l.split_whitespace().nth(2))
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (rms - printed).abs() <= 0.051 + 1e-3 * printed,
+            "{model}: {rms} vs {printed}\n{out}"
+        );
+    }
+}

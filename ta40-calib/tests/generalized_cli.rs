@@ -110,7 +110,17 @@ fn simulate_calibrate_validate_export_compensate() {
     assert!(gen < 35.0, "{out}");
     let html = std::fs::read_to_string(d.join("cal/report.html")).unwrap();
     assert!(html.contains("Selected terms") && html.contains("against q6"));
-    assert_eq!(html.matches("<svg").count(), 7, "payload + 6 joints");
+    // The common report, then the residual charts of the generalized model.
+    let charts = html
+        .split("<h2>Held-out residuals</h2>")
+        .nth(1)
+        .and_then(|s| s.split("<h2>").next())
+        .expect("a held-out residuals section");
+    assert_eq!(charts.matches("<svg").count(), 7, "payload + 6 joints");
+    // Residual CSVs like every calibration.
+    for f in ["residuals_identification.csv", "residuals_holdout.csv"] {
+        assert!(d.join("cal").join(f).exists(), "{f}");
+    }
     let model = CalibratedModel::read_yaml::<Ta40>(d.join("cal/calibrated.yaml")).unwrap();
     let g = model.generalized.as_ref().expect("terms stored");
     assert!(!g.terms.is_empty());
@@ -272,7 +282,25 @@ fn bad_generalized_arguments_are_usage_errors() {
             "m.csv",
             "--model",
             "generalized",
+            "--fix",
+            "ey3=0",
+            "--out",
+            "o",
+        ],
+        d,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not with --params, --fix or --prior"), "{err}");
+    let (code, _, err) = run(
+        &[
+            "calibrate",
+            "--data",
+            "m.csv",
+            "--model",
+            "generalized",
             "--stream",
+            "--folds",
+            "3",
             "--out",
             "o",
         ],
@@ -280,4 +308,75 @@ fn bad_generalized_arguments_are_usage_errors() {
     );
     assert_eq!(code, 1, "{err}");
     assert!(!d.join("o").exists() && !d.join("n.csv").exists());
+}
+
+/// The values of `name:`-keyed records of a model file: (name, value) in file order.
+fn values(model: &CalibratedModel) -> Vec<(String, f64)> {
+    let mut v: Vec<(String, f64)> = model
+        .parameters
+        .iter()
+        .map(|p| (p.name.clone(), p.value))
+        .collect();
+    for t in &model.generalized.as_ref().expect("terms").terms {
+        v.push((t.term.to_string(), t.value));
+    }
+    v
+}
+
+#[test]
+fn streamed_generalized_calibration_gives_the_same_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sim = ["--elastic", "--payload", "0,50,100"];
+    ok(
+        &[&["simulate", "--poses", "150", "--out", "id.csv"][..], &sim].concat(),
+        d,
+    );
+    ok(
+        &[
+            &[
+                "simulate", "--poses", "60", "--stream", "1", "--out", "ho.csv",
+            ][..],
+            &sim,
+        ]
+        .concat(),
+        d,
+    );
+    let args = |out: &'static str| {
+        vec![
+            "calibrate",
+            "--data",
+            "id.csv",
+            "--holdout",
+            "ho.csv",
+            "--model",
+            "generalized",
+            "--out",
+            out,
+        ]
+    };
+    let loaded = ok(&args("loaded"), d);
+    let streamed = ok(&[args("streamed"), vec!["--stream"]].concat(), d);
+    assert!(streamed.contains("passes over the file"), "{streamed}");
+    let read = |dir: &str| {
+        CalibratedModel::read_yaml::<Ta40>(d.join(dir).join("calibrated.yaml")).unwrap()
+    };
+    let (a, b) = (values(&read("loaded")), values(&read("streamed")));
+    assert!(a.len() > 30, "terms selected: {a:?}");
+    assert_eq!(a.len(), b.len());
+    for ((na, va), (nb, vb)) in a.iter().zip(&b) {
+        assert_eq!(na, nb);
+        assert!(
+            (va - vb).abs() <= 1e-12 * (1.0 + va.abs()),
+            "{na}: {va} vs {vb}"
+        );
+    }
+    // The same held-out figures, and the generalized model far better than the geometric.
+    let (gen, geo) = (
+        rms(&streamed, "held-out generalized"),
+        rms(&streamed, "held-out geometric"),
+    );
+    assert_eq!(gen, rms(&loaded, "held-out generalized"));
+    assert!(geo > 10.0 * gen, "{streamed}");
+    assert!(d.join("loaded/residuals_holdout.csv").exists());
 }

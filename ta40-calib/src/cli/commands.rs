@@ -13,11 +13,11 @@ use crate::identify::IdentifyOptions;
 use crate::model_io::CalibratedModel;
 use crate::named::values_for;
 use crate::output::Overwrite;
+use crate::param::ModelErrors;
 use crate::report::{write_html, ReportContext};
 use crate::simulate::{GroundTruth, Simulation, Simulator};
-use crate::validate::{compare, ErrorStats};
+use crate::validate::{compare, compare_at, ErrorStats, GroupedStats};
 use crate::Error;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use ta40_model::{DescriptionKind, ErrorModel, Measurement};
 
@@ -136,32 +136,7 @@ pub(super) fn ratio(before: f64, after: f64) -> String {
     }
 }
 
-/// A before/after table in the layout of [`Calibration::summary_table`].
-pub(super) fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
-    let mut t = String::new();
-    let _ = writeln!(
-        t,
-        "{:<14} {:>6}  {:>27}  {:>27}",
-        "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
-    );
-    let cells = |s: &crate::validate::Stat| {
-        format!(
-            "{:>8.1} {:>8.1} {:>9.1}",
-            s.rms * 1e6,
-            s.mean * 1e6,
-            s.max * 1e6
-        )
-    };
-    for (name, s) in rows {
-        let o = s
-            .orientation
-            .as_ref()
-            .map(cells)
-            .unwrap_or_else(|| format!("{:>27}", "–"));
-        let _ = writeln!(t, "{name:<14} {:>6}  {}  {o}", s.poses, cells(&s.position));
-    }
-    t
-}
+pub(super) use crate::calibrate::stats_table;
 
 /// The identification options of the command line for a measurement kind.
 pub(super) fn identify_options(
@@ -238,6 +213,7 @@ pub(super) fn write_outputs<R: ErrorModel>(
     dir: &Path,
     c: &Calibration<R>,
     ctx: &ReportContext,
+    notes: &str,
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     let never = Overwrite::Never;
@@ -265,7 +241,8 @@ pub(super) fn write_outputs<R: ErrorModel>(
     files.push(p);
     let p = name("summary.txt");
     crate::output::write_with(&dir.join(&p), never, |w| {
-        std::io::Write::write_all(w, c.summary_table().as_bytes())
+        std::io::Write::write_all(w, c.summary_table().as_bytes())?;
+        std::io::Write::write_all(w, notes.as_bytes())
     })?;
     files.push(p);
     let p = name("report.html");
@@ -428,35 +405,80 @@ fn open_source<R: ErrorModel>(
     Ok(src)
 }
 
+/// The calibration options of `calibrate` for data of kind `data_kind`, and the true `ε*` of
+/// `--truth`.
+fn calibration_options<R: ErrorModel>(
+    a: &CalibrateArgs,
+    data_kind: Measurement,
+) -> Result<(CalibrationOptions, Option<Vec<f64>>), CliError> {
+    let (kind, truth) = kind_and_truth::<R>(a, data_kind)?;
+    let (campaign, linear) = a.setup.build()?;
+    let options = CalibrationOptions {
+        identify: IdentifyOptions {
+            kind,
+            ..identify_options(Measurement::Pose, &a.solver)?
+        },
+        register: a.register,
+        exclude_outliers: a.solver.exclude_outliers,
+        plausibility: !a.no_plausibility,
+        params: a.model.spec(linear)?,
+        campaign,
+        ..CalibrationOptions::default()
+    };
+    Ok((options, truth))
+}
+
+/// The report's provenance lines.
+fn report_context(a: &CalibrateArgs, data: String, truth: Option<Vec<f64>>) -> ReportContext {
+    let mut facts = vec![("data".to_string(), data)];
+    if let Some(h) = &a.holdout {
+        facts.push(("held-out data".into(), h.display().to_string()));
+    }
+    ReportContext {
+        title: None,
+        facts,
+        truth,
+    }
+}
+
+/// Writes the outputs into a staging folder renamed to `--out` when complete, then prints the
+/// summary (the files are safe) and `notes`.
+fn publish<R: ErrorModel>(
+    a: &CalibrateArgs,
+    c: &Calibration<R>,
+    ctx: &ReportContext,
+    notes: &str,
+) -> Result<(PathBuf, Vec<PathBuf>), CliError> {
+    let staging = StagingDir::new(&a.out)?;
+    let files = write_outputs(staging.path(), c, ctx, notes).map_err(|e| relabel(&staging, e))?;
+    let dir = staging.commit()?;
+    super::console::out(format_args!("{}{notes}", c.summary_table()));
+    Ok((dir, files))
+}
+
 /// `calibrate` on streamed files.
 fn calibrate_streamed<R: ErrorModel>(
     a: &CalibrateArgs,
-    identify: IdentifyOptions,
     progress: Progress,
 ) -> Result<(), CliError> {
     use crate::data::Samples;
+    if a.model.folds > 0 {
+        return Err(CliError::Usage(
+            "--folds cross-validates on data in memory; not with --stream".into(),
+        ));
+    }
     let data = open_source::<R>(&a.data, &a.units)?;
     let holdout = a
         .holdout
         .as_deref()
         .map(|h| open_source::<R>(h, &a.units))
         .transpose()?;
-    let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
     if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
             crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
         }
     }
-    let (campaign, params) = a.setup.build()?;
-    let options = CalibrationOptions {
-        identify: IdentifyOptions { kind, ..identify },
-        register: a.register,
-        exclude_outliers: a.solver.exclude_outliers,
-        plausibility: !a.no_plausibility,
-        campaign,
-        params,
-        ..CalibrationOptions::default()
-    };
+    let (options, truth) = calibration_options::<R>(a, data.kind())?;
     let pb = progress.iterations(options.identify.max_iterations);
     let c = crate::calibrate::calibrate_source(
         &data,
@@ -467,22 +489,9 @@ fn calibrate_streamed<R: ErrorModel>(
     );
     pb.finish_and_clear();
     let c = c.map_err(|e| in_file(&a.data, e))?;
-    let mut facts = vec![(
-        "data".to_string(),
-        format!("{} (streamed, {} poses)", a.data.display(), data.len()),
-    )];
-    if let Some(h) = &a.holdout {
-        facts.push(("held-out data".into(), h.display().to_string()));
-    }
-    let ctx = ReportContext {
-        title: None,
-        facts,
-        truth,
-    };
-    let staging = StagingDir::new(&a.out)?;
-    let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
-    let dir = staging.commit()?;
-    super::console::out(format_args!("{}", c.summary_table()));
+    let data_fact = format!("{} (streamed, {} poses)", a.data.display(), data.len());
+    let ctx = report_context(a, data_fact, truth);
+    let (dir, files) = publish(a, &c, &ctx, "")?;
     say!(
         "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
         a.data.display(),
@@ -492,19 +501,54 @@ fn calibrate_streamed<R: ErrorModel>(
     Ok(())
 }
 
+/// `--folds K` of a generalized calibration: the selection cross-validated on the
+/// (registered) identification set.
+fn cross_validation<R: ErrorModel>(
+    a: &CalibrateArgs,
+    c: &Calibration<R>,
+    data: &MeasurementSet<R>,
+    options: &CalibrationOptions,
+    progress: Progress,
+) -> Result<String, CliError> {
+    let crate::prepare::ParamSpec::Generalized(spec) = &options.params else {
+        return Ok(String::new());
+    };
+    if a.model.folds == 0 {
+        return Ok(String::new());
+    }
+    let world = match &c.registration {
+        Some(r) => r.to_world(data),
+        None => data.clone(),
+    };
+    let fit = crate::generalized::FitOptions {
+        identify: options.identify.clone(),
+        families: spec.families.clone(),
+        select: spec.select,
+    };
+    let pb = progress.spinner(format!(
+        "{}-fold cross-validation of the selection",
+        a.model.folds
+    ));
+    let cv = crate::generalized::cross_validate(&world, &fit, a.model.folds, 1);
+    pb.finish_and_clear();
+    let cv = cv?;
+    Ok(format!(
+        "{}-fold cross-validation (selection repeated per fold; terms {:?}): RMS position geometric {:.1} µm, generalized {:.1} µm\n",
+        a.model.folds,
+        cv.terms,
+        cv.geometric.position.rms * 1e6,
+        cv.generalized.position.rms * 1e6
+    ))
+}
+
 pub(super) fn calibrate<R: ErrorModel>(
     a: &CalibrateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
     check_out_dir(&a.out)?;
-    if a.model.model == super::ModelKind::Generalized {
-        return super::generalized::calibrate::<R>(a, progress);
-    }
     if streams(a) {
-        let identify = identify_options(Measurement::Pose, &a.solver)?;
-        return calibrate_streamed::<R>(a, identify, progress);
+        return calibrate_streamed::<R>(a, progress);
     }
-    let identify = identify_options(Measurement::Pose, &a.solver)?;
     let (data, lines) = read_set_lines::<R>(&a.data, &a.units)?;
     let (holdout, holdout_lines) = match a.holdout.as_deref() {
         Some(h) => {
@@ -513,26 +557,20 @@ pub(super) fn calibrate<R: ErrorModel>(
         }
         None => (None, Vec::new()),
     };
-    let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
-    let (campaign, params) = a.setup.build()?;
+    let (options, truth) = calibration_options::<R>(a, data.kind())?;
+    let options = CalibrationOptions {
+        lines,
+        holdout_lines,
+        ..options
+    };
     check_out_dir(&a.out)?;
-    if !a.no_plausibility && campaign.is_empty() {
+    if !a.no_plausibility && options.campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &holdout_lines)
+            crate::plausibility::check_before_registration(h, &options.holdout_lines)
                 .map_err(|e| in_file(p, e))?;
         }
     }
-    let options = CalibrationOptions {
-        identify: IdentifyOptions { kind, ..identify },
-        register: a.register,
-        exclude_outliers: a.solver.exclude_outliers,
-        plausibility: !a.no_plausibility,
-        lines,
-        holdout_lines,
-        campaign,
-        params,
-    };
     let c =
         calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
             |e| match e {
@@ -540,24 +578,24 @@ pub(super) fn calibrate<R: ErrorModel>(
                 e => e,
             },
         )?;
-    let mut facts = vec![("data".to_string(), a.data.display().to_string())];
-    if let Some(h) = &a.holdout {
-        facts.push(("held-out data".into(), h.display().to_string()));
-    }
-    let ctx = ReportContext {
-        title: None,
-        facts,
-        truth,
-    };
-    // Everything into a staging folder beside --out, renamed to --out when complete.
-    let staging = StagingDir::new(&a.out)?;
-    let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
-    let dir = staging.commit()?;
+    let notes = cross_validation(a, &c, &data, &options, progress)?;
+    let ctx = report_context(a, a.data.display().to_string(), truth);
+    let (dir, files) = publish(a, &c, &ctx, &notes)?;
+    hints(a, &c, &data, &options);
+    print_files(&dir, &files);
+    Ok(())
+}
 
-    // The files are safe: now the summary.
-    super::console::out(format_args!("{}", c.summary_table()));
+/// What the data suggests after a calibration: a load-dependent model, a tracker frame.
+fn hints<R: ErrorModel>(
+    a: &CalibrateArgs,
+    c: &Calibration<R>,
+    data: &MeasurementSet<R>,
+    options: &CalibrationOptions,
+) {
     let s0 = c.identification.sigma0;
-    if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
+    let geometric = matches!(options.params, crate::prepare::ParamSpec::Linear(_));
+    if geometric && s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(
             "hint: σ̂ = {s0:.1} on data with a load column: configuration- or load-dependent \
              errors (deflection)? try --model generalized"
@@ -574,8 +612,6 @@ pub(super) fn calibrate<R: ErrorModel>(
     if R::DESCRIPTION_KIND == DescriptionKind::DhYaml {
         say!("(the description is a DH table: calibrated.urdf is a URDF of the DH chain)");
     }
-    print_files(&dir, &files);
-    Ok(())
 }
 
 /// A model with a run-time setup used on data its campaign gives no kind for.
@@ -584,6 +620,58 @@ fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
         "the model was calibrated with {} but the data holds no readings of that kind",
         setup.kind
     ))
+}
+
+/// What `validate` says the model is: the setup kind of a campaign's model, the generalized
+/// terms, and the number of unknowns identified.
+fn model_label(model: &CalibratedModel) -> String {
+    let identified = model
+        .unknowns
+        .as_ref()
+        .map_or(model.parameters.len(), Vec::len)
+        + model.setup.as_ref().map_or(0, |s| s.unknowns.len());
+    let kind = match (&model.setup, &model.generalized) {
+        (Some(s), _) => format!("{} model", s.kind),
+        (None, Some(g)) => format!(
+            "{} model with {} generalized terms",
+            crate::kind::kind_name(model.kind),
+            g.terms.len()
+        ),
+        (None, None) => format!("{} model", crate::kind::kind_name(model.kind)),
+    };
+    format!("{kind} ({identified} parameters)")
+}
+
+/// The comparison of `validate` for a model with a run-time setup: before, the nominal arm
+/// with the campaign as given; after, both calibrated.
+fn compare_setup<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    setup: &crate::campaign::SetupRecord,
+    after: &ModelErrors<'_, R>,
+) -> Result<crate::validate::Comparison, CliError> {
+    let kinds = [&setup.nominal, &setup.calibrated]
+        .map(|c| c.kind::<R>(set).map(|k| k.ok_or_else(|| no_setup(setup))));
+    let [before, calibrated] = kinds;
+    let (before, calibrated) = (before??, calibrated??);
+    let nominal = ModelErrors::<R>::nominal();
+    let b = compare_at(
+        set,
+        before.as_kind::<R>(),
+        (&nominal, &[]),
+        (&nominal, &[]),
+        true,
+        None,
+    )?;
+    let mut c = compare_at(
+        set,
+        calibrated.as_kind::<R>(),
+        (after, &[]),
+        (after, &[]),
+        true,
+        None,
+    )?;
+    c.before = b.before;
+    Ok(c)
 }
 
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
@@ -597,63 +685,65 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         (Measurement::Pose, Measurement::Pose, None) => Measurement::Pose,
         _ => Measurement::Position,
     };
-    if model.generalized.is_some() {
-        let table = super::generalized::validate::<R>(&model, &set)?;
-        say!(
-            "{}: {} model with {} generalized terms on {} ({} poses)",
-            R::NAME,
-            crate::kind::kind_name(model.kind),
-            model.generalized.as_ref().map_or(0, |g| g.terms.len()),
-            a.data.display(),
-            set.len()
-        );
-        super::console::out(format_args!("{table}"));
-        return Ok(());
-    }
     let eps = model.full_errors::<R>()?;
+    let generalized = model
+        .generalized
+        .as_ref()
+        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .transpose()?;
+    let after = match &generalized {
+        Some(ev) => ev.model_errors::<R>(),
+        None => ModelErrors::Constant(eps),
+    };
+    // Models with generalized terms: the statistics per payload too.
+    let mut groups = GroupedStats::default();
     let c = match &model.setup {
-        None => compare(&set, kind, &eps)?,
-        Some(setup) => {
-            // Before: the nominal arm with the campaign as given; after: both calibrated.
-            let kinds = [&setup.nominal, &setup.calibrated]
-                .map(|c| c.kind::<R>(&set).map(|k| k.ok_or_else(|| no_setup(setup))));
-            let [before, after] = kinds;
-            let (before, after) = (before??, after??);
-            let zero = <R::Errors as ta40_model::FixedVector>::zeros();
-            let b = crate::validate::compare_kind(
+        None => {
+            let mut by_payload = |s: &crate::data::Sample<R>, r: &crate::residual::Residual| {
+                groups.add(crate::generalized::model::payload_group(s), r)
+            };
+            let nominal = ModelErrors::<R>::nominal();
+            let mut c = compare_at(
                 &set,
-                before.as_kind::<R>(),
-                (&zero, &[]),
-                (&zero, &[]),
+                &kind,
+                (&nominal, &[]),
+                (&after, &[]),
                 true,
+                generalized
+                    .is_some()
+                    .then_some(&mut by_payload as &mut crate::validate::PoseHook<'_, R>),
             )?;
-            let mut c = crate::validate::compare_kind(
-                &set,
-                after.as_kind::<R>(),
-                (&eps, &[]),
-                (&eps, &[]),
-                true,
-            )?;
-            c.before = b.before;
+            c.kind = kind;
             c
         }
+        Some(setup) => compare_setup(&set, setup, &after)?,
     };
     if let Some(p) = &a.residuals {
         c.write_csv(p, Overwrite::Never)?;
     }
     say!(
-        "{}: {} model ({} parameters) on {} ({} poses, {})",
+        "{}: {} on {} ({} poses, {})",
         R::NAME,
-        crate::kind::kind_name(model.kind),
-        model.parameters.len(),
+        model_label(&model),
         a.data.display(),
         set.len(),
         crate::kind::kind_name(kind)
     );
-    super::console::out(format_args!(
-        "{}",
-        stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
-    ));
+    let geometric = match (&generalized, &model.setup) {
+        (Some(_), None) => Some(compare(&set, kind, &eps)?.after.stats),
+        _ => None,
+    };
+    let mut rows = vec![("before", &c.before.stats)];
+    rows.extend(geometric.as_ref().map(|g| ("geometric part alone", g)));
+    rows.push(("after", &c.after.stats));
+    let mut table = stats_table(&rows);
+    let groups = groups.stats();
+    if !groups.is_empty() {
+        table.push_str("by payload:\n");
+        let rows: Vec<(&str, &ErrorStats)> = groups.iter().map(|(n, s)| (n.as_str(), s)).collect();
+        table.push_str(&stats_table(&rows));
+    }
+    super::console::out(format_args!("{table}"));
     say!(
         "RMS position error {} smaller",
         ratio(c.before.stats.position.rms, c.after.stats.position.rms)

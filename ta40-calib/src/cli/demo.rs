@@ -252,7 +252,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         let n = PathBuf::from("ground_truth.yaml");
         truth.write_yaml(staging.path().join(&n), Overwrite::Never)?;
         names.push(n);
-        names.extend(write_outputs(staging.path(), &c, &ctx)?);
+        names.extend(write_outputs(staging.path(), &c, &ctx, "")?);
         Ok(names)
     };
     let names = write_all().map_err(|e| super::commands::relabel(&staging, e))?;

@@ -441,9 +441,9 @@ impl SetupArgs {
     /// The campaign and the parametrisation asked for.
     pub fn build(
         &self,
-    ) -> Result<(crate::campaign::Campaign, crate::param::ParamSpec), crate::Error> {
+    ) -> Result<(crate::campaign::Campaign, crate::param::LinearSpec), crate::Error> {
         use crate::campaign::Campaign;
-        use crate::param::{ParamSet, ParamSpec};
+        use crate::param::{LinearSpec as ParamSpec, ParamSet};
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
         let spec = ParamSpec {
             set: ParamSet::parse(&self.params)?,

@@ -60,12 +60,12 @@ impl<R: ErrorModel> GeneralizedFit<R> {
     }
 }
 
-/// Identifies the geometric errors, selects the generalized terms the data supports and
-/// identifies both together (see the module documentation).
-pub fn fit<R: ErrorModel>(
+/// The geometric identification of `set` and the generalized terms the data supports at its
+/// estimate: what the identification of the generalized model starts from.
+pub fn select_terms<R: ErrorModel>(
     set: &MeasurementSet<R>,
     options: &FitOptions,
-) -> Result<GeneralizedFit<R>, Error> {
+) -> Result<(Identification<R>, Selection), Error> {
     let kind = options.identify.kind;
     let geometric = identify_with(
         set,
@@ -83,11 +83,31 @@ pub fn fit<R: ErrorModel>(
         &options.identify.weights,
         &options.select,
     )?;
-    let params = &selection.parametrisation;
+    Ok((geometric, selection))
+}
+
+/// The start of the generalized unknowns `θ = [ε*_0; c]`: the geometric estimate, zero
+/// coefficients.
+pub fn start<R: ErrorModel>(geometric: &Identification<R>, selection: &Selection) -> Vec<f64> {
     let mut start = geometric.estimate.clone();
-    start.resize(crate::param::Parametrisation::<R>::len(params), 0.0);
+    start.resize(
+        crate::param::Parametrisation::<R>::len(&selection.parametrisation),
+        0.0,
+    );
+    start
+}
+
+/// Identifies the geometric errors, selects the generalized terms the data supports and
+/// identifies both together (see the module documentation).
+pub fn fit<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    options: &FitOptions,
+) -> Result<GeneralizedFit<R>, Error> {
+    let kind = options.identify.kind;
+    let (geometric, selection) = select_terms(set, options)?;
+    let params = &selection.parametrisation;
     let id_options = IdentifyOptions {
-        initial: Some(start),
+        initial: Some(start(&geometric, &selection)),
         ..options.identify.clone()
     };
     let identification = identify_with(set, &kind, params, &id_options, &mut |_| {})?;

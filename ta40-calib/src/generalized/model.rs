@@ -141,6 +141,15 @@ impl Evaluator {
         Ok(Evaluator { params, theta })
     }
 
+    /// The model's errors per sample, for the comparisons of [`crate::validate::compare_at`].
+    pub fn model_errors<R: ErrorModel>(&self) -> crate::param::ModelErrors<'_, R> {
+        crate::param::ModelErrors::PerSample {
+            params: &self.params,
+            theta: &self.theta,
+            observation: self.params.observation(),
+        }
+    }
+
     /// The full error vector at a configuration and load.
     pub fn errors<R: ErrorModel>(&self, q: &R::Joints, load: Option<&Load>) -> R::Errors {
         self.params
@@ -184,5 +193,20 @@ impl Evaluator {
                 (p, ErrorStats::of(&group))
             })
             .collect()
+    }
+}
+
+/// A sample's payload as the group of the statistics by payload (`payload 30 kg`; rows without
+/// a payload first, as `no payload`).
+pub fn payload_group<R: ErrorModel>(sample: &crate::data::Sample<R>) -> crate::validate::GroupKey {
+    match sample.load.and_then(|l| l.payload_kg) {
+        Some(p) => crate::validate::GroupKey {
+            order: p,
+            label: format!("payload {p} kg"),
+        },
+        None => crate::validate::GroupKey {
+            order: f64::NAN,
+            label: "no payload".into(),
+        },
     }
 }

@@ -18,7 +18,7 @@
 
 mod spec;
 mod subset;
-pub use spec::{ParamSet, ParamSpec};
+pub use spec::{LinearSpec, ParamSet};
 pub use subset::Subset;
 
 use crate::data::Sample;
@@ -388,5 +388,49 @@ impl<R: ErrorModel> Parametrisation<R> for Linear {
     }
     fn priors(&self) -> &[Prior] {
         &self.priors
+    }
+}
+
+/// The errors of an identified model at a sample: one vector for a sample-independent
+/// parametrisation, else its map evaluated per sample (configuration, load).
+pub enum ModelErrors<'a, R: ErrorModel> {
+    /// The same full `ε` at every sample.
+    Constant(R::Errors),
+    /// `ε(sample) = expand(ε*(θ, sample))` of a parametrisation at its unknowns `θ`.
+    PerSample {
+        /// The map `θ → ε*`.
+        params: &'a dyn Parametrisation<R>,
+        /// Its unknowns.
+        theta: &'a [f64],
+        /// The observation whose `ε*` the map gives.
+        observation: Measurement,
+    },
+}
+
+impl<R: ErrorModel> ModelErrors<'_, R> {
+    /// The nominal model (every error zero).
+    pub fn nominal() -> Self {
+        ModelErrors::Constant(<R::Errors as ta40_model::FixedVector>::zeros())
+    }
+
+    /// The full error vector at `sample`.
+    pub fn at(&self, sample: &Sample<R>) -> Result<R::Errors, Error> {
+        match self {
+            ModelErrors::Constant(e) => Ok(*e),
+            ModelErrors::PerSample {
+                params,
+                theta,
+                observation,
+            } => {
+                let mut red = vec![0.0; R::independent_count(*observation)];
+                params.reduced(theta, Some(sample), &mut red);
+                R::expand_dyn(*observation, &red).ok_or_else(|| {
+                    Error::invalid(
+                        "parametrisation",
+                        format!("gave {} independent errors for {observation}", red.len()),
+                    )
+                })
+            }
+        }
     }
 }

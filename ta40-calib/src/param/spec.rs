@@ -1,5 +1,6 @@
-//! The parametrisation a user asks for: `--params all|joint-offsets`, `--fix NAME=VALUE`,
-//! `--prior NAME=VALUE±SIGMA` (also `+-`), as a value the calibration builds from.
+//! The linear parametrisations a user asks for: `--params all|joint-offsets|angular`,
+//! `--fix NAME=VALUE`, `--prior NAME=VALUE±SIGMA` (also `+-`), as a value the calibration builds
+//! from (one variant of [`crate::prepare::ParamSpec`]).
 
 use super::{Geometric, Linear, Parametrisation};
 use crate::Error;
@@ -33,9 +34,9 @@ impl ParamSet {
     }
 }
 
-/// The parametrisation asked for.
+/// A linear parametrisation asked for ([`Geometric`] or [`Linear`]).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct ParamSpec {
+pub struct LinearSpec {
     /// Which unknowns.
     pub set: ParamSet,
     /// Unknowns held at known values (name, value in m or rad).
@@ -44,7 +45,7 @@ pub struct ParamSpec {
     pub priors: Vec<(String, f64, f64)>,
 }
 
-impl ParamSpec {
+impl LinearSpec {
     /// Whether this is the plain geometric `ε*` (no subset, nothing fixed, no prior).
     pub fn is_geometric(&self) -> bool {
         self.set == ParamSet::All && self.fixed.is_empty() && self.priors.is_empty()

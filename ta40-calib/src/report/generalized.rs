@@ -1,18 +1,15 @@
-//! The HTML report of a generalized calibration ([`crate::generalized`]): the before/after
-//! tables (geometric vs generalized, per payload), the selected terms with their coefficients
-//! ± σ, the terms removed by the rank test, and the held-out residuals against the payload and
-//! against each joint (inline SVG).
+//! What a parametrisation adds to the report ([`crate::prepare::Prepared`]): its sections (for
+//! the generalized model the selected terms with their coefficients ± σ and the terms removed by
+//! the rank test), its reference model beside the calibrated one, and the held-out residuals
+//! against the values it depends on (the payload and each joint, inline SVG).
 
 use super::plots::{svg, tick};
-use super::{escape, table, STYLE};
-use crate::data::MeasurementSet;
-use crate::generalized::GeneralizedFit;
+use super::{escape, table};
+use crate::calibrate::Calibration;
 use crate::residual::Residual;
-use crate::validate::{compare, ErrorStats};
-use crate::Error;
 use plotters::prelude::*;
 use std::fmt::Write as _;
-use ta40_model::{ErrorModel, FixedVector as _};
+use ta40_model::ErrorModel;
 
 const GEOMETRIC: RGBColor = RGBColor(214, 39, 40);
 const GENERALIZED: RGBColor = RGBColor(31, 119, 180);
@@ -68,161 +65,71 @@ fn scatter(title: &str, x_desc: &str, x: &[f64], series: [&[f64]; 2], size: (u32
     })
 }
 
-fn stats_row(name: &str, s: &ErrorStats) -> Vec<String> {
-    let mut r = vec![
-        name.to_string(),
-        s.poses.to_string(),
-        format!("{:.1}", s.position.rms * 1e6),
-        format!("{:.1}", s.position.max * 1e6),
-    ];
-    r.push(
-        s.orientation
-            .map_or("–".into(), |o| format!("{:.1}", o.rms * 1e6)),
-    );
-    r
+/// The sections a parametrisation adds ([`crate::prepare::Prepared::sections`]) and, for the
+/// values it depends on ([`crate::prepare::Prepared::covariates`]), the held-out residuals of
+/// its reference model (red) and of the calibrated one (blue) against each of them.
+pub fn sections<R: ErrorModel>(c: &Calibration<R>) -> String {
+    let mut h = String::new();
+    for s in c.parametrisation.sections(&c.identification) {
+        if !s.title.is_empty() {
+            let _ = writeln!(h, "<h2>{}</h2>", escape(&capitalised(&s.title)));
+        }
+        if s.head.is_empty() {
+            for l in &s.lines {
+                let _ = writeln!(h, "<p class=\"note\">{}</p>", escape(l.trim()));
+            }
+        } else {
+            let head: Vec<&str> = s.head.iter().map(String::as_str).collect();
+            table(&mut h, &head, &s.rows);
+        }
+    }
+    h.push_str(&covariate_charts(c));
+    h
 }
 
-/// The report (a self-contained HTML page).
-pub fn render<R: ErrorModel>(
-    f: &GeneralizedFit<R>,
-    data: &MeasurementSet<R>,
-    holdout: Option<&MeasurementSet<R>>,
-) -> Result<String, Error> {
-    let ev = f.evaluator()?;
-    let kind = f.identification.kind;
-    let geo = f.geometric.errors()?;
-    let title = format!("{} generalized calibration", R::NAME);
-    let mut h = String::new();
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{t}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{t}</h1>\n",
-        t = escape(&title)
-    );
-    let s = &f.selection;
-    let _ = writeln!(
-        h,
-        "<p>{} geometric errors + {} generalized terms selected of {} candidates ({} removed by the rank test); selection threshold t ≥ {}; σ̂ = {:.3} (geometric only {:.3}).</p>",
-        s.parametrisation.geometric_len(),
-        s.selected.len(),
-        s.candidates,
-        s.redundant.len(),
-        s.threshold,
-        f.identification.sigma0,
-        f.geometric.sigma0
-    );
-    h.push_str("<h2>Before / after</h2>\n");
-    let mut rows = vec![
-        stats_row(
-            "identification, geometric",
-            &compare(data, kind, &geo)?.after.stats,
-        ),
-        stats_row("identification, generalized", &ev.stats(data)),
-    ];
-    let mut res: Option<(Vec<Residual>, Vec<Residual>)> = None;
-    if let Some(ho) = holdout {
-        let hk = if ho.kind().has_orientation() {
-            kind
-        } else {
-            ta40_model::Measurement::Position
-        };
-        let c = compare(ho, hk, &geo)?;
-        rows.push(stats_row(
-            "held-out, nominal",
-            &compare(ho, hk, &R::Errors::zeros())?.before.stats,
-        ));
-        rows.push(stats_row("held-out, geometric", &c.after.stats));
-        rows.push(stats_row("held-out, generalized", &ev.stats(ho)));
-        for (p, st) in ev.stats_by_payload(ho) {
-            let name = p.map_or("held-out, no payload".into(), |p| {
-                format!("held-out, generalized, payload {p} kg")
-            });
-            rows.push(stats_row(&name, &st));
-        }
-        res = Some((c.after.residuals, ev.residuals(ho)));
+/// `Selected terms` of `selected terms`.
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
     }
-    table(
-        &mut h,
-        &[
-            "set",
-            "poses",
-            "position RMS µm",
-            "max µm",
-            "orientation RMS µrad",
-        ],
-        &rows,
-    );
+}
 
-    h.push_str("<h2>Selected terms</h2>\n<p class=\"note\">Coefficient per unit of φ (rad per metre of lever arm for weights w(·), per N·m for the load); t when the term was added.</p>\n");
-    let terms: Vec<Vec<String>> = f
-        .model
-        .terms
-        .iter()
-        .zip(&s.selected)
-        .map(|(t, sel)| {
-            vec![
-                t.term.to_string(),
-                format!("{:+.4e}", t.value),
-                format!("{:.2e}", t.sigma),
-                format!("{:.1}", (t.value / t.sigma).abs()),
-                format!("{:.1}", sel.t),
-            ]
-        })
-        .collect();
-    table(
-        &mut h,
-        &["term", "coefficient", "σ", "|c|/σ", "t added"],
-        &terms,
+/// The held-out residuals against each covariate (nothing for streamed data).
+fn covariate_charts<R: ErrorModel>(c: &Calibration<R>) -> String {
+    let names = c.parametrisation.covariate_names();
+    let (Some(holdout), Some(reference)) = (
+        c.holdout.as_ref(),
+        c.references.first().and_then(|r| r.holdout.as_ref()),
+    ) else {
+        return String::new();
+    };
+    if names.is_empty()
+        || holdout.after.residuals.is_empty()
+        || c.holdout_covariates.len() != holdout.after.residuals.len()
+    {
+        return String::new();
+    }
+    let um = |r: &[Residual]| {
+        r.iter()
+            .map(|r| r.position.norm() * 1e6)
+            .collect::<Vec<f64>>()
+    };
+    let (g, e) = (um(&reference.after.residuals), um(&holdout.after.residuals));
+    let mut h = format!(
+        "<h2>Held-out residuals</h2>\n<p class=\"note\">Red: {} model; blue: {}.</p>\n",
+        escape(&c.references[0].name),
+        escape(c.parametrisation.name())
     );
-    h.push_str("<h2>Removed by the rank test</h2>\n");
-    let red: Vec<Vec<String>> = s
-        .redundant
-        .iter()
-        .map(|r| {
-            let with = if r.combination.is_empty() {
-                "no effect (zero column)".to_string()
-            } else {
-                r.combination
-                    .iter()
-                    .map(|(n, c)| format!("{c:+.3}·{n}"))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            };
-            vec![r.term.to_string(), with]
-        })
-        .collect();
-    table(&mut h, &["term", "≡ combination of kept columns"], &red);
-
-    if let (Some(ho), Some((g, e))) = (holdout, res) {
-        h.push_str("<h2>Held-out residuals</h2>\n<p class=\"note\">Red: geometric model; blue: generalized.</p>\n");
-        let um = |r: &[Residual]| {
-            r.iter()
-                .map(|r| r.position.norm() * 1e6)
-                .collect::<Vec<f64>>()
-        };
-        let (g, e) = (um(&g), um(&e));
-        let payload: Vec<f64> = ho
+    for (k, (title, axis)) in names.iter().enumerate() {
+        let x: Vec<f64> = c
+            .holdout_covariates
             .iter()
-            .map(|s| s.load.and_then(|l| l.payload_kg).unwrap_or(0.0))
+            .map(|v| v.get(k).copied().unwrap_or(f64::NAN))
             .collect();
-        h.push_str(&scatter(
-            "position error against payload",
-            "payload kg",
-            &payload,
-            [&g, &e],
-            (860, 300),
-        ));
-        for (j, joint) in R::joints().iter().enumerate() {
-            let q: Vec<f64> = ho.iter().map(|s| s.q.as_ref()[j]).collect();
-            let name = format!("against q{} ({})", j + 1, joint.name);
-            h.push_str(&scatter(
-                &name,
-                &format!("q{}", j + 1),
-                &q,
-                [&g, &e],
-                (860, 220),
-            ));
-        }
+        let height = if k == 0 { 300 } else { 220 };
+        h.push_str(&scatter(title, axis, &x, [&g, &e], (860, height)));
     }
-    h.push_str("<p class=\"note\">calibrated.urdf holds the geometric part ε*₀ only; calibrated.yaml holds the terms (formula: ta40-calib/README.md).</p>\n</body>\n</html>\n");
-    Ok(h)
+    h
 }

@@ -387,6 +387,9 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         h.push_str("</table>\n");
     }
 
+    // What the parametrisation adds (the generalized model's terms and residual charts).
+    h.push_str(&generalized::sections(c));
+
     // Identifiability.
     h.push_str("<h2>Identifiability</h2>\n");
     h.push_str(&plots::singular_values(
