@@ -987,39 +987,15 @@ impl<R: ErrorModel> Calibration<R> {
         if let Some(setup) = &self.setup {
             let _ = writeln!(t, "{}", setup.summary());
         }
-        let _ = writeln!(
-            t,
-            "{:<14} {:>6}  {:>27}  {:>27}",
-            "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
-        );
-        let mut row = |name: &str, s: &ErrorStats| {
-            let p = s.position;
-            let o = s
-                .orientation
-                .map(|o| {
-                    format!(
-                        "{:>8.1} {:>8.1} {:>9.1}",
-                        o.rms * 1e6,
-                        o.mean * 1e6,
-                        o.max * 1e6
-                    )
-                })
-                .unwrap_or_else(|| format!("{:>27}", "–"));
-            let _ = writeln!(
-                t,
-                "{name:<14} {:>6}  {:>8.1} {:>8.1} {:>9.1}  {o}",
-                s.poses,
-                p.rms * 1e6,
-                p.mean * 1e6,
-                p.max * 1e6
-            );
-        };
-        row("train before", &self.training.before.stats);
-        row("train after", &self.training.after.stats);
+        let mut rows = vec![
+            ("train before", &self.training.before.stats),
+            ("train after", &self.training.after.stats),
+        ];
         if let Some(h) = &self.holdout {
-            row("held-out bef.", &h.before.stats);
-            row("held-out after", &h.after.stats);
+            rows.push(("held-out bef.", &h.before.stats));
+            rows.push(("held-out after", &h.after.stats));
         }
+        t.push_str(&stats_table(&rows));
         t.push_str(&self.outliers.summary());
         t.push_str(&self.parametrisation_summary());
         t

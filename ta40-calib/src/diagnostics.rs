@@ -166,16 +166,12 @@ pub fn analyze<R: ErrorModel>(
     let params = Geometric { observation: kind };
     let theta = vec![0.0; R::independent_count(kind)];
     // Orientation residuals are not needed: the rows of G do not depend on them.
-    let a = assemble(
-        set,
-        &kind,
-        &params,
-        &theta,
-        &options.weights,
-        RobustLoss::None,
-        1.0,
-        true,
-    )?;
+    let weighting = crate::system::Weighting {
+        weights: &options.weights,
+        robust: RobustLoss::None,
+        scale: 1.0,
+    };
+    let a = assemble(set, &kind, &params, &theta, &weighting, true)?;
     let tri = a
         .tri
         .as_ref()

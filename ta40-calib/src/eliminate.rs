@@ -23,7 +23,7 @@ use crate::measure::MeasurementKind;
 use crate::param::{Parametrisation, Subset};
 use crate::robust::RobustLoss;
 use crate::setup::FixedSetup;
-use crate::system::assemble;
+use crate::system::{assemble, Weighting};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use std::fmt;
@@ -110,16 +110,12 @@ pub fn eliminate<R: ErrorModel>(
         .collect();
     let mut x0 = params.initial();
     x0.extend(kind.setup_initial());
-    let a = assemble(
-        set,
-        kind,
-        params,
-        &x0,
-        &options.weights,
-        RobustLoss::None,
-        1.0,
-        true,
-    )?;
+    let weighting = Weighting {
+        weights: &options.weights,
+        robust: RobustLoss::None,
+        scale: 1.0,
+    };
+    let a = assemble(set, kind, params, &x0, &weighting, true)?;
     let tri = a
         .tri
         .ok_or_else(|| Error::Numerical("the system was assembled without its Jacobian".into()))?;

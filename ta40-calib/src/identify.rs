@@ -29,7 +29,7 @@ use crate::diagnostics::{Diagnostics, DEFAULT_RANK_TOLERANCE};
 use crate::measure::{MeasurementKind, MAX_ROWS};
 use crate::param::{Geometric, ModelErrors, Parametrisation};
 use crate::robust::{robust_scale, RobustLoss};
-use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weights};
+use crate::system::{assemble, Assembled, ColumnScaling, Factor, Weighting, Weights};
 use crate::Error;
 use std::fmt;
 use std::marker::PhantomData;
@@ -487,103 +487,165 @@ pub fn identify_source<R: ErrorModel>(
     options: &IdentifyOptions,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Identification<R>, Error> {
-    let kind = measurement.observation();
-    params.check(kind)?;
-    // The unknowns: the parametrisation's `θ` (`m`), then the kind's setup unknowns.
-    let m = params.len();
-    let setup_names = measurement.setup_names();
-    let p = m + setup_names.len();
-    let names: Vec<String> = (0..m)
-        .map(|j| params.name(j))
-        .chain(setup_names.iter().cloned())
-        .collect();
-    options.check(p)?;
-    if measurement.rows() > MAX_ROWS {
-        return Err(Error::invalid(
-            "measurement kind",
-            format!(
-                "`{}` gives {} rows per sample; at most {MAX_ROWS}",
-                measurement.name(),
-                measurement.rows()
-            ),
-        ));
-    }
-    measurement.accepts(set)?;
-    let eval = |est: &[f64], robust: RobustLoss, scale: f64| -> Result<Assembled, Error> {
-        assemble(
-            set,
-            measurement,
-            params,
-            est,
-            &options.weights,
-            robust,
-            scale,
-            true,
-        )
-    };
-    let factor = |a: &Assembled| -> Result<(Factor, Diagnostics), Error> {
-        let tri = a.tri.as_ref().ok_or_else(|| {
-            Error::Numerical("the system was assembled without its Jacobian".into())
-        })?;
-        let f = Factor::new(tri, options.scaling)?;
-        let d = Diagnostics::from_factor(
-            &f,
-            kind,
-            names.clone(),
-            set.len(),
-            a.rows,
-            options.rank_tolerance,
-        )?;
-        Ok((f, d))
-    };
-    let record = |a: &Assembled, iteration: usize, step: f64, damping: f64, robust: bool| {
-        let (rp, ro) = rms(a);
-        IterationRecord {
-            iteration,
-            cost: a.cost,
-            rms_position: rp,
-            rms_orientation: ro,
-            step,
-            damping,
-            robust,
-        }
-    };
-
+    let problem = Problem::new(set, measurement, params, options)?;
     let est = options.initial.clone().unwrap_or_else(|| {
         let mut x = params.initial();
         x.extend(measurement.setup_initial());
         x
     });
-    // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
-    let sys = eval(&est, RobustLoss::None, 1.0)?;
-    crate::redundancy::check(kind, set.len(), sys.rows, p)?;
-    let (fac, diag) = factor(&sys)?;
-    let first = record(&sys, 0, 0.0, 0.0, false);
-    progress(&first);
-    let mut st = State {
-        est,
-        sys,
-        fac,
-        diag,
-        at_est: None,
-        history: vec![first],
-        iterations: 0,
-        evaluations: 1,
-        termination: Termination::MaxIterations,
-    };
+    let mut st = problem.start(est, progress)?;
+    // Least squares first; then the robust loss on `u_i/ŝ`.
+    problem.phase(&mut st, RobustLoss::None, 1.0, progress)?;
+    let scale = problem.robust_rounds(&mut st, progress)?;
+    problem.finish(st, scale)
+}
 
-    // One phase: iterations with a fixed loss and scale from `st.est` (re-weighted there first
-    // unless it is the least-squares start).
-    let mut phase = |st: &mut State, loss: RobustLoss, scale: f64| -> Result<(), Error> {
+/// Levenberg–Marquardt: the damping after the first rejected undamped step (relative to
+/// `σ_max²` of the scaled G).
+const FIRST_DAMPING: f64 = 1e-6;
+/// Levenberg–Marquardt: a rejected step multiplies the damping by this, an accepted one divides.
+const DAMPING_FACTOR: f64 = 10.0;
+/// Levenberg–Marquardt: damping beyond this finds no step that lowers the cost.
+const MAX_DAMPING: f64 = 1e12;
+/// The robust scale has settled when a round changes it by less than this fraction.
+const SCALE_SETTLED: f64 = 0.01;
+
+/// One identification's data, rows, unknowns and options (see [`identify_source`]).
+struct Problem<'a, R: ErrorModel> {
+    set: &'a dyn Samples<R>,
+    measurement: &'a dyn MeasurementKind<R>,
+    params: &'a dyn Parametrisation<R>,
+    options: &'a IdentifyOptions,
+    kind: Measurement,
+    /// The unknowns' names: the parametrisation's `θ` (`m`), then the kind's setup unknowns.
+    names: Vec<String>,
+    m: usize,
+    p: usize,
+}
+
+impl<'a, R: ErrorModel> Problem<'a, R> {
+    /// Checks the parametrisation, the options and the kind against each other.
+    fn new(
+        set: &'a dyn Samples<R>,
+        measurement: &'a dyn MeasurementKind<R>,
+        params: &'a dyn Parametrisation<R>,
+        options: &'a IdentifyOptions,
+    ) -> Result<Self, Error> {
+        let kind = measurement.observation();
+        params.check(kind)?;
+        let m = params.len();
+        let setup_names = measurement.setup_names();
+        let p = m + setup_names.len();
+        let names: Vec<String> = (0..m)
+            .map(|j| params.name(j))
+            .chain(setup_names.iter().cloned())
+            .collect();
+        options.check(p)?;
+        if measurement.rows() > MAX_ROWS {
+            return Err(Error::invalid(
+                "measurement kind",
+                format!(
+                    "`{}` gives {} rows per sample; at most {MAX_ROWS}",
+                    measurement.name(),
+                    measurement.rows()
+                ),
+            ));
+        }
+        measurement.accepts(set)?;
+        Ok(Problem {
+            set,
+            measurement,
+            params,
+            options,
+            kind,
+            names,
+            m,
+            p,
+        })
+    }
+
+    /// The system at `est` (with its factor when `jacobian`).
+    fn eval(
+        &self,
+        est: &[f64],
+        robust: RobustLoss,
+        scale: f64,
+        jacobian: bool,
+    ) -> Result<Assembled, Error> {
+        let weighting = Weighting {
+            weights: &self.options.weights,
+            robust,
+            scale,
+        };
+        assemble(
+            self.set,
+            self.measurement,
+            self.params,
+            est,
+            &weighting,
+            jacobian,
+        )
+    }
+
+    /// The factor of an assembled system and its diagnostics.
+    fn factor(&self, a: &Assembled) -> Result<(Factor, Diagnostics), Error> {
+        let tri = a.tri.as_ref().ok_or_else(|| {
+            Error::Numerical("the system was assembled without its Jacobian".into())
+        })?;
+        let f = Factor::new(tri, self.options.scaling)?;
+        let d = Diagnostics::from_factor(
+            &f,
+            self.kind,
+            self.names.clone(),
+            self.set.len(),
+            a.rows,
+            self.options.rank_tolerance,
+        )?;
+        Ok((f, d))
+    }
+
+    /// The start: the system at `est`, checked for redundancy.
+    fn start(
+        &self,
+        est: Vec<f64>,
+        progress: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<State, Error> {
+        // `sys`: the latest linearisation (its factor `fac`); `at_est`: the fit at `est`.
+        let sys = self.eval(&est, RobustLoss::None, 1.0, true)?;
+        crate::redundancy::check(self.kind, self.set.len(), sys.rows, self.p)?;
+        let (fac, diag) = self.factor(&sys)?;
+        let first = record(&sys, 0, 0.0, 0.0, false);
+        progress(&first);
+        Ok(State {
+            est,
+            sys,
+            fac,
+            diag,
+            at_est: None,
+            history: vec![first],
+            iterations: 0,
+            evaluations: 1,
+            termination: Termination::MaxIterations,
+        })
+    }
+
+    /// One phase: iterations with a fixed loss and scale from `st.est` (re-weighted there first
+    /// unless it is the least-squares start).
+    fn phase(
+        &self,
+        st: &mut State,
+        loss: RobustLoss,
+        scale: f64,
+        progress: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<(), Error> {
+        let options = self.options;
         let robust = loss != RobustLoss::None;
         if robust {
-            st.sys = eval(&st.est, loss, scale)?;
+            st.sys = self.eval(&st.est, loss, scale, true)?;
             st.evaluations += 1;
-            (st.fac, st.diag) = factor(&st.sys)?;
+            (st.fac, st.diag) = self.factor(&st.sys)?;
             st.at_est = None;
-            st.history
-                .push(record(&st.sys, st.iterations, 0.0, 0.0, true));
-            progress(st.history.last().expect("just pushed"));
+            st.accept_record(record(&st.sys, st.iterations, 0.0, 0.0, true), progress);
         }
         let mut damping = match options.method {
             Method::LevenbergMarquardt => options.initial_damping,
@@ -593,7 +655,7 @@ pub fn identify_source<R: ErrorModel>(
         st.termination = Termination::MaxIterations;
         while steps < options.max_iterations {
             let smax2 = st.fac.s[0] * st.fac.s[0];
-            let (delta, _predicted) = st.fac.step(damping * smax2, p);
+            let (delta, _predicted) = st.fac.step(damping * smax2, self.p);
             let unit = st.fac.unit_sigma();
             let size = delta
                 .iter()
@@ -606,36 +668,10 @@ pub fn identify_source<R: ErrorModel>(
             let trial: Vec<f64> = st.est.iter().zip(&delta).map(|(e, d)| e + d).collect();
             let small = size <= options.step_tolerance;
             if options.method == Method::Linear || small {
-                // Last step: the fit at the new estimate needs no new linearisation.
-                let a = assemble(
-                    set,
-                    measurement,
-                    params,
-                    &trial,
-                    &options.weights,
-                    loss,
-                    scale,
-                    false,
-                )?;
-                st.evaluations += 1;
-                if options.method == Method::LevenbergMarquardt && a.cost > st.sys.cost {
-                    st.termination = Termination::NoImprovement;
-                    break;
-                }
-                st.est = trial;
-                st.iterations += 1;
-                st.history
-                    .push(record(&a, st.iterations, size, damping, robust));
-                progress(st.history.last().expect("just pushed"));
-                st.at_est = Some(a);
-                st.termination = if options.method == Method::Linear {
-                    Termination::SingleStep
-                } else {
-                    Termination::StepBelowTolerance
-                };
+                self.last_step(st, trial, (loss, scale), (size, damping), progress)?;
                 break;
             }
-            let next = eval(&trial, loss, scale)?;
+            let next = self.eval(&trial, loss, scale, true)?;
             st.evaluations += 1;
             if !next.cost.is_finite() {
                 return Err(Error::Numerical(
@@ -644,8 +680,12 @@ pub fn identify_source<R: ErrorModel>(
             }
             if options.method == Method::LevenbergMarquardt && next.cost > st.sys.cost {
                 // Rejected: raise the damping and retry from the same point.
-                damping = if damping == 0.0 { 1e-6 } else { damping * 10.0 };
-                if damping > 1e12 {
+                damping = if damping == 0.0 {
+                    FIRST_DAMPING
+                } else {
+                    damping * DAMPING_FACTOR
+                };
+                if damping > MAX_DAMPING {
                     st.termination = Termination::NoImprovement;
                     break;
                 }
@@ -655,24 +695,58 @@ pub fn identify_source<R: ErrorModel>(
             steps += 1;
             st.iterations += 1;
             st.sys = next;
-            (st.fac, st.diag) = factor(&st.sys)?;
+            (st.fac, st.diag) = self.factor(&st.sys)?;
             st.at_est = None;
-            st.history
-                .push(record(&st.sys, st.iterations, size, damping, robust));
-            progress(st.history.last().expect("just pushed"));
-            damping /= 10.0;
+            let r = record(&st.sys, st.iterations, size, damping, robust);
+            st.accept_record(r, progress);
+            damping /= DAMPING_FACTOR;
         }
         Ok(())
-    };
+    }
 
-    // Least squares first; then the robust loss on `u_i/ŝ`, the scale ŝ re-estimated from the
-    // fit after each round until it settles (the method [`Method::Linear`] stays one step).
-    phase(&mut st, RobustLoss::None, 1.0)?;
-    let rows_per_sample = st.current().rows_per_sample;
-    let used = p as f64 / st.current().rows.max(1) as f64;
-    let mut scale = robust_scale(&st.current().u, rows_per_sample, used);
-    let loss = options.robust;
-    if !loss.is_none() && options.method != Method::Linear {
+    /// The last step of a phase: the fit at the new estimate needs no new linearisation.
+    fn last_step(
+        &self,
+        st: &mut State,
+        trial: Vec<f64>,
+        (loss, scale): (RobustLoss, f64),
+        (size, damping): (f64, f64),
+        progress: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<(), Error> {
+        let method = self.options.method;
+        let a = self.eval(&trial, loss, scale, false)?;
+        st.evaluations += 1;
+        if method == Method::LevenbergMarquardt && a.cost > st.sys.cost {
+            st.termination = Termination::NoImprovement;
+            return Ok(());
+        }
+        st.est = trial;
+        st.iterations += 1;
+        let robust = loss != RobustLoss::None;
+        st.accept_record(record(&a, st.iterations, size, damping, robust), progress);
+        st.at_est = Some(a);
+        st.termination = if method == Method::Linear {
+            Termination::SingleStep
+        } else {
+            Termination::StepBelowTolerance
+        };
+        Ok(())
+    }
+
+    /// The robust phases: the scale ŝ re-estimated from the fit after each round until it
+    /// settles (the method [`Method::Linear`] stays one step). Returns the final scale.
+    fn robust_rounds(
+        &self,
+        st: &mut State,
+        progress: &mut dyn FnMut(&IterationRecord),
+    ) -> Result<f64, Error> {
+        let rows_per_sample = st.current().rows_per_sample;
+        let used = self.p as f64 / st.current().rows.max(1) as f64;
+        let mut scale = robust_scale(&st.current().u, rows_per_sample, used);
+        let loss = self.options.robust;
+        if loss.is_none() || self.options.method == Method::Linear {
+            return Ok(scale);
+        }
         for round in 0..MAX_SCALE_ROUNDS {
             // Every weight 1 at the least-squares fit: the robust fit is that fit.
             if round == 0
@@ -684,114 +758,157 @@ pub fn identify_source<R: ErrorModel>(
             {
                 break;
             }
-            phase(&mut st, loss, scale)?;
+            self.phase(st, loss, scale, progress)?;
             let next = robust_scale(&st.current().u, rows_per_sample, used);
-            let settled = (next / scale - 1.0).abs() < 0.01;
+            let settled = (next / scale - 1.0).abs() < SCALE_SETTLED;
             scale = next;
             if settled {
                 break;
             }
         }
+        Ok(scale)
     }
-    let State {
-        est,
-        sys,
-        fac,
-        diag,
-        at_est,
-        history,
-        iterations,
-        evaluations,
-        termination,
-    } = st;
-    let sys = at_est.unwrap_or(sys);
-    let standardised: Vec<f64> = sys.u.iter().map(|u| u / scale).collect();
-    let outliers: Vec<usize> = standardised
-        .iter()
-        .enumerate()
-        .filter(|(_, z)| z.is_nan() || **z > options.outlier_threshold)
-        .map(|(i, _)| i)
-        .collect();
-    // σ̂ from the poses within the threshold, unweighted (the least-squares σ̂ when none is
-    // flagged): a flagged pose's bounded but non-zero weighted residual would inflate it.
-    let n = sys.rows_per_sample as f64;
-    let mut ss = sys.weighted_ss;
-    let mut kept_rows = sys.rows;
-    let pose_weights: Vec<f64> = sys
-        .u
-        .iter()
-        .map(|u| sys.loss.weight(u / sys.scale))
-        .collect();
-    for (i, (&u, &w)) in sys.u.iter().zip(&pose_weights).enumerate() {
-        ss -= w * n * u * u;
-        if outliers.binary_search(&i).is_err() {
-            ss += n * u * u;
+
+    /// The result at the final state: flags, σ̂, the unknowns with their σ, `ε*` with its
+    /// covariance.
+    fn finish(self, st: State, scale: f64) -> Result<Identification<R>, Error> {
+        let State {
+            est,
+            sys,
+            fac,
+            diag,
+            at_est,
+            history,
+            iterations,
+            evaluations,
+            termination,
+        } = st;
+        let sys = at_est.unwrap_or(sys);
+        let standardised: Vec<f64> = sys.u.iter().map(|u| u / scale).collect();
+        let outliers: Vec<usize> = standardised
+            .iter()
+            .enumerate()
+            .filter(|(_, z)| z.is_nan() || **z > self.options.outlier_threshold)
+            .map(|(i, _)| i)
+            .collect();
+        let pose_weights: Vec<f64> = sys
+            .u
+            .iter()
+            .map(|u| sys.loss.weight(u / sys.scale))
+            .collect();
+        let sigma0 = self.sigma0(&sys, &pose_weights, &outliers);
+        let theta_sigma: Vec<f64> = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
+        let (m, p) = (self.m, self.p);
+        let mut unknowns: Vec<Unknown> = self
+            .names
+            .into_iter()
+            .zip(&est)
+            .zip(&theta_sigma)
+            .map(|((name, &value), &sigma)| Unknown { name, value, sigma })
+            .collect();
+        let setup = unknowns.split_off(m);
+        let setup_covariance = (!setup.is_empty()).then(|| {
+            fac.covariance()
+                .view((m, m), (p - m, p - m))
+                .map(|v| v * sigma0 * sigma0)
+        });
+        let (estimate, sigma) =
+            reduced_estimate(self.params, self.kind, est, theta_sigma, &fac, m, sigma0);
+        Ok(Identification {
+            kind: self.kind,
+            method: self.options.method,
+            estimate,
+            sigma,
+            unknowns,
+            setup,
+            setup_covariance,
+            sigma0,
+            iterations,
+            evaluations,
+            converged: termination != Termination::MaxIterations,
+            termination,
+            history,
+            diagnostics: diag,
+            pose_weights,
+            loss: self.options.robust,
+            robust_scale: scale,
+            outlier_threshold: self.options.outlier_threshold,
+            standardised,
+            outliers,
+            _robot: PhantomData,
+        })
+    }
+
+    /// σ̂ from the poses within the threshold, unweighted (the least-squares σ̂ when none is
+    /// flagged): a flagged pose's bounded but non-zero weighted residual would inflate it.
+    fn sigma0(&self, sys: &Assembled, pose_weights: &[f64], outliers: &[usize]) -> f64 {
+        let n = sys.rows_per_sample as f64;
+        let mut ss = sys.weighted_ss;
+        let mut kept_rows = sys.rows;
+        for (i, (&u, &w)) in sys.u.iter().zip(pose_weights).enumerate() {
+            ss -= w * n * u * u;
+            if outliers.binary_search(&i).is_err() {
+                ss += n * u * u;
+            } else {
+                kept_rows = kept_rows.saturating_sub(sys.rows_per_sample);
+            }
+        }
+        let dof = kept_rows.saturating_sub(self.p);
+        if dof > 0 {
+            (ss.max(0.0) / dof as f64).sqrt()
         } else {
-            kept_rows = kept_rows.saturating_sub(sys.rows_per_sample);
+            f64::NAN
         }
     }
-    let dof = kept_rows.saturating_sub(p);
-    let sigma0 = if dof > 0 {
-        (ss.max(0.0) / dof as f64).sqrt()
-    } else {
-        f64::NAN
-    };
-    let theta_sigma: Vec<f64> = fac.unit_sigma().iter().map(|s| s * sigma0).collect();
-    let mut unknowns: Vec<Unknown> = names
-        .into_iter()
-        .zip(&est)
-        .zip(&theta_sigma)
-        .map(|((name, &value), &sigma)| Unknown { name, value, sigma })
-        .collect();
-    let setup = unknowns.split_off(m);
-    let mut est = est;
-    let mut theta_sigma = theta_sigma;
-    let setup_covariance = (!setup.is_empty()).then(|| {
-        fac.covariance()
-            .view((m, m), (p - m, p - m))
-            .map(|v| v * sigma0 * sigma0)
-    });
+}
+
+/// The iteration record of an assembled system.
+fn record(
+    a: &Assembled,
+    iteration: usize,
+    step: f64,
+    damping: f64,
+    robust: bool,
+) -> IterationRecord {
+    let (rp, ro) = rms(a);
+    IterationRecord {
+        iteration,
+        cost: a.cost,
+        rms_position: rp,
+        rms_orientation: ro,
+        step,
+        damping,
+        robust,
+    }
+}
+
+/// `ε* = T·θ + c` with `Cov(ε*) = T·Cov(θ)·Tᵀ` (the identity for the geometric unknowns): the
+/// observation's `ε*` and σ from the unknowns `est` (setup unknowns after the first `m`).
+fn reduced_estimate<R: ErrorModel>(
+    params: &dyn Parametrisation<R>,
+    kind: Measurement,
+    mut est: Vec<f64>,
+    mut theta_sigma: Vec<f64>,
+    fac: &Factor,
+    m: usize,
+    sigma0: f64,
+) -> (Vec<f64>, Vec<f64>) {
     est.truncate(m);
     theta_sigma.truncate(m);
-    // ε* = T·θ + c with Cov(ε*) = T·Cov(θ)·Tᵀ (the identity for the geometric unknowns).
-    let (estimate, sigma) = if params.is_identity() {
-        (est, theta_sigma)
-    } else {
-        let pk = R::independent_count(kind);
-        let mut red = vec![0.0; pk];
-        let mut t = vec![0.0; pk * m];
-        params.reduced(&est, None, &mut red);
-        params.derivative(&est, None, &mut t);
-        let t = nalgebra::DMatrix::from_column_slice(pk, m, &t);
-        let cov = &t * fac.covariance().view((0, 0), (m, m)) * t.transpose();
-        let sigma = (0..pk)
-            .map(|k| cov[(k, k)].max(0.0).sqrt() * sigma0)
-            .collect();
-        (red, sigma)
-    };
-    Ok(Identification {
-        kind,
-        method: options.method,
-        estimate,
-        sigma,
-        unknowns,
-        setup,
-        setup_covariance,
-        sigma0,
-        iterations,
-        evaluations,
-        converged: termination != Termination::MaxIterations,
-        termination,
-        history,
-        diagnostics: diag,
-        pose_weights,
-        loss,
-        robust_scale: scale,
-        outlier_threshold: options.outlier_threshold,
-        standardised,
-        outliers,
-        _robot: PhantomData,
-    })
+    if params.is_identity() {
+        return (est, theta_sigma);
+    }
+    let pk = R::independent_count(kind);
+    let mut red = vec![0.0; pk];
+    let mut t = vec![0.0; pk * m];
+    params.reduced(&est, None, &mut red);
+    params.derivative(&est, None, &mut t);
+    let t = nalgebra::DMatrix::from_column_slice(pk, m, &t);
+    let cov = &t * fac.covariance().view((0, 0), (m, m)) * t.transpose();
+    let sigma = (0..pk)
+        .map(|k| cov[(k, k)].max(0.0).sqrt() * sigma0)
+        .collect();
+    (red, sigma)
 }
 
 /// At most this many re-estimations of the robust scale (each a robust phase).
@@ -814,5 +931,11 @@ impl State {
     /// The fit at the estimate.
     fn current(&self) -> &Assembled {
         self.at_est.as_ref().unwrap_or(&self.sys)
+    }
+
+    /// Appends an accepted state to the history and reports it.
+    fn accept_record(&mut self, r: IterationRecord, progress: &mut dyn FnMut(&IterationRecord)) {
+        self.history.push(r);
+        progress(&r);
     }
 }

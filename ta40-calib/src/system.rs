@@ -12,7 +12,7 @@
 
 use crate::data::{Sample, Samples};
 use crate::measure::{MeasurementKind, SampleRows, SetupRows, MAX_ROWS, MAX_SETUP};
-use crate::param::Parametrisation;
+use crate::param::{Parametrisation, Prior};
 use crate::qr::{IncrementalQr, Triangular};
 use crate::residual::Residual;
 use crate::robust::RobustLoss;
@@ -104,30 +104,24 @@ pub(crate) struct Assembled {
 /// (`G_e·∂ε*/∂θ`, or `G_e` itself for [`Parametrisation::is_identity`], then `∂rows/∂s`); the
 /// priors of `params` follow as one weighted row each. The robust loss is applied to `u_i/scale`
 /// (`scale`: the robust σ in units of the declared σ, see [`crate::robust::robust_scale`]).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble<R: ErrorModel>(
     set: &dyn Samples<R>,
     kind: &dyn MeasurementKind<R>,
     params: &dyn Parametrisation<R>,
     theta: &[f64],
-    weights: &Weights,
-    robust: RobustLoss,
-    scale: f64,
+    weighting: &Weighting<'_>,
     jacobian: bool,
 ) -> Result<Assembled, Error> {
+    let Weighting {
+        weights,
+        robust,
+        scale,
+    } = *weighting;
     let obs = kind.observation();
     let pk = R::independent_count(obs);
     let m = params.len();
     let e = kind.setup_names().len();
-    if theta.len() != m + e || e > MAX_SETUP {
-        return Err(Error::invalid(
-            "unknowns",
-            format!(
-                "{} values for {m} parameters and {e} setup unknowns (at most {MAX_SETUP})",
-                theta.len()
-            ),
-        ));
-    }
+    check_unknowns(theta.len(), m, e)?;
     let (theta, setup) = theta.split_at(m);
     let mut setup_rows: SetupRows = [[0.0; MAX_SETUP]; MAX_ROWS];
     let obs_rows = obs.rows();
@@ -237,17 +231,10 @@ pub(crate) fn assemble<R: ErrorModel>(
         Ok(())
     })?;
     for prior in params.priors() {
-        let r = (prior.value - theta[prior.index]) / prior.sigma;
+        let r = push_prior(qr.as_mut(), prior, theta, m + e);
         cost += r * r;
         weighted_ss += r * r;
         rows += 1;
-        if let Some(qr) = qr.as_mut() {
-            let w = 1.0 / prior.sigma;
-            qr.push_row(
-                (0..m + e).map(|c| if c == prior.index { w } else { 0.0 }),
-                r,
-            );
-        }
     }
     Ok(Assembled {
         tri: qr.map(IncrementalQr::finish),
@@ -262,6 +249,41 @@ pub(crate) fn assemble<R: ErrorModel>(
         weighted_ss,
         rows,
     })
+}
+
+/// How the rows of [`assemble`] are weighted: the declared σ, the robust loss and its scale.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Weighting<'a> {
+    /// Declared σ (a row's own σ takes precedence).
+    pub weights: &'a Weights,
+    /// The loss on each pose's `u_i/scale`.
+    pub robust: RobustLoss,
+    /// The robust σ in units of the declared σ.
+    pub scale: f64,
+}
+
+/// `theta` holds the `m` unknowns and the `e` setup unknowns (at most [`MAX_SETUP`]).
+fn check_unknowns(len: usize, m: usize, e: usize) -> Result<(), Error> {
+    if len != m + e || e > MAX_SETUP {
+        return Err(Error::invalid(
+            "unknowns",
+            format!("{len} values for {m} parameters and {e} setup unknowns (at most {MAX_SETUP})"),
+        ));
+    }
+    Ok(())
+}
+
+/// A prior's weighted row `(value − θ_j)/σ` (pushed into the factor, if any); returns it.
+fn push_prior(qr: Option<&mut IncrementalQr>, prior: &Prior, theta: &[f64], columns: usize) -> f64 {
+    let r = (prior.value - theta[prior.index]) / prior.sigma;
+    if let Some(qr) = qr {
+        let w = 1.0 / prior.sigma;
+        qr.push_row(
+            (0..columns).map(|c| if c == prior.index { w } else { 0.0 }),
+            r,
+        );
+    }
+    r
 }
 
 /// `G_θ = G_e·∂ε*/∂θ`: `g` is `obs_rows × pk`, `deriv` `pk × m`, `out` `obs_rows × m`, all

@@ -447,6 +447,15 @@ fn validate_writes_residuals_for_every_model() {
             ],
             d,
         );
+        if model == "targets" {
+            let m = CalibratedModel::read_yaml::<Ta40>(d.join(&yaml)).unwrap();
+            let n = m.unknowns.as_ref().map_or(30, Vec::len)
+                + m.setup.as_ref().map_or(0, |s| s.unknowns.len());
+            assert!(
+                out.contains(&format!("target positions model ({n} parameters)")),
+                "{out}"
+            );
+        }
         let table = std::fs::read_to_string(d.join(&residuals))
             .unwrap_or_else(|e| panic!("{model}: no residual file ({e})\n{out}"));
         let rows = std::fs::read_to_string(d.join(&holdout))

@@ -4,16 +4,41 @@ use super::commands::{
     calibrate_with_progress, check_out_dir, ground_truth, identify_options, print_files,
     simulate_set, truth_for, write_outputs,
 };
-use super::{CliError, DemoArgs, Progress};
+use super::{CliError, Progress, SimArgs, SolverArgs};
 use crate::atomic::StagingDir;
 use crate::calibrate::CalibrationOptions;
 use crate::output::Overwrite;
 use crate::report::ReportContext;
 use crate::simulate::{NoiseModel, Simulator, TrackerPlacement};
+use clap::Args;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{SystemTime, UNIX_EPOCH};
 use ta40_model::ErrorModel;
+
+/// `demo`.
+#[derive(Debug, Clone, Args)]
+pub struct DemoArgs {
+    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Poses of the identification set
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub poses: usize,
+    /// Poses of the held-out validation set
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub holdout: usize,
+    /// Calibrate from N planned (D-optimal) poses instead of --poses random ones, and print
+    /// them side by side with N random poses
+    #[arg(long, value_name = "N")]
+    pub planned: Option<usize>,
+    /// Simulation options.
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Identification options.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
 
 /// What a demo run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,55 +117,10 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     // Check everything that can fail on the arguments before any work.
     let sim = Simulator::<R>::new(config)?;
     let kind = config.kind;
-    let poses = a.planned.unwrap_or(a.poses);
-    if poses == 0 {
-        return Err(CliError::Usage("--poses must be at least 1".into()));
-    }
-    let p = R::kept(kind).len();
-    if let Err(e) = crate::redundancy::check(kind, poses, poses * kind.rows(), p) {
-        let option = if a.planned.is_some() {
-            "--planned"
-        } else {
-            "--poses"
-        };
-        return Err(CliError::Usage(format!("{option} {poses}: {e}")));
-    }
-    let identify = identify_options(kind, &a.solver)?;
-    if a.solver.max_iterations == 0 {
-        return Err(CliError::Usage(
-            "--max-iterations must be at least 1".into(),
-        ));
-    }
-    if let Some(d) = &a.out {
-        check_out_dir(d)?;
-    }
+    let (poses, identify) = checked_counts::<R>(a, kind)?;
     let registered = config.tracker == TrackerPlacement::Random;
     // Printed once the files are written.
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "{} calibration demo (simulated arm, seed {}): {} identification + {} held-out poses, {}",
-        R::NAME,
-        config.seed,
-        poses,
-        a.holdout,
-        match kind {
-            ta40_model::Measurement::Pose => "full pose measured",
-            ta40_model::Measurement::Position => "position only measured",
-        }
-    );
-    let _ = writeln!(
-        text,
-        "true errors σ {:.3} mm / {:.3} mrad, {}{}",
-        config.true_errors.sigma_translation * 1e3,
-        config.true_errors.sigma_rotation * 1e3,
-        noise_text(&config.noise, kind),
-        if registered {
-            ", unknown tracker frame (registered)"
-        } else {
-            ""
-        }
-    );
+    let mut text = header::<R>(a, poses, registered);
     let planned = a
         .planned
         .map(|n| super::demo_planned::plan_for::<R>(&sim, n))
@@ -175,63 +155,18 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
     let true_star = (!registered)
         .then(|| truth_for::<R>(&truth, kind))
         .transpose()?;
-    let id = &c.identification;
-    let max_dev = true_star.as_ref().map(|t| {
-        id.estimate
-            .iter()
-            .zip(&id.sigma)
-            .zip(t)
-            .map(|((e, s), t)| ((e - t) / s).abs())
-            .fold(0.0, f64::max)
-    });
+    let max_dev = true_star
+        .as_ref()
+        .map(|t| largest_deviation(&c.identification, t));
     if let Some(d) = max_dev {
         let _ = writeln!(
             text,
             "{} parameters identified; largest |estimate − truth| = {d:.2} σ",
-            id.estimate.len()
+            c.identification.estimate.len()
         );
     }
-    let holdout_rms = match &c.holdout {
-        Some(h) => {
-            let _ = writeln!(
-                text,
-                "held-out RMS position error {:.1} µm → {:.2} µm ({} smaller)",
-                h.before.stats.position.rms * 1e6,
-                h.after.stats.position.rms * 1e6,
-                super::commands::ratio(h.before.stats.position.rms, h.after.stats.position.rms)
-            );
-            (h.before.stats.position.rms, h.after.stats.position.rms)
-        }
-        None => (
-            c.training.before.stats.position.rms,
-            c.training.after.stats.position.rms,
-        ),
-    };
-
-    let ctx = ReportContext {
-        title: Some(format!("{} calibration demo (simulated)", R::NAME)),
-        facts: vec![
-            (
-                "simulation".into(),
-                format!(
-                    "seed {}, true errors σ {} m / {} rad, {}",
-                    config.seed,
-                    config.true_errors.sigma_translation,
-                    config.true_errors.sigma_rotation,
-                    noise_text(&config.noise, kind)
-                ),
-            ),
-            (
-                "data".into(),
-                format!(
-                    "{} identification poses, {} held-out poses (other stream of the same arm)",
-                    poses, a.holdout
-                ),
-            ),
-        ],
-        truth: true_star,
-    };
-    // Everything into a staging folder, renamed into place when complete.
+    let holdout_rms = holdout_lines(&c, &mut text);
+    let ctx = context::<R>(a, poses, true_star);
     let staging = match &a.out {
         Some(d) => StagingDir::new(d)?,
         None => StagingDir::new_unique(&demo_dir_name())?,
@@ -255,6 +190,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         names.extend(write_outputs(staging.path(), &c, &ctx, "")?);
         Ok(names)
     };
+    // Everything into a staging folder, renamed into place when complete.
     let names = write_all().map_err(|e| super::commands::relabel(&staging, e))?;
     let dir = staging.commit()?;
     let files: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
@@ -274,6 +210,131 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         holdout_rms,
         max_normalised_deviation: max_dev,
     })
+}
+
+/// The pose count and identification options, checked before any work.
+fn checked_counts<R: ErrorModel>(
+    a: &DemoArgs,
+    kind: ta40_model::Measurement,
+) -> Result<(usize, crate::identify::IdentifyOptions), CliError> {
+    let poses = a.planned.unwrap_or(a.poses);
+    if poses == 0 {
+        return Err(CliError::Usage("--poses must be at least 1".into()));
+    }
+    let p = R::kept(kind).len();
+    if let Err(e) = crate::redundancy::check(kind, poses, poses * kind.rows(), p) {
+        let option = if a.planned.is_some() {
+            "--planned"
+        } else {
+            "--poses"
+        };
+        return Err(CliError::Usage(format!("{option} {poses}: {e}")));
+    }
+    let identify = identify_options(kind, &a.solver)?;
+    if a.solver.max_iterations == 0 {
+        return Err(CliError::Usage(
+            "--max-iterations must be at least 1".into(),
+        ));
+    }
+    if let Some(d) = &a.out {
+        check_out_dir(d)?;
+    }
+    Ok((poses, identify))
+}
+
+/// The first two lines: the simulation and what was measured.
+fn header<R: ErrorModel>(a: &DemoArgs, poses: usize, registered: bool) -> String {
+    let config = a.sim.config();
+    let kind = config.kind;
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "{} calibration demo (simulated arm, seed {}): {} identification + {} held-out poses, {}",
+        R::NAME,
+        config.seed,
+        poses,
+        a.holdout,
+        match kind {
+            ta40_model::Measurement::Pose => "full pose measured",
+            ta40_model::Measurement::Position => "position only measured",
+        }
+    );
+    let _ = writeln!(
+        text,
+        "true errors σ {:.3} mm / {:.3} mrad, {}{}",
+        config.true_errors.sigma_translation * 1e3,
+        config.true_errors.sigma_rotation * 1e3,
+        noise_text(&config.noise, kind),
+        if registered {
+            ", unknown tracker frame (registered)"
+        } else {
+            ""
+        }
+    );
+    text
+}
+
+/// The largest `|estimate − truth|/σ` over the parameters.
+fn largest_deviation<R: ErrorModel>(id: &crate::identify::Identification<R>, truth: &[f64]) -> f64 {
+    id.estimate
+        .iter()
+        .zip(&id.sigma)
+        .zip(truth)
+        .map(|((e, s), t)| ((e - t) / s).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The held-out line (if any) into `text`; the RMS position error before and after (of the
+/// identification set without a held-out set).
+fn holdout_lines<R: ErrorModel>(
+    c: &crate::calibrate::Calibration<R>,
+    text: &mut String,
+) -> (f64, f64) {
+    match &c.holdout {
+        Some(h) => {
+            let _ = writeln!(
+                text,
+                "held-out RMS position error {:.1} µm → {:.2} µm ({} smaller)",
+                h.before.stats.position.rms * 1e6,
+                h.after.stats.position.rms * 1e6,
+                super::commands::ratio(h.before.stats.position.rms, h.after.stats.position.rms)
+            );
+            (h.before.stats.position.rms, h.after.stats.position.rms)
+        }
+        None => (
+            c.training.before.stats.position.rms,
+            c.training.after.stats.position.rms,
+        ),
+    }
+}
+
+/// The report's title and provenance.
+fn context<R: ErrorModel>(a: &DemoArgs, poses: usize, truth: Option<Vec<f64>>) -> ReportContext {
+    let config = a.sim.config();
+    let kind = config.kind;
+    ReportContext {
+        title: Some(format!("{} calibration demo (simulated)", R::NAME)),
+        facts: vec![
+            (
+                "simulation".into(),
+                format!(
+                    "seed {}, true errors σ {} m / {} rad, {}",
+                    config.seed,
+                    config.true_errors.sigma_translation,
+                    config.true_errors.sigma_rotation,
+                    noise_text(&config.noise, kind)
+                ),
+            ),
+            (
+                "data".into(),
+                format!(
+                    "{} identification poses, {} held-out poses (other stream of the same arm)",
+                    poses, a.holdout
+                ),
+            ),
+        ],
+        truth,
+    }
 }
 
 /// The folder name is a valid UTC time stamp.

@@ -32,26 +32,34 @@
 //! successful command: status 3. Progress bars go to standard error and are hidden with
 //! `--quiet` or when it is not a terminal.
 
+mod calibrate;
 mod commands;
 pub mod compensate;
 pub(crate) mod console;
 mod demo;
 mod demo_planned;
+mod export;
 mod generalized;
 pub mod new;
 pub mod plan;
 mod progress;
 mod reach;
 pub mod sim_setup;
+mod simulate;
+mod validate;
 
+pub use calibrate::{CalibrateArgs, SetupArgs};
+pub use demo::DemoArgs;
+pub use export::ExportArgs;
 pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
+pub use simulate::SimulateArgs;
+pub use validate::ValidateArgs;
 
 use crate::identify::Method;
 use crate::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
-use std::path::PathBuf;
 use std::process::ExitCode;
 use ta40_model::ik::AnalyticIk;
 use ta40_model::{ErrorModel, Measurement};
@@ -313,192 +321,6 @@ impl From<MethodArg> for Method {
     }
 }
 
-/// `demo`.
-#[derive(Debug, Clone, Args)]
-pub struct DemoArgs {
-    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Poses of the identification set
-    #[arg(long, default_value_t = 200, value_name = "N")]
-    pub poses: usize,
-    /// Poses of the held-out validation set
-    #[arg(long, default_value_t = 100, value_name = "N")]
-    pub holdout: usize,
-    /// Calibrate from N planned (D-optimal) poses instead of --poses random ones, and print
-    /// them side by side with N random poses
-    #[arg(long, value_name = "N")]
-    pub planned: Option<usize>,
-    /// Simulation options.
-    #[command(flatten)]
-    pub sim: SimArgs,
-    /// Identification options.
-    #[command(flatten)]
-    pub solver: SolverArgs,
-}
-
-/// `simulate`.
-#[derive(Debug, Clone, Args)]
-pub struct SimulateArgs {
-    /// Number of measured poses
-    #[arg(long, default_value_t = 200, value_name = "N")]
-    pub poses: usize,
-    /// Data-set number: another stream of the same simulated arm (0: identification, 1: held-out…)
-    #[arg(long, default_value_t = 0)]
-    pub stream: u64,
-    /// The measurement CSV to write (a new file)
-    #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
-    /// The ground truth YAML to write (default: the CSV's name with .truth.yaml)
-    #[arg(long, value_name = "FILE")]
-    pub truth: Option<PathBuf>,
-    /// Simulation options.
-    #[command(flatten)]
-    pub sim: SimArgs,
-    /// Elastic arm and payloads.
-    #[command(flatten)]
-    pub elastic: ElasticArgs,
-    /// Run-time targets, a ballbar or contact planes.
-    #[command(flatten)]
-    pub setup: sim_setup::SimSetupArgs,
-}
-
-/// `calibrate`.
-#[derive(Debug, Clone, Args)]
-pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
-    #[arg(long, value_name = "FILE")]
-    pub data: PathBuf,
-    /// Held-out measurement CSV for validation (same frame as --data)
-    #[arg(long, value_name = "FILE")]
-    pub holdout: Option<PathBuf>,
-    /// Identify from the positions only (also for full-pose data)
-    #[arg(long)]
-    pub position_only: bool,
-    /// The data is in a tracker's frame: register it to the nominal model first
-    #[arg(long)]
-    pub register: bool,
-    /// Ground truth YAML of simulated data (`simulate` writes it): shown in the report
-    #[arg(long, value_name = "FILE")]
-    pub truth: Option<PathBuf>,
-    /// Output folder (created; must be new or empty)
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Identification options.
-    #[command(flatten)]
-    pub solver: SolverArgs,
-    /// Units of the data.
-    #[command(flatten)]
-    pub units: UnitArgs,
-    /// Identify even when the data fails the plausibility checks (units, degrees, a misfit no
-    /// small geometric error explains)
-    #[arg(long)]
-    pub no_plausibility: bool,
-    /// Stream the CSV files (read again for every pass) instead of loading them: memory
-    /// independent of the number of poses; no per-pose residual CSVs or charts. Automatic for a
-    /// data file larger than --stream-above
-    #[arg(long)]
-    pub stream: bool,
-    /// Data files larger than this (MiB) are streamed
-    #[arg(long, default_value_t = 64, value_name = "MIB")]
-    pub stream_above: u64,
-    /// The run-time setup and the unknowns.
-    #[command(flatten)]
-    pub setup: SetupArgs,
-    /// The error model and the generalized basis.
-    #[command(flatten)]
-    pub model: ModelArgs,
-}
-
-/// The measurement setup known at run time and the unknowns (`calibrate`).
-#[derive(Debug, Clone, Default, Args)]
-pub struct SetupArgs {
-    /// A target on the tool at this offset from the tool frame, x,y,z in m (repeatable: target
-    /// 1, 2, …; the CSV's `target` column says which one a row measured). Its offset error is
-    /// identified with the arm
-    #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
-    pub targets: Vec<String>,
-    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
-    #[arg(long, value_name = "FILE", conflicts_with = "targets")]
-    pub campaign: Option<PathBuf>,
-    /// The unknowns: all independent errors, the joints' zero offsets only, or the angular errors only
-    #[arg(long, default_value = "all", value_name = "all|joint-offsets|angular")]
-    pub params: String,
-    /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
-    #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    pub fixed: Vec<String>,
-    /// A Gaussian prior on an unknown, NAME=VALUE±SIGMA or NAME=VALUE+-SIGMA (repeatable):
-    /// a maximum a-posteriori fit whose reported σ reflects prior and data
-    #[arg(
-        long = "prior",
-        value_name = "NAME=VALUE±SIGMA",
-        allow_hyphen_values = true
-    )]
-    pub priors: Vec<String>,
-}
-
-impl SetupArgs {
-    /// The campaign and the parametrisation asked for.
-    pub fn build(
-        &self,
-    ) -> Result<(crate::campaign::Campaign, crate::param::LinearSpec), crate::Error> {
-        use crate::campaign::Campaign;
-        use crate::param::{LinearSpec as ParamSpec, ParamSet};
-        let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
-        let spec = ParamSpec {
-            set: ParamSet::parse(&self.params)?,
-            fixed: self
-                .fixed
-                .iter()
-                .map(|f| ParamSpec::parse_fixed(f))
-                .collect::<Result<_, _>>()?,
-            priors: self
-                .priors
-                .iter()
-                .map(|f| ParamSpec::parse_prior(f))
-                .collect::<Result<_, _>>()?,
-        };
-        Ok((campaign, spec))
-    }
-}
-
-/// `validate`.
-#[derive(Debug, Clone, Args)]
-pub struct ValidateArgs {
-    /// Calibrated model YAML (written by calibrate or demo)
-    #[arg(long, value_name = "FILE")]
-    pub model: PathBuf,
-    /// Measurement CSV
-    #[arg(long, value_name = "FILE")]
-    pub data: PathBuf,
-    /// The data is in the world frame even though the model was registered from tracker data
-    #[arg(long)]
-    pub world_frame: bool,
-    /// Write the per-pose residuals to this new CSV
-    #[arg(long, value_name = "FILE")]
-    pub residuals: Option<PathBuf>,
-    /// Units of the data.
-    #[command(flatten)]
-    pub units: UnitArgs,
-    /// Use a model calibrated for another version of the arm's description (warn, not refuse)
-    #[arg(long)]
-    pub force: bool,
-}
-
-/// `export`.
-#[derive(Debug, Clone, Args)]
-pub struct ExportArgs {
-    /// Calibrated model YAML (written by calibrate or demo)
-    #[arg(long, value_name = "FILE")]
-    pub model: PathBuf,
-    /// The URDF to write (a new file)
-    #[arg(long, value_name = "FILE")]
-    pub urdf_out: PathBuf,
-    /// Use a model calibrated for another version of the arm's description (warn, not refuse)
-    #[arg(long)]
-    pub force: bool,
-}
-
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -577,10 +399,10 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
     let progress = Progress::new(cli.quiet);
     match &cli.command {
         Command::Demo(a) => demo::demo::<R>(a, progress).map(|_| ()),
-        Command::Simulate(a) => commands::simulate::<R>(a, progress),
-        Command::Calibrate(a) => commands::calibrate::<R>(a, progress),
-        Command::Validate(a) => commands::validate::<R>(a),
-        Command::Export(a) => commands::export::<R>(a),
+        Command::Simulate(a) => simulate::simulate::<R>(a, progress),
+        Command::Calibrate(a) => calibrate::calibrate::<R>(a, progress),
+        Command::Validate(a) => validate::validate::<R>(a),
+        Command::Export(a) => export::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
         Command::Plan(a) => plan::plan::<R>(a),
         Command::New(a) => new::new_crate(a),

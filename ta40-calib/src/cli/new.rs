@@ -197,15 +197,46 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     };
     let text = std::fs::read(desc).map_err(|e| crate::Error::io(desc, e))?;
     std::fs::write(root.join(&file_name), text).map_err(|e| crate::Error::io(desc, e))?;
+    write(
+        "Cargo.toml",
+        &cargo_toml(&robot, &shown_file, &package, &checkout),
+    )?;
+    if let Ok(lock) = std::fs::read(checkout.join("Cargo.lock")) {
+        std::fs::write(root.join("Cargo.lock"), lock)
+            .map_err(|e| crate::Error::io(&root.join("Cargo.lock"), e))?;
+    }
+    let attr = derive_attr(&source);
+    write("src/main.rs", &main_rs(&robot, &shown_file, &attr, &ty))?;
+    write(".gitignore", "/target\n")?;
+    write(
+        "README.md",
+        &readme(
+            &package,
+            &robot,
+            &shown_file,
+            &report.to_string(),
+            report.model.dof(),
+        ),
+    )?;
+    let dir = staging.commit()?;
+    say!(
+        "created {} (package `{package}`, type `{ty}`, depending on {})\nnext: cd {} && cargo run --release -- demo",
+        dir.display(),
+        checkout.display(),
+        dir.display()
+    );
+    Ok(())
+}
+
+/// The scaffold's Cargo.toml: path dependencies on the checkout, standalone, optimised deps.
+fn cargo_toml(robot: &str, shown_file: &str, package: &str, checkout: &Path) -> String {
     let dep = |krate: &str| {
         format!(
             "{krate} = {{ path = {} }}",
             toml_str(&checkout.join(krate).to_string_lossy())
         )
     };
-    write(
-        "Cargo.toml",
-        &format!(
+    format!(
             "# Scaffolded by `ta40-calib new` for the arm `{robot}` ({shown_file}).\n\
              [package]\nname = {pkg}\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n\
              # The ta40 crates from the checkout at {co}. Without a checkout, a git dependency on\n\
@@ -215,17 +246,16 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              # As in the ta40 workspace: optimised dependencies and model compiler in dev builds.\n\
              [profile.dev.package.\"*\"]\nopt-level = 2\n\n\
              [profile.dev.package.ta40-codegen]\nopt-level = 2\n",
-            pkg = toml_str(&package),
+            pkg = toml_str(package),
             co = checkout.display(),
             m = dep("ta40-model"),
             c = dep("ta40-calib"),
-        ),
-    )?;
-    if let Ok(lock) = std::fs::read(checkout.join("Cargo.lock")) {
-        std::fs::write(root.join("Cargo.lock"), lock)
-            .map_err(|e| crate::Error::io(&root.join("Cargo.lock"), e))?;
-    }
-    let attr = match &source {
+    )
+}
+
+/// The `#[robot(…)]` arguments of the description.
+fn derive_attr(source: &Source) -> String {
+    match source {
         Source::Urdf { path, base, tip } => {
             let mut s = format!("urdf = {path:?}");
             if let Some(b) = base {
@@ -237,10 +267,12 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
             s
         }
         Source::Dh { path } => format!("dh = {path:?}"),
-    };
-    write(
-        "src/main.rs",
-        &format!(
+    }
+}
+
+/// The scaffold's src/main.rs: the derive and this command line.
+fn main_rs(robot: &str, shown_file: &str, attr: &str, ty: &str) -> String {
+    format!(
             "//! Calibration tool for the arm `{robot}`, compiled from `{shown_file}` at build time\n\
              //! (scaffolded by `ta40-calib new`; `cargo run --release -- --help` lists the commands).\n\n\
              /// The arm: forward kinematics, error model and identifiability proof generated from\n\
@@ -249,12 +281,12 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              #[robot({attr})]\n\
              pub struct {ty};\n\n\
              fn main() -> std::process::ExitCode {{\n    ta40_calib::cli::run::<{ty}>()\n}}\n",
-        ),
-    )?;
-    write(".gitignore", "/target\n")?;
-    write(
-        "README.md",
-        &format!(
+    )
+}
+
+/// The scaffold's README: the compiler's report and the next commands.
+fn readme(package: &str, robot: &str, shown_file: &str, report: &str, n: usize) -> String {
+    format!(
             "# {package}: calibration of the arm `{robot}`\n\n\
              Scaffolded by `ta40-calib new` from `{shown_file}`. The model is compiled from that file\n\
              at build time (edit it and rebuild to change the arm).\n\n\
@@ -266,15 +298,5 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
              cargo run --release -- calibrate --data m.csv --out cal   # your measurements: q1…q{n},x,y,z[,qw,qx,qy,qz]\n\
              cargo run --release -- --help                   # every command\n\
              ```\n",
-            n = report.model.dof(),
-        ),
-    )?;
-    let dir = staging.commit()?;
-    say!(
-        "created {} (package `{package}`, type `{ty}`, depending on {})\nnext: cd {} && cargo run --release -- demo",
-        dir.display(),
-        checkout.display(),
-        dir.display()
-    );
-    Ok(())
+    )
 }

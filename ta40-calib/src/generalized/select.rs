@@ -158,52 +158,18 @@ fn unit_columns(m: &mut DMatrix<f64>) -> Vec<bool> {
         .collect()
 }
 
-/// Removes the redundant candidates and selects the significant ones (see the module
-/// documentation). `geometric` is the geometric estimate `ε*` the columns are evaluated at (the
-/// converged geometric identification of the same set).
-pub fn select<R: ErrorModel>(
-    set: &MeasurementSet<R>,
-    observation: Measurement,
+/// The rank test: an orthonormal basis of the kept columns, geometric first; each candidate
+/// projected out of it (twice, for orthogonality to rounding). Returns the redundant candidates
+/// (named with the kept columns they duplicate) and the indices of the others.
+fn redundancy(
+    a: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    nonzero: &[bool],
     candidates: &[Term],
-    geometric: &[f64],
-    weights: &Weights,
+    names: &[String],
     options: &SelectOptions,
-) -> Result<Selection, Error> {
-    if !(options.rank_tolerance > 0.0 && options.rank_tolerance < 1.0) {
-        return Err(Error::invalid("rank tolerance", "must be in (0, 1)"));
-    }
-    if !(options.threshold.is_finite() && options.threshold > 0.0) {
-        return Err(Error::invalid("selection threshold", "must be positive"));
-    }
-    crate::redundancy::check(
-        observation,
-        set.len(),
-        set.len() * observation.rows(),
-        geometric.len(),
-    )?;
-    let all = Generalized::new::<R>(observation, candidates.to_vec())?;
-    // The rank is structural: on the nominal chain, where `J_e·e_t = G_e·M·e_t` holds exactly
-    // (at the estimate only to first order in ε, which would hide exact duplicates).
-    let zero = vec![0.0; geometric.len()];
-    let nominal = stack(
-        set,
-        observation,
-        candidates,
-        &all.directions,
-        &zero,
-        weights,
-    )?;
-    let Stack { mut a, mut c, .. } = nominal;
+) -> (Vec<Redundant>, Vec<usize>) {
     let (n, pk, k) = (a.nrows(), a.ncols(), c.ncols());
-    unit_columns(&mut a);
-    let nonzero = unit_columns(&mut c);
-    let names: Vec<String> = R::kept(observation)
-        .iter()
-        .map(|id| id.to_string())
-        .chain(candidates.iter().map(Term::to_string))
-        .collect();
-
-    // 1. Rank: an orthonormal basis of the kept columns, geometric first.
     let qr = a.clone().qr();
     let mut q = DMatrix::zeros(n, pk + k);
     q.columns_mut(0, pk).copy_from(&qr.q().columns(0, pk));
@@ -253,15 +219,21 @@ pub fn select<R: ErrorModel>(
         accepted.push(t);
     }
 
-    // 2. Forward selection against the geometric span, linearised at the geometric estimate.
-    let Stack { mut a, mut c, b } = stack(
-        set,
-        observation,
-        candidates,
-        &all.directions,
-        geometric,
-        weights,
-    )?;
+    (redundant, accepted)
+}
+
+/// Forward stepwise selection of the `accepted` candidates against the geometric span of the
+/// system at the geometric estimate (see the module documentation). Returns the selected terms
+/// and the largest t statistic left out.
+fn forward(
+    at_estimate: Stack,
+    accepted: &[usize],
+    candidates: &[Term],
+    n: usize,
+    pk: usize,
+    options: &SelectOptions,
+) -> (Vec<Selected>, f64) {
+    let Stack { mut a, mut c, b } = at_estimate;
     unit_columns(&mut a);
     unit_columns(&mut c);
     let geo = a.qr().q();
@@ -311,6 +283,67 @@ pub fn select<R: ErrorModel>(
             t: t_stat,
         });
     }
+    (selected, best_rejected)
+}
+
+/// Removes the redundant candidates and selects the significant ones (see the module
+/// documentation). `geometric` is the geometric estimate `ε*` the columns are evaluated at (the
+/// converged geometric identification of the same set).
+pub fn select<R: ErrorModel>(
+    set: &MeasurementSet<R>,
+    observation: Measurement,
+    candidates: &[Term],
+    geometric: &[f64],
+    weights: &Weights,
+    options: &SelectOptions,
+) -> Result<Selection, Error> {
+    if !(options.rank_tolerance > 0.0 && options.rank_tolerance < 1.0) {
+        return Err(Error::invalid("rank tolerance", "must be in (0, 1)"));
+    }
+    if !(options.threshold.is_finite() && options.threshold > 0.0) {
+        return Err(Error::invalid("selection threshold", "must be positive"));
+    }
+    crate::redundancy::check(
+        observation,
+        set.len(),
+        set.len() * observation.rows(),
+        geometric.len(),
+    )?;
+    let all = Generalized::new::<R>(observation, candidates.to_vec())?;
+    // The rank is structural: on the nominal chain, where `J_e·e_t = G_e·M·e_t` holds exactly
+    // (at the estimate only to first order in ε, which would hide exact duplicates).
+    let zero = vec![0.0; geometric.len()];
+    let nominal = stack(
+        set,
+        observation,
+        candidates,
+        &all.directions,
+        &zero,
+        weights,
+    )?;
+    let Stack { mut a, mut c, .. } = nominal;
+    let (n, pk) = (a.nrows(), a.ncols());
+    let k = c.ncols();
+    unit_columns(&mut a);
+    let nonzero = unit_columns(&mut c);
+    let names: Vec<String> = R::kept(observation)
+        .iter()
+        .map(|id| id.to_string())
+        .chain(candidates.iter().map(Term::to_string))
+        .collect();
+
+    let (redundant, accepted) = redundancy(&a, &c, &nonzero, candidates, &names, options);
+
+    // 2. Forward selection against the geometric span, linearised at the geometric estimate.
+    let at_estimate = stack(
+        set,
+        observation,
+        candidates,
+        &all.directions,
+        geometric,
+        weights,
+    )?;
+    let (selected, best_rejected) = forward(at_estimate, &accepted, candidates, n, pk, options);
     let parametrisation =
         Generalized::new::<R>(observation, selected.iter().map(|s| s.term).collect())?;
     Ok(Selection {

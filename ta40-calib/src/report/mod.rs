@@ -143,8 +143,6 @@ fn per_pose_values(c: &Comparison) -> [(Vec<f64>, Vec<f64>); 2] {
 
 /// The report as HTML text.
 pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String {
-    let id = &c.identification;
-    let d = &id.diagnostics;
     let title = ctx
         .title
         .clone()
@@ -157,7 +155,42 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         t = escape(&title)
     );
 
-    // Provenance and outcome.
+    facts(&mut h, c, ctx);
+    before_after(&mut h, c);
+    outliers(&mut h, c);
+    per_pose(&mut h, c);
+    parameter_charts(&mut h, c, ctx);
+    setup(&mut h, c);
+    h.push_str(&generalized::sections(c));
+    identifiability(&mut h, c);
+    iterations(&mut h, c);
+    parameter_table(&mut h, c, ctx);
+    h
+}
+
+/// The identification and the held-out set, when there is one, with their names.
+fn sets_of<R: ErrorModel>(c: &Calibration<R>) -> Vec<(&'static str, &Comparison)> {
+    let mut sets = vec![("identification set", &c.training)];
+    if let Some(ho) = &c.holdout {
+        sets.push(("held-out set", ho));
+    }
+    sets
+}
+
+/// The true `ε*` of a simulation, when it has the parameters' length.
+fn truth_of<'a>(
+    ctx: &'a ReportContext,
+    params: &[crate::identify::Parameter],
+) -> Option<&'a [f64]> {
+    ctx.truth
+        .as_ref()
+        .filter(|t| t.len() == params.len())
+        .map(|t| t.as_slice())
+}
+
+/// Provenance and outcome: robot, description, identification, registration, the context's facts.
+fn facts<R: ErrorModel>(h: &mut String, c: &Calibration<R>, ctx: &ReportContext) {
+    let id = &c.identification;
     let mut facts: Vec<Vec<String>> = vec![
         vec!["robot".into(), R::NAME.into()],
         vec!["description".into(), R::DESCRIPTION_FILE.into()],
@@ -190,16 +223,15 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         ]);
     }
     facts.extend(ctx.facts.iter().map(|(k, v)| vec![k.clone(), v.clone()]));
-    table(&mut h, &[], &facts);
+    table(h, &[], &facts);
+}
 
-    // Summary.
+/// The before/after table of both sets and the summary text.
+fn before_after<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
     h.push_str("<h2>Before / after</h2>\n");
-    let mut sets = vec![("identification set", &c.training)];
-    if let Some(ho) = &c.holdout {
-        sets.push(("held-out set", ho));
-    }
+    let sets = sets_of(c);
     table(
-        &mut h,
+        h,
         &[
             "set",
             "poses",
@@ -222,8 +254,10 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         );
     }
     let _ = writeln!(h, "<pre>{}</pre>", escape(&c.summary_table()));
+}
 
-    // Outliers.
+/// The flagged poses of both sets.
+fn outliers<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
     let o = &c.outliers;
     h.push_str("<h2>Outliers</h2>\n");
     let _ = writeln!(
@@ -264,7 +298,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
     .collect();
     if !rows.is_empty() {
         table(
-            &mut h,
+            h,
             &[
                 "set",
                 "where",
@@ -276,8 +310,11 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             &rows,
         );
     }
+}
 
-    // Per-pose errors and histograms (not for data streamed from a file).
+/// Per-pose errors and histograms (not for data streamed from a file).
+fn per_pose<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
+    let sets = sets_of(c);
     if c.training.after.residuals.is_empty() {
         h.push_str("<p class=\"note\">The data was streamed from its file: no per-pose charts (the statistics above cover every pose).</p>\n");
     } else {
@@ -317,15 +354,14 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             ));
         }
     }
+}
 
-    // Parameters.
+/// The estimates `ε*` with ±σ bars (and the truth, for a simulation).
+fn parameter_charts<R: ErrorModel>(h: &mut String, c: &Calibration<R>, ctx: &ReportContext) {
+    let id = &c.identification;
     h.push_str("<h2>Parameter estimates ε*</h2>\n");
     let params = id.parameters();
-    let truth = ctx
-        .truth
-        .as_ref()
-        .filter(|t| t.len() == params.len())
-        .map(|t| t.as_slice());
+    let truth = truth_of(ctx, &params);
     for (rot, unit, scale) in [(false, "mm", 1e3), (true, "mrad", 1e3)] {
         let pts: Vec<ParameterPoint> = params
             .iter()
@@ -370,8 +406,11 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             ));
         }
     }
+}
 
-    // The run-time setup: the kind, what the data determined, the identified setup unknowns.
+/// The run-time setup: the kind, what the data determined, the identified setup unknowns.
+fn setup<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
+    let id = &c.identification;
     if let Some(setup) = &c.setup {
         h.push_str("<h2>Measurement setup</h2>\n<pre>");
         h.push_str(&escape(&setup.summary()));
@@ -386,11 +425,12 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         }
         h.push_str("</table>\n");
     }
+}
 
-    // What the parametrisation adds (the generalized model's terms and residual charts).
-    h.push_str(&generalized::sections(c));
-
-    // Identifiability.
+/// Singular values, rank, condition number, observability indices, σ̂.
+fn identifiability<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
+    let id = &c.identification;
+    let d = &id.diagnostics;
     h.push_str("<h2>Identifiability</h2>\n");
     h.push_str(&plots::singular_values(
         "singular values of the weighted, column-scaled stacked G",
@@ -398,7 +438,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
     ));
     let o = &d.observability;
     table(
-        &mut h,
+        h,
         &["diagnostic", "value", "meaning"],
         &[
             vec![
@@ -443,10 +483,13 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             ],
         ],
     );
+}
 
-    // Iterations.
+/// The iteration history.
+fn iterations<R: ErrorModel>(h: &mut String, c: &Calibration<R>) {
     h.push_str("<h2>Iterations</h2>\n");
-    let rows: Vec<Vec<String>> = id
+    let rows: Vec<Vec<String>> = c
+        .identification
         .history
         .iter()
         .map(|r| {
@@ -464,7 +507,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         })
         .collect();
     table(
-        &mut h,
+        h,
         &[
             "iteration",
             "cost",
@@ -476,8 +519,13 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         ],
         &rows,
     );
+}
 
-    // Parameter table.
+/// Every parameter with its σ (and the truth).
+fn parameter_table<R: ErrorModel>(h: &mut String, c: &Calibration<R>, ctx: &ReportContext) {
+    let id = &c.identification;
+    let params = id.parameters();
+    let truth = truth_of(ctx, &params);
     h.push_str("<h2>Parameters</h2>\n");
     let mut head = vec!["parameter", "value", "σ", "unit"];
     if truth.is_some() {
@@ -505,7 +553,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             r
         })
         .collect();
-    table(&mut h, &head, &rows);
+    table(h, &head, &rows);
     let _ = writeln!(
         h,
         "<p class=\"note\">Written by ta40-calib {}. Errors are measured − model in the world \
@@ -513,7 +561,6 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         env!("CARGO_PKG_VERSION")
     );
     h.push_str("</body>\n</html>\n");
-    h
 }
 
 /// Writes [`render`]'s HTML to a new file (see [`Overwrite`]).
