@@ -431,7 +431,7 @@ fn identify_screened<R: ErrorModel>(
     };
     let params = prepared.parametrisation();
     let first = observation.identify(train, params, &identify, progress)?;
-    if !(options.exclude_outliers && !first.identification.outliers.is_empty()) {
+    if !options.exclude_outliers || first.identification.outliers.is_empty() {
         return Ok(Screened {
             fit: first,
             first: None,

@@ -55,7 +55,7 @@ impl ParametrisationSpec for GeneralizedSpec {
         }
         // The selection stacks every sample's columns: the data is read into memory once.
         let mut set = MeasurementSet::<R>::empty_of(data.reading());
-        data.for_each(&mut |_, _, s| Ok(set.push(s.clone())?))?;
+        data.for_each(&mut |_, _, s| Ok(set.push(*s)?))?;
         let fit = FitOptions {
             identify: IdentifyOptions {
                 kind: kind.observation(),
