@@ -123,8 +123,12 @@ pub struct OutlierReport {
 
 /// The result of [`calibrate`]. The comparisons are in the world frame (after registration).
 pub struct Calibration<R: ErrorModel> {
-    /// The tracker → world registration, when the data was registered.
+    /// The tracker → world registration, when the data was registered (with the frame fitted
+    /// inside the identification folded in, when it was).
     pub registration: Option<Registration>,
+    /// The measurement frame fitted with the parameters ([`crate::frame`]), when `--register`
+    /// met a parametrisation without the base frame's errors.
+    pub frame: Option<crate::frame::FrameEstimate>,
     /// The identification.
     pub identification: Identification<R>,
     /// The identification set before and after.
@@ -303,9 +307,18 @@ pub fn calibrate_source<R: ErrorModel>(
         None => &options.identify.kind,
     };
     let params = options.params.build::<R>(measurement.observation())?;
+    // A parametrisation without the base frame's errors cannot absorb what the nominal
+    // registration leaves: the frame's six unknowns then enter the fit ([`crate::frame`]).
+    let framed = (options.register && !options.params.is_geometric())
+        .then(|| crate::frame::FrameKind::new(measurement))
+        .transpose()?;
     let run = |set: &dyn Samples<R>,
                progress: &mut dyn FnMut(&IterationRecord)|
      -> Result<Fit<R>, Error> {
+        if let Some(f) = &framed {
+            let out = identify_eliminating(set, f, params.as_ref(), &options.identify, progress)?;
+            return Ok((out.identification, Some((out.elimination, out.setup))));
+        }
         match &campaign {
             Some(_) => {
                 let out = identify_eliminating(
@@ -350,6 +363,29 @@ pub fn calibrate_source<R: ErrorModel>(
     let first = screened.as_ref().unwrap_or(&identification);
     let eps = identification.errors()?;
     let setup0 = measurement.setup_initial();
+    // The fitted frame folds into the registration; the campaign keeps its own unknowns.
+    let (setup_fit, frame) = match (&framed, setup_fit) {
+        (Some(f), Some((elimination, values))) => {
+            let own = setup0.len();
+            let estimate = crate::frame::FrameEstimate::new(
+                f.frame_of(&values),
+                &identification,
+                &elimination,
+                campaign.is_none(),
+            );
+            let campaign_fit = campaign
+                .is_some()
+                .then(|| (elimination, values[..own].to_vec()));
+            (campaign_fit, Some(estimate))
+        }
+        (_, fit) => (fit, None),
+    };
+    let registration = match (registration, &frame) {
+        (Some(r), Some(f)) => Some(f.registration(&r)),
+        (r, _) => r,
+    };
+    let train_world = world(data, registration.as_ref());
+    let train = train_world.as_ref();
     let setup = setup_fit
         .as_ref()
         .map_or(setup0.clone(), |(_, v)| v.clone());
@@ -411,6 +447,7 @@ pub fn calibrate_source<R: ErrorModel>(
     };
     Ok(Calibration {
         registration,
+        frame,
         identification,
         training,
         holdout,
@@ -617,6 +654,9 @@ impl<R: ErrorModel> Calibration<R> {
         }
         if let Some(setup) = &self.setup {
             let _ = writeln!(t, "{}", setup.summary());
+        }
+        if let Some(frame) = &self.frame {
+            let _ = writeln!(t, "{}", frame.summary());
         }
         let _ = writeln!(
             t,

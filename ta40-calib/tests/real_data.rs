@@ -1,0 +1,113 @@
+//! Calibrations meant for real arms: the registration inside the fit.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use ta40_calib::calibrate::{calibrate, CalibrationOptions};
+use ta40_calib::data::{MeasurementSet, Sample};
+use ta40_calib::identify::IdentifyOptions;
+use ta40_calib::param::{ParamSet, ParamSpec};
+use ta40_calib::system::Weights;
+use ta40_model::{Measurement, Robot, SplitMix64, Ta40};
+
+const NOISE: f64 = 5e-6;
+const OFFSETS: [f64; 6] = [1.2e-3, -0.8e-3, 0.5e-3, 2.0e-3, -1.5e-3, 0.7e-3];
+
+/// `n` poses of the TA-40 whose joint i is really at `q_i + OFFSETS[i]`, with noise, measured
+/// in the frame `tracker` (`p_tracker = tracker·p_world`).
+fn offset_arm(n: usize, seed: u64, tracker: &Isometry3<f64>) -> MeasurementSet<Ta40> {
+    let mut g = SplitMix64::new(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let noise = Normal::new(0.0, NOISE).unwrap();
+    let samples = (0..n)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(Ta40::joints()) {
+                *v = g.uniform(j.sample_range());
+            }
+            let mut real = q;
+            for (r, d) in real.iter_mut().zip(OFFSETS) {
+                *r += d;
+            }
+            let t = tracker * Ta40::fk(&real);
+            let dp = Vector3::from_fn(|_, _| noise.sample(&mut rng));
+            let dr = Vector3::from_fn(|_, _| noise.sample(&mut rng));
+            let measured = Translation3::from(dp) * t;
+            let measured = Isometry3::from_parts(
+                measured.translation,
+                UnitQuaternion::from_scaled_axis(dr) * measured.rotation,
+            );
+            Sample::pose(q, &measured)
+        })
+        .collect();
+    MeasurementSet::new(Measurement::Pose, samples).unwrap()
+}
+
+fn registered_offsets() -> CalibrationOptions {
+    CalibrationOptions {
+        identify: IdentifyOptions {
+            weights: Weights {
+                position: NOISE,
+                orientation: NOISE,
+            },
+            ..IdentifyOptions::pose()
+        },
+        register: true,
+        params: ParamSpec {
+            set: ParamSet::JointOffsets,
+            ..ParamSpec::default()
+        },
+        ..CalibrationOptions::default()
+    }
+}
+
+/// `--register --params joint-offsets`: joint 1's offset moves the data like a rotation of the
+/// measurement frame about axis 1, so it is never reported; rotating the data about that axis
+/// by 5 mrad changes nothing else, and the held-out poses reach the noise.
+#[test]
+fn register_with_joint_offsets_drops_what_the_frame_explains() {
+    let tracker = Isometry3::new(Vector3::new(2.0, -0.5, 0.4), Vector3::new(0.1, -0.3, 2.0));
+    let turned = tracker * Isometry3::rotation(Vector3::z() * 5e-3);
+    let mut offsets = Vec::new();
+    for frame in [tracker, turned] {
+        let (train, test) = (offset_arm(40, 3, &frame), offset_arm(30, 4, &frame));
+        let c = calibrate(&train, Some(&test), &registered_offsets(), &mut |_| {}).unwrap();
+        let names: Vec<&str> = c
+            .identification
+            .unknowns
+            .iter()
+            .map(|u| u.name.as_str())
+            .collect();
+        assert!(!names.contains(&"δq1"), "{names:?}");
+        assert_eq!(names, ["δq2", "δq3", "δq4", "δq5", "δq6"]);
+        let frame = c.frame.as_ref().expect("the frame was fitted");
+        assert_eq!(frame.dropped.len(), 1, "{:?}", frame.dropped);
+        assert_eq!(frame.dropped[0].name, "δq1");
+        assert!(frame.dropped[0].like.iter().any(|(n, _)| n == "frame_r"));
+        let summary = c.summary_table();
+        assert!(summary.contains("δq1 ≈"), "{summary}");
+        // The others are the truth within a few σ, and the held-out poses fit to the noise.
+        for (u, truth) in c.identification.unknowns.iter().zip(&OFFSETS[1..]) {
+            assert!(
+                (u.value - truth).abs() < 5.0 * u.sigma + 1e-9,
+                "{} = {} ± {} vs {truth}",
+                u.name,
+                u.value,
+                u.sigma
+            );
+        }
+        let h = c.holdout.as_ref().unwrap();
+        assert!(h.after.stats.position.rms < 3.0 * NOISE, "{summary}");
+        offsets.push(
+            c.identification
+                .unknowns
+                .iter()
+                .map(|u| u.value)
+                .collect::<Vec<_>>(),
+        );
+    }
+    for (a, b) in offsets[0].iter().zip(&offsets[1]) {
+        assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", offsets[0], offsets[1]);
+    }
+}
