@@ -82,6 +82,7 @@ pub mod robust;
 pub mod setup;
 pub mod simulate;
 pub mod system;
+pub mod tool_offset;
 pub mod transform;
 pub mod validate;
 

@@ -45,6 +45,10 @@ pub const MAX_MEDIAN_ANGLE: f64 = 0.1;
 /// The misfit medians use at most this many poses (every k-th of a larger set).
 pub const MISFIT_SAMPLE: usize = 100_000;
 
+/// A refit with the tool point free ([`crate::tool_offset`]) explains a misfit when its median
+/// is below this fraction of the nominal one (and of [`MAX_MEDIAN_MISFIT`]).
+pub const TOOL_OFFSET_EXPLAINS: f64 = 0.2;
+
 /// Length units the command line converts (`--length-unit`), metres per unit.
 pub const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("in", 0.0254)];
 
@@ -209,6 +213,7 @@ pub fn check_misfit<R: Robot>(
     // for the medians — of at most MISFIT_SAMPLE poses evenly spread over the set.
     let stride = set.len().div_ceil(MISFIT_SAMPLE).max(1);
     let (mut position, mut measured, mut swapped) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut poses, mut points) = (Vec::new(), Vec::new());
     let angle = |q: Quaternion<f64>, m: &UnitQuaternion<f64>| {
         UnitQuaternion::from_quaternion(q).angle_to(m)
     };
@@ -218,6 +223,8 @@ pub fn check_misfit<R: Robot>(
         }
         let m = R::fk(&s.q);
         position.push((s.position - m.translation.vector).norm());
+        poses.push(m);
+        points.push(s.position);
         if let Some(q) = s.orientation {
             measured.push(angle(q, &m.rotation));
             // Written x, y, z, w under the names w, x, y, z: the stored (w, x, y, z) is (x, y, z, w).
@@ -227,6 +234,27 @@ pub fn check_misfit<R: Robot>(
     })?;
     let misfit = median(position);
     if misfit > MAX_MEDIAN_MISFIT {
+        // An unknown tool offset that explains the misfit is the likely cause: say so first.
+        let offset = crate::tool_offset::fit_tool_offset(&poses, &points, registered)
+            .filter(|f| f.median < TOOL_OFFSET_EXPLAINS * misfit.min(MAX_MEDIAN_MISFIT));
+        if let Some(f) = offset {
+            let r = f.offset;
+            return Err(implausible(format!(
+                "the nominal model misses the measured positions by {misfit:.3} m (median), but \
+                 a point at ({:.4}, {:.4}, {:.4}) m in the tool frame fits them to {:.4} m \
+                 (median{}): the measured point is not the compiled tool point; pass \
+                 `--target unknown` (or --target X,Y,Z with the offset)",
+                r.x,
+                r.y,
+                r.z,
+                f.median,
+                if registered {
+                    ", registration refitted"
+                } else {
+                    ""
+                }
+            )));
+        }
         return Err(implausible(if registered {
             format!(
                 "after registration the nominal model still misses the measured positions by \

@@ -77,7 +77,10 @@ fn header_errors() {
         ),
         (
             "q1,q2,q3,q4,q5,q6,x,y,z,w",
-            DataErrorKind::UnknownColumn("w".into()),
+            DataErrorKind::UnknownColumn {
+                column: "w".into(),
+                joints: ta40_calib::data::joint_columns::<Ta40>(),
+            },
         ),
         (
             "q1,q2,q3,q4,q5,q6,x,y",

@@ -111,3 +111,91 @@ fn register_with_joint_offsets_drops_what_the_frame_explains() {
         assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", offsets[0], offsets[1]);
     }
 }
+
+/// A CSV whose joint columns carry the description's joint names, in any order, reads as the
+/// same measurements (and so gives the same calibration) as one with q1…qn.
+#[test]
+fn joint_columns_by_description_name_in_any_order() {
+    let frame = Isometry3::identity();
+    let data = offset_arm(30, 5, &frame);
+    let csv = data.to_csv_string();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&header[..6], ["q1", "q2", "q3", "q4", "q5", "q6"]);
+    // Columns reordered: the position first, then the joints backwards under their names.
+    let order: Vec<usize> = (6..header.len()).chain((0..6).rev()).collect();
+    let named: Vec<String> = order
+        .iter()
+        .map(|&c| match c {
+            0..=5 => Ta40::joints()[c].name.to_string(),
+            _ => header[c].to_string(),
+        })
+        .collect();
+    let mut text = named.join(",") + "\n";
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        let row: Vec<&str> = order.iter().map(|&c| cells[c]).collect();
+        text += &(row.join(",") + "\n");
+    }
+    let by_name = MeasurementSet::<Ta40>::from_reader(text.as_bytes())
+        .unwrap()
+        .set;
+    let by_number = MeasurementSet::<Ta40>::from_reader(csv.as_bytes())
+        .unwrap()
+        .set;
+    assert_eq!(by_name.to_csv_string(), csv);
+    assert_eq!(by_number.to_csv_string(), csv);
+    let options = CalibrationOptions {
+        identify: registered_offsets().identify,
+        ..CalibrationOptions::default()
+    };
+    let a = calibrate(&by_name, None, &options, &mut |_| {}).unwrap();
+    let b = calibrate(&by_number, None, &options, &mut |_| {}).unwrap();
+    assert_eq!(a.identification.estimate, b.identification.estimate);
+    // An unknown column names the mapping.
+    let bad = text.replacen(Ta40::joints()[0].name, "foo", 1);
+    let err = MeasurementSet::<Ta40>::from_reader(bad.as_bytes())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("unknown column `foo`"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "q1..q6 or the joint names {} (q1)",
+            Ta40::joints()[0].name
+        )),
+        "{err}"
+    );
+}
+
+/// A marker 7 cm from the compiled tool point: the misfit error says that an unknown tool
+/// offset explains it (with the offset) and suggests `--target unknown`, registered or not.
+#[test]
+fn misfit_explained_by_a_tool_offset_suggests_target_unknown() {
+    let r = Vector3::new(0.04, -0.03, 0.05);
+    let tracker = Isometry3::new(Vector3::new(2.0, -0.5, 0.4), Vector3::new(0.1, -0.3, 2.0));
+    for register in [false, true] {
+        let frame = if register {
+            tracker
+        } else {
+            Isometry3::identity()
+        };
+        let poses = offset_arm(60, 9, &frame);
+        let samples = poses
+            .iter()
+            .map(|s| Sample::<Ta40>::position(s.q, s.position + s.rotation().unwrap() * r))
+            .collect();
+        let data = MeasurementSet::new(Measurement::Position, samples).unwrap();
+        let options = CalibrationOptions {
+            identify: IdentifyOptions::position(),
+            register,
+            ..CalibrationOptions::default()
+        };
+        let err = calibrate(&data, None, &options, &mut |_| {})
+            .err()
+            .expect("the misfit is refused")
+            .to_string();
+        assert!(err.contains("--target unknown"), "{err}");
+        assert!(err.contains("a point at (0.040"), "{err}");
+    }
+}

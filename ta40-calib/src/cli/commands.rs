@@ -1,6 +1,6 @@
 //! `simulate`, `calibrate`, `validate`, `export`, and the output helpers `demo` shares.
 
-use super::console::{say, tell};
+use super::console::{self, say, tell};
 use super::progress::{show_iteration, Progress};
 use super::{
     CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, UnitArgs, ValidateArgs,
@@ -24,26 +24,20 @@ use ta40_model::{DescriptionKind, ErrorModel, Measurement};
 /// A nominal-model RMS position error above this (m) suggests tracker-frame data.
 const SUSPECT_FRAME_RMS: f64 = 0.05;
 
-/// At most this many joint-limit warnings are printed per file.
-const MAX_WARNINGS: usize = 10;
-
 /// Refuses an output folder that is a file or already has something in it (a missing folder is
 /// fine: [`StagingDir`] makes it once everything is written).
 pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
     Ok(crate::atomic::check_out_dir(dir)?)
 }
 
-/// Prints joint-limit warnings of a loaded file on stderr.
-fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
-    for w in warnings.iter().take(MAX_WARNINGS) {
-        tell!("warning: {}: {w}", path.display());
+/// Prints the joint-limit warnings of a loaded file on stderr as one line (`total`: all of them,
+/// of which `warnings` are the first), unless `--quiet`.
+fn warn_limits(path: &Path, warnings: &[LimitWarning], total: usize) {
+    if console::quiet() {
+        return;
     }
-    if warnings.len() > MAX_WARNINGS {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            warnings.len() - MAX_WARNINGS
-        );
+    if let Some(s) = crate::data::summarise_limits(warnings, total) {
+        tell!("warning: {}: {s}", path.display());
     }
 }
 
@@ -72,7 +66,7 @@ pub(super) fn read_set_lines<R: ErrorModel>(
         w.line = loaded.lines.get(w.sample).copied();
     }
     if crate::plausibility::check_joints(&set, &loaded.lines).is_ok() {
-        warn_limits(path, &warnings);
+        warn_limits(path, &warnings, warnings.len());
     }
     Ok((set, loaded.lines))
 }
@@ -417,14 +411,7 @@ fn open_source<R: ErrorModel>(
             path.display()
         )));
     }
-    warn_limits(path, &src.warnings);
-    if src.warning_count > src.warnings.len() {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            src.warning_count - src.warnings.len()
-        );
-    }
+    warn_limits(path, &src.warnings, src.warning_count);
     Ok(src)
 }
 

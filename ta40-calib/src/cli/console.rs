@@ -9,7 +9,7 @@
 
 use std::fmt;
 use std::io::{self, Write};
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 /// 0: fine; 1: broken pipe; 2: another write error.
 static STDOUT_STATE: AtomicU8 = AtomicU8::new(0);
@@ -21,6 +21,19 @@ fn record(e: &io::Error) {
         2
     };
     STDOUT_STATE.fetch_max(state, Ordering::Relaxed);
+}
+
+/// `--quiet`: warnings that only inform (joint limits) are not printed.
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Sets `--quiet` for this process.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::Relaxed);
+}
+
+/// Whether `--quiet` was given.
+pub fn quiet() -> bool {
+    QUIET.load(Ordering::Relaxed)
 }
 
 /// Writes to standard output; a failure is recorded (see [`stdout_failure`]).

@@ -65,7 +65,8 @@ use ta40_model::{ErrorModel, Measurement};
     propagate_version = true
 )]
 pub struct Cli {
-    /// No progress bars (results, warnings and errors are still printed).
+    /// No progress bars and no joint-limit warnings (results, other warnings and errors are
+    /// still printed).
     #[arg(long, short, global = true)]
     pub quiet: bool,
     /// The command to run.
@@ -366,7 +367,8 @@ pub struct SimulateArgs {
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header q1..qn or the joint names of the description in any order,
+    /// then x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)
@@ -575,6 +577,7 @@ where
 /// Runs a parsed command line for robot `R` (output on stdout, progress and warnings on stderr).
 pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
     let progress = Progress::new(cli.quiet);
+    console::set_quiet(cli.quiet);
     match &cli.command {
         Command::Demo(a) => demo::demo::<R>(a, progress).map(|_| ()),
         Command::Simulate(a) => commands::simulate::<R>(a, progress),

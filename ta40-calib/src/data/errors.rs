@@ -26,9 +26,15 @@ pub enum DataErrorKind {
     /// The input has no header line.
     #[error("empty input: no header line")]
     NoHeader,
-    #[error("unknown column `{0}` (expected q1..qN, then x, y, z (optionally qw, qx, qy, qz) or distance or plane; optionally target, pivot, sigma_p, sigma_r, payload_kg, fx, fy, fz, tx, ty, tz)")]
+    #[error("unknown column `{column}` (expected the joints as {joints}, then x, y, z (optionally qw, qx, qy, qz) or distance or plane; optionally target, pivot, sigma_p, sigma_r, payload_kg, fx, fy, fz, tx, ty, tz)")]
     /// A header names a column the format does not have.
-    UnknownColumn(String),
+    UnknownColumn {
+        /// The column as written.
+        column: String,
+        /// How the robot's joint columns may be named (`q1..qN` or the description's names,
+        /// each with its `q` number).
+        joints: String,
+    },
     #[error("duplicate column `{0}`")]
     /// A column named twice.
     DuplicateColumn(String),

@@ -56,6 +56,7 @@
 //! `source.rs` (sets in memory or streamed from a file, [`Samples`]).
 
 mod errors;
+mod limit_summary;
 mod load;
 mod reading;
 mod schema;
@@ -63,8 +64,10 @@ mod source;
 pub(crate) mod tokenizer;
 
 pub use errors::{DataError, DataErrorKind, Location};
+pub use limit_summary::summarise_limits;
 pub use load::{Load, GRAVITY, MAX_LOAD, WRENCH_COLUMNS};
 pub use reading::Reading;
+pub use schema::joint_columns;
 use source::convert_sample;
 pub use source::{CsvSource, Samples, Transformed, Visitor};
 

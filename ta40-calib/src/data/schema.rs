@@ -66,15 +66,47 @@ pub(super) struct Header {
     reading: Reading,
 }
 
+/// Joint k (0-based) of `R` named `name` in the description: exactly, else ignoring ASCII case
+/// when that names one joint only.
+fn joint_named<R: Robot>(name: &str) -> Option<usize> {
+    let joints = R::joints();
+    if let Some(k) = joints.iter().position(|j| j.name == name) {
+        return Some(k);
+    }
+    let mut like = joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.name.eq_ignore_ascii_case(name));
+    match (like.next(), like.next()) {
+        (Some((k, _)), None) => Some(k),
+        _ => None,
+    }
+}
+
+/// `q1..q8 or the joint names torso_lift_joint (q1), arm_1_joint (q2), …`: how joint columns
+/// may be named for `R`, for messages.
+pub fn joint_columns<R: Robot>() -> String {
+    let names: Vec<String> = R::joints()
+        .iter()
+        .enumerate()
+        .map(|(k, j)| format!("{} (q{})", j.name, k + 1))
+        .collect();
+    format!("q1..q{} or the joint names {}", R::DOF, names.join(", "))
+}
+
 impl Header {
     pub(super) fn parse<R: Robot>(rec: &[&[u8]]) -> Result<Header, DataErrorKind> {
         let mut columns = Vec::with_capacity(rec.len());
         let mut names = Vec::with_capacity(rec.len());
         for field in rec {
-            let col = std::str::from_utf8(field)
-                .ok()
-                .and_then(|n| Column::parse(&n.to_lowercase()))
-                .ok_or_else(|| DataErrorKind::UnknownColumn(echo_bytes(field)))?;
+            // A joint may be named as in the description (any order): `torso_lift_joint`.
+            let col = std::str::from_utf8(field).ok().and_then(|n| {
+                Column::parse(&n.to_lowercase()).or_else(|| joint_named::<R>(n).map(Column::Joint))
+            });
+            let col = col.ok_or_else(|| DataErrorKind::UnknownColumn {
+                column: echo_bytes(field),
+                joints: joint_columns::<R>(),
+            })?;
             let name = String::from_utf8_lossy(field).to_lowercase();
             if columns.contains(&col) {
                 return Err(DataErrorKind::DuplicateColumn(echo(&name)));

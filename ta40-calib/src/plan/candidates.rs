@@ -102,7 +102,15 @@ pub fn parse<R: Robot>(bytes: &[u8]) -> Result<Vec<R::Joints>, Error> {
                 others.push(name.clone());
                 joint_of.push(None);
             }
-            None => return Err(at(hline, DataErrorKind::UnknownColumn(echo_bytes(field)))),
+            None => {
+                return Err(at(
+                    hline,
+                    DataErrorKind::UnknownColumn {
+                        column: echo_bytes(field),
+                        joints: format!("q1..q{}", R::DOF),
+                    },
+                ))
+            }
         }
         names.push(name);
     }
