@@ -68,6 +68,7 @@ pub mod kind;
 pub mod measure;
 pub mod message;
 pub mod model_io;
+pub mod model_selection;
 pub mod named;
 pub mod output;
 pub mod param;

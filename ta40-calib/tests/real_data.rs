@@ -199,3 +199,34 @@ fn misfit_explained_by_a_tool_offset_suggests_target_unknown() {
         assert!(err.contains("a point at (0.040"), "{err}");
     }
 }
+
+/// On the rigid simulated TA-40 (geometric errors only) the cross-validated choice is the
+/// full model, and its calibration is the one `--params all` gives.
+#[test]
+fn selection_keeps_the_full_model_on_a_rigid_arm() {
+    use ta40_calib::model_selection::{calibrate_selected, SelectionOptions};
+    use ta40_calib::simulate::Simulator;
+    let sim = Simulator::<Ta40>::new(ta40_calib::simulate::SimConfig::default()).unwrap();
+    let (train, test) = (
+        sim.sample(60, 0).unwrap().data,
+        sim.sample(40, 1).unwrap().data,
+    );
+    let options = CalibrationOptions::default();
+    let selection = SelectionOptions {
+        tolerance: Some((1e-3, 1e-3)),
+    };
+    let (c, s) =
+        calibrate_selected(&train, Some(&test), &options, &selection, &mut |_| {}).unwrap();
+    let s = s.expect("60 poses are enough to select");
+    let table = s.table();
+    assert_eq!(s.candidates[s.chosen].name, "all identifiable", "{table}");
+    assert_eq!(s.candidates.len(), 4, "{table}");
+    // Nested: the simpler candidates generalise worse on a rigid arm with 1 mm errors.
+    assert!(
+        s.candidates[0].score > 10.0 * s.candidates[2].score,
+        "{table}"
+    );
+    assert!(table.contains("← chosen"), "{table}");
+    let full = calibrate(&train, Some(&test), &options, &mut |_| {}).unwrap();
+    assert_eq!(c.identification.estimate, full.identification.estimate);
+}

@@ -435,6 +435,13 @@ fn calibrate_streamed<R: ErrorModel>(
         }
     }
     let (campaign, params) = a.setup.build()?;
+    if a.setup.selection()?.is_some() {
+        return Err(CliError::Usage(
+            "--params auto cross-validates in memory: not with streamed data (--stream or a \
+             file above --stream-above); choose --params all|joint-offsets|angular"
+                .into(),
+        ));
+    }
     let options = CalibrationOptions {
         identify: IdentifyOptions { kind, ..identify },
         register: a.register,
@@ -520,13 +527,25 @@ pub(super) fn calibrate<R: ErrorModel>(
         campaign,
         params,
     };
-    let c =
-        calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
-            |e| match e {
-                CliError::Calib(e) => in_file(&a.data, e),
-                e => e,
-            },
-        )?;
+    let (c, selection) = match a.setup.selection()? {
+        Some(sel) => crate::model_selection::calibrate_selected(
+            &data,
+            holdout.as_ref(),
+            &options,
+            &sel,
+            &mut |_| {},
+        )
+        .map_err(|e| in_file(&a.data, e))?,
+        None => (
+            calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(|e| {
+                match e {
+                    CliError::Calib(e) => in_file(&a.data, e),
+                    e => e,
+                }
+            })?,
+            None,
+        ),
+    };
     let mut facts = vec![("data".to_string(), a.data.display().to_string())];
     if let Some(h) = &a.holdout {
         facts.push(("held-out data".into(), h.display().to_string()));
@@ -543,6 +562,9 @@ pub(super) fn calibrate<R: ErrorModel>(
 
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
+    if let Some(s) = &selection {
+        super::console::out(format_args!("{}", s.table()));
+    }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(

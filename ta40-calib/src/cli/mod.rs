@@ -423,9 +423,19 @@ pub struct SetupArgs {
     /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
-    /// The unknowns: all independent errors, the joints' zero offsets only, or the angular errors only
-    #[arg(long, default_value = "all", value_name = "all|joint-offsets|angular")]
+    /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors
+    /// only, or `auto`: the candidate (joint offsets ⊂ DH lengths and angles ⊂ all [⊂ all with
+    /// the --tolerance prior]) with the best cross-validated error over postures
+    #[arg(
+        long,
+        default_value = "all",
+        value_name = "all|joint-offsets|angular|auto"
+    )]
     pub params: String,
+    /// With --params auto: manufacturing tolerance LENGTH,ANGLE (m, rad), the σ of a prior on
+    /// every geometric error, offered as one more candidate
+    #[arg(long, value_name = "LENGTH,ANGLE")]
+    pub tolerance: Option<String>,
     /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
     #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub fixed: Vec<String>,
@@ -447,8 +457,13 @@ impl SetupArgs {
         use crate::campaign::Campaign;
         use crate::param::{ParamSet, ParamSpec};
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
+        let set = match self.params.trim() {
+            // The selection replaces it ([`SetupArgs::selection`]).
+            "auto" => ParamSet::All,
+            other => ParamSet::parse(other)?,
+        };
         let spec = ParamSpec {
-            set: ParamSet::parse(&self.params)?,
+            set,
             fixed: self
                 .fixed
                 .iter()
@@ -461,6 +476,27 @@ impl SetupArgs {
                 .collect::<Result<_, _>>()?,
         };
         Ok((campaign, spec))
+    }
+}
+
+impl SetupArgs {
+    /// `--params auto` (with `--tolerance`): the selection's options; `None` otherwise.
+    pub fn selection(
+        &self,
+    ) -> Result<Option<crate::model_selection::SelectionOptions>, crate::Error> {
+        let tolerance = self
+            .tolerance
+            .as_deref()
+            .map(crate::model_selection::parse_tolerance)
+            .transpose()?;
+        match (self.params.trim() == "auto", tolerance) {
+            (true, tolerance) => Ok(Some(crate::model_selection::SelectionOptions { tolerance })),
+            (false, Some(_)) => Err(crate::Error::invalid(
+                "--tolerance",
+                "is a candidate of --params auto; with a fixed parametrisation give --prior",
+            )),
+            (false, None) => Ok(None),
+        }
     }
 }
 

@@ -26,7 +26,7 @@ pub enum DataErrorKind {
     /// The input has no header line.
     #[error("empty input: no header line")]
     NoHeader,
-    #[error("unknown column `{column}` (expected the joints as {joints}, then x, y, z (optionally qw, qx, qy, qz) or distance or plane; optionally target, pivot, sigma_p, sigma_r, payload_kg, fx, fy, fz, tx, ty, tz)")]
+    #[error("unknown column `{column}` (expected {joints}, then x, y, z (optionally qw, qx, qy, qz) or distance or plane; optionally target, pivot, sigma_p, sigma_r, payload_kg, fx..tz)")]
     /// A header names a column the format does not have.
     UnknownColumn {
         /// The column as written.
