@@ -80,11 +80,35 @@ impl Selection {
         &self.candidates[self.chosen].spec
     }
 
+    /// The held-out position RMS the cross-validation predicts for the chosen candidate (m):
+    /// `(inside, outside)` the training range — the k-fold and the joint-extreme estimates.
+    /// They include whatever the model cannot represent (compliance, backlash), which the
+    /// noise-model σ̂ does not.
+    pub fn predicted(&self) -> (f64, f64) {
+        let c = &self.candidates[self.chosen];
+        (c.kfold, c.outside)
+    }
+
+    /// `predicted held-out RMS …` and, with a held-out set, the measured one.
+    pub fn prediction_line(&self, measured: Option<f64>) -> String {
+        let (inside, outside) = self.predicted();
+        let mut s = format!(
+            "predicted held-out position RMS (cross-validated): {:.1} µm inside the training \
+             range, {:.1} µm at its extremes",
+            inside * 1e6,
+            outside * 1e6
+        );
+        if let Some(m) = measured {
+            let _ = write!(s, "; measured on the held-out set: {:.1} µm", m * 1e6);
+        }
+        s
+    }
+
     /// The table of candidates with their cross-validated errors (µm) and the choice.
     pub fn table(&self) -> String {
         let mut t = format!(
             "parametrisation chosen by cross-validation over postures ({FOLDS}-fold; outside: \
-             each joint's extreme {:.0} % held out):\n{:<30} {:>8} {:>12} {:>12} {:>12}\n",
+             each joint's extreme {:.0} % held out):\n{:<38} {:>8} {:>12} {:>12} {:>12}\n",
             EXTREME_FRACTION * 200.0,
             "candidate",
             "unknowns",
@@ -95,7 +119,7 @@ impl Selection {
         for (i, c) in self.candidates.iter().enumerate() {
             let _ = writeln!(
                 t,
-                "{:<30} {:>8} {:>12.1} {:>12.1} {:>12.1}{}",
+                "{:<38} {:>8} {:>12.1} {:>12.1} {:>12.1}{}",
                 c.name,
                 c.unknowns,
                 c.kfold * 1e6,
@@ -218,6 +242,43 @@ fn cross_validate<R: ErrorModel>(
     Ok((ss / count.max(1) as f64).sqrt())
 }
 
+/// `spec` with the unknowns `data` does not determine (the rank test's null-space names, e.g.
+/// the last joint's offset seen through a point on its axis) held at 0 and named in the
+/// candidate's name; `None` when it still cannot be fitted.
+fn identifiable<R: ErrorModel>(
+    data: &MeasurementSet<R>,
+    options: &CalibrationOptions,
+    name: String,
+    mut spec: ParamSpec,
+) -> Option<(String, ParamSpec)> {
+    let o = CalibrationOptions {
+        params: spec.clone(),
+        ..options.clone()
+    };
+    match calibrate(data, None, &o, &mut |_| {}) {
+        Ok(_) => Some((name, spec)),
+        Err(Error::RankDeficient(r)) => {
+            let names: Vec<String> = r
+                .unidentifiable
+                .iter()
+                .filter(|u| u.weight > 0.5)
+                .map(|u| u.name.clone())
+                .collect();
+            if names.is_empty() {
+                return None;
+            }
+            spec.fixed.extend(names.iter().map(|n| (n.clone(), 0.0)));
+            let o = CalibrationOptions {
+                params: spec.clone(),
+                ..options.clone()
+            };
+            calibrate(data, None, &o, &mut |_| {}).ok()?;
+            Some((format!("{name} ({} held)", names.join(", ")), spec))
+        }
+        Err(_) => None,
+    }
+}
+
 /// Scores every candidate on `data` and chooses one (see the module documentation).
 pub fn select<R: ErrorModel>(
     data: &MeasurementSet<R>,
@@ -233,6 +294,9 @@ pub fn select<R: ErrorModel>(
     };
     let mut scored = Vec::new();
     for (name, spec) in candidates::<R>(options, selection) {
+        let Some((name, spec)) = identifiable::<R>(data, &quiet, name, spec) else {
+            continue;
+        };
         let o = CalibrationOptions {
             params: spec.clone(),
             ..quiet.clone()

@@ -230,3 +230,86 @@ fn selection_keeps_the_full_model_on_a_rigid_arm() {
     let full = calibrate(&train, Some(&test), &options, &mut |_| {}).unwrap();
     assert_eq!(c.identification.estimate, full.identification.estimate);
 }
+
+/// The command line: joint-limit warnings are one line per file and `--quiet` hides them;
+/// `--params auto` prints the candidates' table and the predicted against the measured
+/// held-out error.
+#[test]
+fn cli_limit_summary_quiet_and_auto() {
+    let dir = tempfile::tempdir().unwrap();
+    let cwd = dir.path();
+    let frame = Isometry3::identity();
+    let (lo, hi) = Ta40::joints()[1].limits.unwrap();
+    // Every fourth posture with joint 2 a little beyond its upper limit.
+    let mut g = SplitMix64::new(3);
+    let samples = offset_arm(40, 11, &frame)
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut q = s.q;
+            if i % 4 == 0 {
+                q[1] = hi + 0.01 + 0.01 * g.uniform((0.0, 1.0));
+            }
+            let real = {
+                let mut r = q;
+                for (r, d) in r.iter_mut().zip(OFFSETS) {
+                    *r += d;
+                }
+                r
+            };
+            Sample::<Ta40>::pose(q, &Ta40::fk(&real))
+        })
+        .collect();
+    assert!(lo < hi);
+    let data = MeasurementSet::new(Measurement::Pose, samples).unwrap();
+    std::fs::write(cwd.join("d.csv"), data.to_csv_string()).unwrap();
+    std::fs::write(
+        cwd.join("h.csv"),
+        offset_arm(20, 12, &frame).to_csv_string(),
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+            .args(args)
+            .current_dir(cwd)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (_, err) = run(&["calibrate", "--data", "d.csv", "--out", "a"]);
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains("limits")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].contains("10 joint values outside their limits"),
+        "{err}"
+    );
+    assert!(
+        lines[0].contains(&format!("{} on 10 rows", Ta40::joints()[1].name)),
+        "{err}"
+    );
+    let (_, err) = run(&["-q", "calibrate", "--data", "d.csv", "--out", "b"]);
+    assert!(!err.contains("limits"), "{err}");
+    let (out, _) = run(&[
+        "-q",
+        "calibrate",
+        "--data",
+        "d.csv",
+        "--holdout",
+        "h.csv",
+        "--params",
+        "auto",
+        "--out",
+        "c",
+    ]);
+    assert!(out.contains("← chosen"), "{out}");
+    assert!(out.contains("predicted held-out position RMS"), "{out}");
+    assert!(out.contains("measured on the held-out set"), "{out}");
+}

@@ -10,11 +10,11 @@
 use ta40_calib::calibrate::{calibrate, CalibrationOptions};
 use ta40_calib::data::{MeasurementSet, Sample};
 use ta40_calib::identify::IdentifyOptions;
-use ta40_calib::model_selection::{calibrate_selected, candidates, SelectionOptions};
+use ta40_calib::model_selection::{calibrate_selected, SelectionOptions};
 use ta40_calib::simulate::elastic::ElasticArm;
 use ta40_calib::simulate::{NoiseModel, SimConfig, Simulator, TrackerPlacement, TrueErrors};
 use ta40_calib::system::Weights;
-use ta40_model::{ErrorModel, Measurement, Robot, SplitMix64};
+use ta40_model::{Measurement, Robot, SplitMix64};
 
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(
@@ -108,34 +108,48 @@ fn default_generalises_on_the_tiago_proxy() {
     let selection = SelectionOptions {
         tolerance: Some((1e-3, 1e-3)),
     };
-    let mut table = String::new();
-    let mut best = [f64::INFINITY; 2];
-    for (name, spec) in candidates::<Tiago>(&options, &selection) {
-        let o = CalibrationOptions {
-            params: spec,
-            ..options.clone()
-        };
-        let a = holdout_rms(&calibrate(&train, Some(&inside), &o, &mut |_| {}).unwrap());
-        let b = holdout_rms(&calibrate(&train, Some(&outside), &o, &mut |_| {}).unwrap());
-        table += &format!(
-            "{name:<30} inside {:8.1} µm  outside {:8.1} µm\n",
-            a * 1e6,
-            b * 1e6
-        );
-        best = [best[0].min(a), best[1].min(b)];
-    }
     let (c, s) =
         calibrate_selected(&train, Some(&inside), &options, &selection, &mut |_| {}).unwrap();
     let s = s.unwrap();
     let (d, _) =
         calibrate_selected(&train, Some(&outside), &options, &selection, &mut |_| {}).unwrap();
+    let mut table = String::new();
+    let mut best = [f64::INFINITY; 2];
+    for cand in &s.candidates {
+        let o = CalibrationOptions {
+            params: cand.spec.clone(),
+            ..options.clone()
+        };
+        let a = holdout_rms(&calibrate(&train, Some(&inside), &o, &mut |_| {}).unwrap());
+        let b = holdout_rms(&calibrate(&train, Some(&outside), &o, &mut |_| {}).unwrap());
+        table += &format!(
+            "{:<40} inside {:8.1} µm  outside {:8.1} µm\n",
+            cand.name,
+            a * 1e6,
+            b * 1e6
+        );
+        best = [best[0].min(a), best[1].min(b)];
+    }
     let (a, b) = (holdout_rms(&c), holdout_rms(&d));
     println!(
-        "{}{table}default: inside {:.1} µm, outside {:.1} µm",
+        "{}{table}default: inside {:.1} µm, outside {:.1} µm\n{}\n{}",
         s.table(),
         a * 1e6,
-        b * 1e6
+        b * 1e6,
+        s.prediction_line(Some(a)),
+        s.prediction_line(Some(b))
     );
     assert!(a <= 1.05 * best[0], "inside: {a} vs best {}", best[0]);
     assert!(b <= 1.05 * best[1], "outside: {b} vs best {}", best[1]);
+    // The cross-validated prediction of the held-out error (it includes the floor the
+    // geometric model cannot represent) within 15 % of the measured one, on both strata.
+    let (p_in, p_out) = s.predicted();
+    assert!(
+        (p_in / a - 1.0).abs() < 0.15,
+        "inside: predicted {p_in}, measured {a}"
+    );
+    assert!(
+        (p_out / b - 1.0).abs() < 0.15,
+        "outside: predicted {p_out}, measured {b}"
+    );
 }

@@ -564,6 +564,8 @@ pub(super) fn calibrate<R: ErrorModel>(
     super::console::out(format_args!("{}", c.summary_table()));
     if let Some(s) = &selection {
         super::console::out(format_args!("{}", s.table()));
+        let measured = c.holdout.as_ref().map(|h| h.after.stats.position.rms);
+        say!("{}", s.prediction_line(measured));
     }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
