@@ -89,6 +89,17 @@ impl Selection {
         (c.kfold, c.outside)
     }
 
+    /// The variance components of the in-range prediction, per position coordinate (m): the
+    /// instrument's `instrument` σ as declared and the unmodelled floor
+    /// `sqrt(max(0, kfold²/3 − σ²))` that the geometric model cannot represent (compliance,
+    /// backlash, gear errors): independent, their variances add.
+    pub fn floor(&self, instrument: f64) -> f64 {
+        let (inside, _) = self.predicted();
+        (inside * inside / 3.0 - instrument * instrument)
+            .max(0.0)
+            .sqrt()
+    }
+
     /// `predicted held-out RMS …` and, with a held-out set, the measured one.
     pub fn prediction_line(&self, measured: Option<f64>) -> String {
         let (inside, outside) = self.predicted();

@@ -143,6 +143,10 @@ fn default_generalises_on_the_tiago_proxy() {
     assert!(b <= 1.05 * best[1], "outside: {b} vs best {}", best[1]);
     // The cross-validated prediction of the held-out error (it includes the floor the
     // geometric model cannot represent) within 15 % of the measured one, on both strata.
+    // The floor: backlash up to 2 mrad at ~0.8 m and compliance, far above the 0.3 mm noise.
+    let floor = s.floor(NOISE);
+    println!("unmodelled floor {:.1} µm per coordinate", floor * 1e6);
+    assert!(floor > 2.0 * NOISE, "{floor}");
     let (p_in, p_out) = s.predicted();
     assert!(
         (p_in / a - 1.0).abs() < 0.15,

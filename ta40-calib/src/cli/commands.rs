@@ -566,6 +566,13 @@ pub(super) fn calibrate<R: ErrorModel>(
         super::console::out(format_args!("{}", s.table()));
         let measured = c.holdout.as_ref().map(|h| h.after.stats.position.rms);
         say!("{}", s.prediction_line(measured));
+        let sigma = options.identify.weights.position;
+        say!(
+            "variance components per position coordinate: instrument σ {:.1} µm (declared), \
+             unmodelled floor {:.1} µm",
+            sigma * 1e6,
+            s.floor(sigma) * 1e6
+        );
     }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
