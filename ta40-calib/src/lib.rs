@@ -61,6 +61,7 @@ pub mod diagnostics;
 pub mod eliminate;
 mod error;
 pub mod export_urdf;
+pub mod extrapolation;
 pub mod frame;
 pub mod generalized;
 pub mod identify;

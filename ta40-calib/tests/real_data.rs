@@ -312,4 +312,46 @@ fn cli_limit_summary_quiet_and_auto() {
     assert!(out.contains("← chosen"), "{out}");
     assert!(out.contains("predicted held-out position RMS"), "{out}");
     assert!(out.contains("measured on the held-out set"), "{out}");
+    assert!(out.contains("unmodelled floor"), "{out}");
+    assert!(
+        out.contains("held-out postures inside the identification range"),
+        "{out}"
+    );
+}
+
+/// The extrapolation strata: held-out postures beyond the training set's range of a joint are
+/// counted outside (on that joint), the others inside, each stratum with its own RMS.
+#[test]
+fn holdout_strata_by_identification_range() {
+    use ta40_calib::extrapolation::strata;
+    use ta40_calib::residual::Residual;
+    let frame = Isometry3::identity();
+    let train = offset_arm(30, 13, &frame);
+    let range = ta40_calib::extrapolation::JointRange::of(&train);
+    let (lo, hi) = (range.lo[0], range.hi[0]);
+    let mut samples: Vec<_> = offset_arm(4, 14, &frame).iter().cloned().collect();
+    // Two postures inside on every joint, one beyond joint 1's range.
+    for s in samples.iter_mut().take(2) {
+        s.q = train.samples()[0].q;
+    }
+    samples[2].q = train.samples()[1].q;
+    samples[2].q[0] = hi + 0.5 * (hi - lo);
+    samples[3].q = train.samples()[2].q;
+    let holdout = MeasurementSet::new(Measurement::Pose, samples).unwrap();
+    let residual = |e: f64| Residual {
+        position: Vector3::new(e, 0.0, 0.0),
+        orientation: None,
+    };
+    let after = [
+        residual(1e-6),
+        residual(1e-6),
+        residual(5e-6),
+        residual(1e-6),
+    ];
+    let s = strata(&train, &holdout, &after);
+    assert_eq!(s.inside.0, 3);
+    assert_eq!(s.outside.0, 1);
+    assert!((s.inside.1 - 1e-6).abs() < 1e-15 && (s.outside.1 - 5e-6).abs() < 1e-15);
+    assert_eq!(s.joints, vec![(Ta40::joints()[0].name, 1)]);
+    assert!(s.to_string().contains("outside: 1"), "{s}");
 }

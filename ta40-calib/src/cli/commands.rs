@@ -562,6 +562,12 @@ pub(super) fn calibrate<R: ErrorModel>(
 
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
+    if let (Some(h), Some(cmp)) = (&holdout, &c.holdout) {
+        say!(
+            "{}",
+            crate::extrapolation::strata(&data, h, &cmp.after.residuals)
+        );
+    }
     if let Some(s) = &selection {
         super::console::out(format_args!("{}", s.table()));
         let measured = c.holdout.as_ref().map(|h| h.after.stats.position.rms);
