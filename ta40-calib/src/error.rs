@@ -1,8 +1,8 @@
 //! The crate's error type: every fallible function returns `Result<_, Error>` (user data never
 //! causes a panic).
 
-use crate::data::DataError;
-use crate::diagnostics::RankDeficiency;
+use crate::io::data::DataError;
+use crate::solve::diagnostics::RankDeficiency;
 use std::path::{Path, PathBuf};
 
 /// Why a calibration step failed.
@@ -40,7 +40,7 @@ pub enum Error {
     OutputDirNotEmpty(PathBuf),
     /// Too few measurement rows to identify the parameters with any redundancy.
     #[error("{0}")]
-    TooFewRows(#[from] crate::redundancy::TooFewRows),
+    TooFewRows(#[from] crate::solve::redundancy::TooFewRows),
     /// A problem with the content of a model or ground-truth file, with the line when known.
     #[error("{}: {}{source}", path.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default())]
     InFile {
@@ -89,7 +89,7 @@ pub enum Error {
     #[error("numerical failure: {0}")]
     Numerical(String),
     /// Data the nominal model cannot explain with small geometric errors (wrong units, frame,
-    /// joint values): what is likely wrong and the fix ([`crate::plausibility`]).
+    /// joint values): what is likely wrong and the fix ([`crate::solve::plausibility`]).
     #[error("implausible data: {0}")]
     Implausible(String),
     /// The calibrated URDF cannot be written (a description the exporter cannot edit).

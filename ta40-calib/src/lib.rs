@@ -21,6 +21,22 @@
 //! | all of the above for one data set | [`calibrate`] | [`calibrate::calibrate`], [`calibrate::Calibration`] |
 //! | the `ta40-calib` command line, for any robot | [`cli`] | [`cli::run`] |
 //!
+//! ## Layout
+//!
+//! The modules are grouped by phase; a group uses only the groups above it in this list:
+//!
+//! | group | owns |
+//! |---|---|
+//! | [`io`] | measurement data (CSV), all-or-nothing outputs, named values, transforms, messages |
+//! | [`model`] | measurement kinds (the solver's seam), parametrisations, residuals, run-time setups |
+//! | [`solve`] | the stacked system, QR, robust losses, identification, diagnostics, registration, plausibility, elimination |
+//! | [`workflow`] | campaigns, simulation, planning, the generalized model, validation, model files, calibration |
+//! | [`report`] | the HTML report |
+//! | [`cli`] | the `ta40-calib` command line |
+//!
+//! The crate's [`Error`] is shared by all of them. Every module is also reachable at the crate
+//! root under its old path (`ta40_calib::identify`, `ta40_calib::data`, …).
+//!
 //! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
 //! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
 //! `R_measured = exp([δφ]×)·R_model`; the identified vector is the reduced `ε*` of the
@@ -52,37 +68,23 @@
 
 #![warn(missing_docs)]
 
-pub mod atomic;
-pub mod calibrate;
-pub mod campaign;
 pub mod cli;
-pub mod data;
-pub mod diagnostics;
-pub mod eliminate;
 mod error;
-pub mod export_urdf;
-pub mod generalized;
-pub mod identify;
-pub mod kind;
-pub mod measure;
-pub mod message;
-pub mod model_io;
-pub mod named;
-pub mod output;
-pub mod param;
-pub mod plan;
-pub mod plausibility;
-mod qr;
-pub mod redundancy;
-pub mod register;
+pub mod io;
+pub mod model;
 pub mod report;
-pub mod residual;
-pub mod robust;
-pub mod setup;
-pub mod simulate;
-pub mod system;
-pub mod transform;
-pub mod validate;
+pub mod solve;
+pub mod workflow;
+
+// The modules at their paths before the grouping (kept for users and other branches).
+pub use io::{atomic, data, kind, message, named, output, transform};
+pub use model::{measure, param, residual, setup};
+pub use solve::{
+    diagnostics, eliminate, identify, plausibility, redundancy, register, robust, system,
+};
+pub use workflow::{
+    calibrate, campaign, export_urdf, generalized, model_io, plan, simulate, validate,
+};
 
 pub use data::MeasurementSet;
 pub use diagnostics::Diagnostics;

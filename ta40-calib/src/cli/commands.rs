@@ -5,17 +5,17 @@ use super::progress::{show_iteration, Progress};
 use super::{
     CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, UnitArgs, ValidateArgs,
 };
-use crate::atomic::StagingDir;
-use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
-use crate::data::{LimitWarning, MeasurementSet};
-use crate::export_urdf::write_urdf;
-use crate::identify::IdentifyOptions;
-use crate::model_io::CalibratedModel;
-use crate::named::values_for;
-use crate::output::Overwrite;
+use crate::io::atomic::StagingDir;
+use crate::io::data::{LimitWarning, MeasurementSet};
+use crate::io::named::values_for;
+use crate::io::output::Overwrite;
 use crate::report::{write_html, ReportContext};
-use crate::simulate::{GroundTruth, Simulation, Simulator};
-use crate::validate::{compare, ErrorStats};
+use crate::solve::identify::IdentifyOptions;
+use crate::workflow::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
+use crate::workflow::export_urdf::write_urdf;
+use crate::workflow::model_io::CalibratedModel;
+use crate::workflow::simulate::{GroundTruth, Simulation, Simulator};
+use crate::workflow::validate::{compare, ErrorStats};
 use crate::Error;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -30,7 +30,7 @@ const MAX_WARNINGS: usize = 10;
 /// Refuses an output folder that is a file or already has something in it (a missing folder is
 /// fine: [`StagingDir`] makes it once everything is written).
 pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
-    Ok(crate::atomic::check_out_dir(dir)?)
+    Ok(crate::io::atomic::check_out_dir(dir)?)
 }
 
 /// Prints joint-limit warnings of a loaded file on stderr.
@@ -71,7 +71,7 @@ pub(super) fn read_set_lines<R: ErrorModel>(
     for w in &mut warnings {
         w.line = loaded.lines.get(w.sample).copied();
     }
-    if crate::plausibility::check_joints(&set, &loaded.lines).is_ok() {
+    if crate::solve::plausibility::check_joints(&set, &loaded.lines).is_ok() {
         warn_limits(path, &warnings);
     }
     Ok((set, loaded.lines))
@@ -144,7 +144,7 @@ pub(super) fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
         "{:<14} {:>6}  {:>27}  {:>27}",
         "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
     );
-    let cells = |s: &crate::validate::Stat| {
+    let cells = |s: &crate::workflow::validate::Stat| {
         format!(
             "{:>8.1} {:>8.1} {:>9.1}",
             s.rms * 1e6,
@@ -261,10 +261,10 @@ pub(super) fn write_outputs<R: ErrorModel>(
         files.push(p);
     }
     let p = name("outliers.csv");
-    crate::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
+    crate::io::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
     files.push(p);
     let p = name("summary.txt");
-    crate::output::write_with(&dir.join(&p), never, |w| {
+    crate::io::output::write_with(&dir.join(&p), never, |w| {
         std::io::Write::write_all(w, c.summary_table().as_bytes())
     })?;
     files.push(p);
@@ -408,10 +408,10 @@ fn streams(a: &CalibrateArgs) -> bool {
 fn open_source<R: ErrorModel>(
     path: &Path,
     units: &UnitArgs,
-) -> Result<crate::data::CsvSource<R>, CliError> {
+) -> Result<crate::io::data::CsvSource<R>, CliError> {
     let (m, r) = units.factors();
-    let src = crate::data::CsvSource::<R>::open(path, m, r)?;
-    if crate::data::Samples::is_empty(&src) {
+    let src = crate::io::data::CsvSource::<R>::open(path, m, r)?;
+    if crate::io::data::Samples::is_empty(&src) {
         return Err(CliError::Input(format!(
             "{}: no measurements: the file has no data rows after its header",
             path.display()
@@ -434,7 +434,7 @@ fn calibrate_streamed<R: ErrorModel>(
     identify: IdentifyOptions,
     progress: Progress,
 ) -> Result<(), CliError> {
-    use crate::data::Samples;
+    use crate::io::data::Samples;
     let data = open_source::<R>(&a.data, &a.units)?;
     let holdout = a
         .holdout
@@ -444,7 +444,8 @@ fn calibrate_streamed<R: ErrorModel>(
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
     if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
+            crate::solve::plausibility::check_before_registration(h, &[])
+                .map_err(|e| in_file(p, e))?;
         }
     }
     let (campaign, params) = a.setup.build()?;
@@ -458,7 +459,7 @@ fn calibrate_streamed<R: ErrorModel>(
         ..CalibrationOptions::default()
     };
     let pb = progress.iterations(options.identify.max_iterations);
-    let c = crate::calibrate::calibrate_source(
+    let c = crate::workflow::calibrate::calibrate_source(
         &data,
         holdout.as_ref().map(|h| h as &dyn Samples<R>),
         &options,
@@ -519,7 +520,7 @@ pub(super) fn calibrate<R: ErrorModel>(
     if !a.no_plausibility && campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &holdout_lines)
+            crate::solve::plausibility::check_before_registration(h, &holdout_lines)
                 .map_err(|e| in_file(p, e))?;
         }
     }
@@ -579,7 +580,7 @@ pub(super) fn calibrate<R: ErrorModel>(
 }
 
 /// A model with a run-time setup used on data its campaign gives no kind for.
-fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
+fn no_setup(setup: &crate::workflow::campaign::SetupRecord) -> CliError {
     CliError::Input(format!(
         "the model was calibrated with {} but the data holds no readings of that kind",
         setup.kind
@@ -602,7 +603,7 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         say!(
             "{}: {} model with {} generalized terms on {} ({} poses)",
             R::NAME,
-            crate::kind::kind_name(model.kind),
+            crate::io::kind::kind_name(model.kind),
             model.generalized.as_ref().map_or(0, |g| g.terms.len()),
             a.data.display(),
             set.len()
@@ -620,14 +621,14 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
             let [before, after] = kinds;
             let (before, after) = (before??, after??);
             let zero = <R::Errors as ta40_model::FixedVector>::zeros();
-            let b = crate::validate::compare_kind(
+            let b = crate::workflow::validate::compare_kind(
                 &set,
                 before.as_kind::<R>(),
                 (&zero, &[]),
                 (&zero, &[]),
                 true,
             )?;
-            let mut c = crate::validate::compare_kind(
+            let mut c = crate::workflow::validate::compare_kind(
                 &set,
                 after.as_kind::<R>(),
                 (&eps, &[]),
@@ -644,11 +645,11 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
     say!(
         "{}: {} model ({} parameters) on {} ({} poses, {})",
         R::NAME,
-        crate::kind::kind_name(model.kind),
+        crate::io::kind::kind_name(model.kind),
         model.parameters.len(),
         a.data.display(),
         set.len(),
-        crate::kind::kind_name(kind)
+        crate::io::kind::kind_name(kind)
     );
     super::console::out(format_args!(
         "{}",

@@ -13,9 +13,9 @@
 
 use super::console::{say, tell};
 use super::CliError;
-use crate::data::tokenizer::{csv_lines, parse_number};
-use crate::message::echo;
-use crate::output::{self, Overwrite};
+use crate::io::data::tokenizer::{csv_lines, parse_number};
+use crate::io::message::echo;
+use crate::io::output::{self, Overwrite};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -72,7 +72,7 @@ pub struct Target {
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 
-/// Reads the targets with the measurements' tokenizer ([`crate::data::tokenizer`]): 1-based
+/// Reads the targets with the measurements' tokenizer ([`crate::io::data::tokenizer`]): 1-based
 /// lines counting every line, `#` comments and blank lines skipped; errors name the line.
 pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
     let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));
@@ -133,14 +133,14 @@ pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
                 format!("the quaternion has norm {:.9}, expected 1", q.norm()),
             ));
         }
-        if let Some(k) = (0..3).find(|&k| v[k].abs() > crate::data::MAX_ABS_VALUE) {
+        if let Some(k) = (0..3).find(|&k| v[k].abs() > crate::io::data::MAX_ABS_VALUE) {
             return Err(bad(
                 line,
                 format!(
                     "column `{}`: {:e} is outside ±{:e} m",
                     COLUMNS[k],
                     v[k],
-                    crate::data::MAX_ABS_VALUE
+                    crate::io::data::MAX_ABS_VALUE
                 ),
             ));
         }
@@ -196,15 +196,17 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             "--payload: {p} is not a mass ≥ 0 kg"
         )));
     }
-    let load = a.payload.map(crate::data::Load::payload);
+    let load = a.payload.map(crate::io::data::Load::payload);
     // A model with generalized terms: its errors at the commands and the load.
     let generalized = model
         .generalized
         .as_ref()
-        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .map(|g| crate::workflow::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
         .transpose()?;
     let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
-        Some(ev) => crate::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed),
+        Some(ev) => {
+            crate::workflow::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed)
+        }
         None => ik.solve(t, seed),
     };
     // The whole table first, then one atomic write: never a file cut mid-row.

@@ -5,11 +5,11 @@ use super::commands::{
     simulate_set, truth_for, write_outputs,
 };
 use super::{CliError, DemoArgs, Progress};
-use crate::atomic::StagingDir;
-use crate::calibrate::CalibrationOptions;
-use crate::output::Overwrite;
+use crate::io::atomic::StagingDir;
+use crate::io::output::Overwrite;
 use crate::report::ReportContext;
-use crate::simulate::{NoiseModel, Simulator, TrackerPlacement};
+use crate::workflow::calibrate::CalibrationOptions;
+use crate::workflow::simulate::{NoiseModel, Simulator, TrackerPlacement};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{SystemTime, UNIX_EPOCH};
@@ -97,7 +97,7 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
         return Err(CliError::Usage("--poses must be at least 1".into()));
     }
     let p = R::kept(kind).len();
-    if let Err(e) = crate::redundancy::check(kind, poses, poses * kind.rows(), p) {
+    if let Err(e) = crate::solve::redundancy::check(kind, poses, poses * kind.rows(), p) {
         let option = if a.planned.is_some() {
             "--planned"
         } else {

@@ -1,12 +1,12 @@
 //! `demo --planned N`: the demo calibrates from N planned poses (D-optimal among 10,000 random
-//! candidates, [`crate::plan`]) and prints them side by side with N random poses of the same
+//! candidates, [`crate::workflow::plan`]) and prints them side by side with N random poses of the same
 //! simulated arm: the accuracy of each calibrated model against the simulated truth over 1,000
 //! fresh noise-free poses, and the held-out RMS, each with its prediction.
 
 use super::CliError;
-use crate::data::MeasurementSet;
-use crate::plan::{self, check, CandidateRows, Plan, PlanOptions};
-use crate::simulate::{Simulator, TrackerPlacement};
+use crate::io::data::MeasurementSet;
+use crate::workflow::plan::{self, check, CandidateRows, Plan, PlanOptions};
+use crate::workflow::simulate::{Simulator, TrackerPlacement};
 use std::fmt::Write as _;
 use ta40_model::{ErrorModel, Measurement};
 
@@ -83,7 +83,7 @@ pub(super) fn comparison<R: ErrorModel>(
         let ho = match holdout {
             Some(h) => format!(
                 "{:.2}",
-                crate::validate::evaluate(h, Measurement::Position, &eps)?
+                crate::workflow::validate::evaluate(h, Measurement::Position, &eps)?
                     .stats
                     .position
                     .rms

@@ -6,16 +6,18 @@ use super::commands::{
     check_out_dir, identify_options, print_files, read_set_lines, relabel, stats_table,
 };
 use super::{CalibrateArgs, CliError, Progress};
-use crate::atomic::StagingDir;
-use crate::data::MeasurementSet;
-use crate::export_urdf::write_urdf;
-use crate::generalized::{fit, Evaluator, Family, FitOptions, GeneralizedFit, SelectOptions};
-use crate::identify::IdentifyOptions;
-use crate::model_io::CalibratedModel;
-use crate::output::Overwrite;
-use crate::simulate::elastic::ElasticArm;
-use crate::simulate::{Simulation, Simulator};
-use crate::validate::{compare, ErrorStats};
+use crate::io::atomic::StagingDir;
+use crate::io::data::MeasurementSet;
+use crate::io::output::Overwrite;
+use crate::solve::identify::IdentifyOptions;
+use crate::workflow::export_urdf::write_urdf;
+use crate::workflow::generalized::{
+    fit, Evaluator, Family, FitOptions, GeneralizedFit, SelectOptions,
+};
+use crate::workflow::model_io::CalibratedModel;
+use crate::workflow::simulate::elastic::ElasticArm;
+use crate::workflow::simulate::{Simulation, Simulator};
+use crate::workflow::validate::{compare, ErrorStats};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -54,7 +56,7 @@ pub struct ModelArgs {
     #[arg(long, default_value = "gravity,load", value_name = "LIST")]
     pub basis: String,
     /// Smallest partial t statistic of a selected generalized term
-    #[arg(long, default_value_t = crate::generalized::select::DEFAULT_THRESHOLD, value_name = "T")]
+    #[arg(long, default_value_t = crate::workflow::generalized::select::DEFAULT_THRESHOLD, value_name = "T")]
     pub select_threshold: f64,
     /// Also cross-validate the selection with this many folds (0: no)
     #[arg(long, default_value_t = 0, value_name = "K")]
@@ -241,13 +243,13 @@ pub(super) fn calibrate<R: ErrorModel>(
         .map(|h| read_set_lines::<R>(h, &a.units).map(|s| s.0))
         .transpose()?;
     if !a.no_plausibility {
-        crate::plausibility::check_before_registration(&data, &lines)?;
+        crate::solve::plausibility::check_before_registration(&data, &lines)?;
     }
     // Tracker-frame data: registered to the nominal model (rigid fit of the positions), both
     // sets expressed in the world frame; the base errors absorb what the fit leaves.
     let registration = a
         .register
-        .then(|| crate::register::register(&data))
+        .then(|| crate::solve::register::register(&data))
         .transpose()?;
     let (data, holdout) = match &registration {
         Some(r) => (r.to_world(&data), holdout.map(|h| r.to_world(&h))),
@@ -284,7 +286,7 @@ pub(super) fn calibrate<R: ErrorModel>(
             "{}-fold cross-validation of the selection",
             a.model.folds
         ));
-        let cv = crate::generalized::cross_validate(&data, &options, a.model.folds, 1);
+        let cv = crate::workflow::generalized::cross_validate(&data, &options, a.model.folds, 1);
         pb.finish_and_clear();
         let cv = cv?;
         let _ = writeln!(
@@ -301,11 +303,11 @@ pub(super) fn calibrate<R: ErrorModel>(
         let dir = staging.path();
         model.write_yaml(dir.join("calibrated.yaml"), Overwrite::Never)?;
         write_urdf::<R>(&model, dir.join("calibrated.urdf"), Overwrite::Never)?;
-        crate::output::write_with(&dir.join("summary.txt"), Overwrite::Never, |w| {
+        crate::io::output::write_with(&dir.join("summary.txt"), Overwrite::Never, |w| {
             std::io::Write::write_all(w, text.as_bytes())
         })?;
         let html = crate::report::generalized::render(&f, &data, holdout.as_ref())?;
-        crate::output::write_with(&dir.join("report.html"), Overwrite::Never, |w| {
+        crate::io::output::write_with(&dir.join("report.html"), Overwrite::Never, |w| {
             std::io::Write::write_all(w, html.as_bytes())
         })?;
         Ok([

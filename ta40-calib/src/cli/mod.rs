@@ -24,7 +24,7 @@
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
 //! must be new or empty. Outputs are all or nothing: files are written under temporary names
-//! beside their targets and renamed into place when complete ([`crate::atomic`]); a failure
+//! beside their targets and renamed into place when complete ([`crate::io::atomic`]); a failure
 //! removes everything the command wrote. Results are printed only after the files are safe.
 //! Errors print `error: …` (one line, echoed input capped) on standard error and exit with
 //! status 1; command-line usage errors: status 2; a closed standard output (`| head -1`) is
@@ -47,8 +47,8 @@ pub mod sim_setup;
 pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
 
-use crate::identify::Method;
-use crate::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
+use crate::solve::identify::Method;
+use crate::workflow::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 use std::path::PathBuf;
@@ -211,7 +211,7 @@ pub struct SolverArgs {
     pub loss: LossArg,
     /// Poses whose RMS standardised residual exceeds this many robust σ are flagged as outliers
     /// (listed in the summary, the report and outliers.csv)
-    #[arg(long, default_value_t = crate::robust::DEFAULT_THRESHOLD, value_name = "SIGMAS")]
+    #[arg(long, default_value_t = crate::solve::robust::DEFAULT_THRESHOLD, value_name = "SIGMAS")]
     pub outlier_threshold: f64,
     /// Identify again without the flagged poses (the result is that second fit)
     #[arg(long)]
@@ -232,12 +232,12 @@ pub enum LossArg {
 /// Cauchy's c for 95 % efficiency on Gaussian data.
 pub const CAUCHY_C: f64 = 2.385;
 
-impl From<LossArg> for crate::robust::RobustLoss {
+impl From<LossArg> for crate::solve::robust::RobustLoss {
     fn from(l: LossArg) -> Self {
         match l {
-            LossArg::L2 => crate::robust::RobustLoss::None,
-            LossArg::Huber => crate::robust::DEFAULT_LOSS,
-            LossArg::Cauchy => crate::robust::RobustLoss::Cauchy { c: CAUCHY_C },
+            LossArg::L2 => crate::solve::robust::RobustLoss::None,
+            LossArg::Huber => crate::solve::robust::DEFAULT_LOSS,
+            LossArg::Cauchy => crate::solve::robust::RobustLoss::Cauchy { c: CAUCHY_C },
         }
     }
 }
@@ -441,9 +441,15 @@ impl SetupArgs {
     /// The campaign and the parametrisation asked for.
     pub fn build(
         &self,
-    ) -> Result<(crate::campaign::Campaign, crate::param::ParamSpec), crate::Error> {
-        use crate::campaign::Campaign;
-        use crate::param::{ParamSet, ParamSpec};
+    ) -> Result<
+        (
+            crate::workflow::campaign::Campaign,
+            crate::model::param::ParamSpec,
+        ),
+        crate::Error,
+    > {
+        use crate::model::param::{ParamSet, ParamSpec};
+        use crate::workflow::campaign::Campaign;
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
         let spec = ParamSpec {
             set: ParamSet::parse(&self.params)?,
@@ -566,7 +572,7 @@ where
             }
         },
         Err(e) => {
-            console::tell!("error: {}", crate::message::one_line(&e.to_string()));
+            console::tell!("error: {}", crate::io::message::one_line(&e.to_string()));
             ExitCode::FAILURE
         }
     }

@@ -5,7 +5,7 @@
 //! ([`ta40_codegen::check`]: the same load, conversion and identifiability proof as the
 //! derive), which prints the chain, the DH table and the identifiable counts — or the error the
 //! build would stop with, and then nothing is written. Then `DIR` (new or empty) gets, all or
-//! nothing ([`crate::atomic::StagingDir`]):
+//! nothing ([`crate::io::atomic::StagingDir`]):
 //! - `Cargo.toml`: a standalone package (its own `[workspace]`) depending on `ta40-model` and
 //!   `ta40-calib` by path in the ta40 checkout (the one this binary was built from, or
 //!   `--ta40 PATH`), with the checkout's profile settings;
@@ -186,7 +186,7 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     let robot = ta40_codegen::error::show(&report.model.name);
     let shown_file = ta40_codegen::error::show(&file_name);
     let package = package_name(&a.dir);
-    let staging = crate::atomic::StagingDir::new(&a.dir)?;
+    let staging = crate::io::atomic::StagingDir::new(&a.dir)?;
     let root = staging.path().to_path_buf();
     let write = |rel: &str, text: &str| -> Result<(), CliError> {
         let p = root.join(rel);

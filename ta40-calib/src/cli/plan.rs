@@ -1,12 +1,12 @@
-//! `plan`: choose the configurations to measure (see [`crate::plan`]), write them as the
+//! `plan`: choose the configurations to measure (see [`crate::workflow::plan`]), write them as the
 //! measurement CSV's joint columns and a report page, and print the criteria and predictions.
 
 use super::console::say;
 use super::CliError;
-use crate::output::{self, Overwrite};
-use crate::plan::report::{self, ReportInfo};
-use crate::plan::{self, Constraints, Criterion, NoiseSpec, PlanOptions, Sight};
-use crate::simulate::NoiseModel;
+use crate::io::output::{self, Overwrite};
+use crate::workflow::plan::report::{self, ReportInfo};
+use crate::workflow::plan::{self, Constraints, Criterion, NoiseSpec, PlanOptions, Sight};
+use crate::workflow::simulate::NoiseModel;
 use crate::Error;
 use clap::ValueEnum;
 use nalgebra::Vector3;

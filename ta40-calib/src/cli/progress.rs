@@ -1,7 +1,7 @@
 //! Progress display on standard error: indicatif bars and spinners, hidden with `--quiet` or when
 //! standard error is not a terminal (pipes, CI logs, tests).
 
-use crate::identify::IterationRecord;
+use crate::solve::identify::IterationRecord;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::Duration;

@@ -1,7 +1,7 @@
 //! Position-only inverse kinematics on the calibrated chain: the joint values that bring a
 //! point on the tool onto a target position, orientation free (see `compensate`).
 
-use crate::simulate::random_configuration;
+use crate::workflow::simulate::random_configuration;
 use nalgebra::{Matrix3, Vector3};
 use rand::SeedableRng;
 use ta40_model::{ErrorModel, FixedVector};

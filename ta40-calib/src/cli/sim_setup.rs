@@ -1,9 +1,9 @@
 //! `simulate --campaign FILE` / `--target X,Y,Z`: data of a simulated cell with run-time
-//! targets, a ballbar or contact planes ([`crate::simulate::setup`]).
+//! targets, a ballbar or contact planes ([`crate::workflow::simulate::setup`]).
 
 use super::CliError;
-use crate::campaign::Campaign;
-use crate::simulate::setup::{SetupReading, TrueSetup};
+use crate::workflow::campaign::Campaign;
+use crate::workflow::simulate::setup::{SetupReading, TrueSetup};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 

@@ -1,14 +1,14 @@
-//! The HTML report of a generalized calibration ([`crate::generalized`]): the before/after
+//! The HTML report of a generalized calibration ([`crate::workflow::generalized`]): the before/after
 //! tables (geometric vs generalized, per payload), the selected terms with their coefficients
 //! ± σ, the terms removed by the rank test, and the held-out residuals against the payload and
 //! against each joint (inline SVG).
 
 use super::plots::{svg, tick};
 use super::{escape, table, STYLE};
-use crate::data::MeasurementSet;
-use crate::generalized::GeneralizedFit;
-use crate::residual::Residual;
-use crate::validate::{compare, ErrorStats};
+use crate::io::data::MeasurementSet;
+use crate::model::residual::Residual;
+use crate::workflow::generalized::GeneralizedFit;
+use crate::workflow::validate::{compare, ErrorStats};
 use crate::Error;
 use plotters::prelude::*;
 use std::fmt::Write as _;

@@ -24,9 +24,9 @@
 pub mod generalized;
 mod plots;
 
-use crate::calibrate::Calibration;
-use crate::output::{self, Overwrite};
-use crate::validate::{Comparison, ErrorStats, Stat};
+use crate::io::output::{self, Overwrite};
+use crate::workflow::calibrate::Calibration;
+use crate::workflow::validate::{Comparison, ErrorStats, Stat};
 use crate::Error;
 use plots::ParameterPoint;
 use std::fmt::Write as _;
@@ -126,13 +126,13 @@ fn summary_rows(c: &[(&str, &Comparison)]) -> Vec<Vec<String>> {
 
 /// Per-pose position (µm) and orientation (µrad) errors of a comparison.
 fn per_pose_values(c: &Comparison) -> [(Vec<f64>, Vec<f64>); 2] {
-    let p = |e: &crate::validate::Evaluation| {
+    let p = |e: &crate::workflow::validate::Evaluation| {
         e.residuals
             .iter()
             .map(|r| r.position_error() * 1e6)
             .collect::<Vec<_>>()
     };
-    let o = |e: &crate::validate::Evaluation| {
+    let o = |e: &crate::workflow::validate::Evaluation| {
         e.residuals
             .iter()
             .filter_map(|r| r.orientation_error().map(|v| v * 1e6))
@@ -165,7 +165,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
             "identification".into(),
             format!(
                 "{} ({} parameters), {:?}, {} iterations, {:?}{}",
-                crate::kind::kind_name(id.kind),
+                crate::io::kind::kind_name(id.kind),
                 id.estimate.len(),
                 id.method,
                 id.iterations,
@@ -235,7 +235,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         o.identification_poses,
         o.threshold,
         o.scale,
-        escape(&crate::calibrate::loss_name(o.loss)),
+        escape(&crate::workflow::calibrate::loss_name(o.loss)),
         if o.excluded {
             "; the flagged poses were excluded and the parameters identified again"
         } else {

@@ -1,0 +1,14 @@
+//! Whole operations on top of the solver: campaigns, simulation, experiment planning, the
+//! generalized (configuration- and load-dependent) model, validation, the calibrated model's
+//! files (YAML, URDF) and the calibration of one data set.
+//!
+//! Depends on [`crate::io`], [`crate::model`] and [`crate::solve`].
+
+pub mod calibrate;
+pub mod campaign;
+pub mod export_urdf;
+pub mod generalized;
+pub mod model_io;
+pub mod plan;
+pub mod simulate;
+pub mod validate;
