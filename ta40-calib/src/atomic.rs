@@ -6,9 +6,11 @@
 //!   [`Overwrite::Allow`]). A failure at any point (full disk, `ulimit -f`, a read-only folder)
 //!   removes the temporary file: the target is either complete or absent.
 //! * A folder `cal/` is filled as `.cal.XXXXXX.partial/` beside it ([`StagingDir`]) and renamed
-//!   to `cal/` by [`StagingDir::commit`] (into an existing empty `cal/` the files are moved one
-//!   rename each, keeping the folder; a non-empty one is refused). Dropping an uncommitted staging folder removes it with everything in it, and
-//!   the parent folders it created.
+//!   to `cal/` by [`StagingDir::commit`] in one `rename`, which the kernel makes atomic: it
+//!   replaces a missing or empty `cal/` and refuses one with anything in it, so concurrent runs
+//!   never mix their files and a kill leaves `cal/` absent (or empty) or complete. Only the
+//!   current directory is filled in place (under a claim file). Dropping an uncommitted staging
+//!   folder removes it with everything in it, and the parent folders it created.
 //!
 //! Temporary names start with a dot and end in `.partial`; permissions are the usual ones
 //! (`0666`/`0777` less the umask), not the private ones of temporary files.
@@ -232,23 +234,29 @@ impl StagingDir {
         result
     }
 
-    /// Claims the target name (an atomic `create_dir`, so that two runs never share a folder)
-    /// and renames the staging folder onto the claimed, empty folder.
+    /// Publishes the staging folder by one `rename`: onto a missing target or an empty folder
+    /// (whose permissions it takes) it succeeds, onto a folder with anything in it the kernel
+    /// refuses it, so two runs never share a folder and a kill leaves the target absent or
+    /// complete. Only the process's current directory is filled entry by entry (renaming over
+    /// it would leave the shell in a deleted folder), under a claim file ([`fill_in_place`]).
     fn claim_and_rename(&self, staged: &Path) -> Result<PathBuf, Error> {
-        let (target, claimed) = match &self.target {
-            Target::Fixed(p) => match std::fs::create_dir(p) {
-                Ok(()) => (p.clone(), true),
-                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
-                    // The user's empty folder stays (its permissions, a shell's current
-                    // directory): the files move into it, each by one rename.
+        test_delay();
+        match &self.target {
+            Target::Fixed(p) => {
+                if is_current_dir(p) {
                     check_out_dir(p)?;
-                    return move_entries(staged, p).map(|()| p.clone());
+                    return fill_in_place(staged, p).map(|()| p.clone());
                 }
-                Err(e) => return Err(Error::io(p, e)),
-            },
+                if let Ok(m) = std::fs::metadata(p) {
+                    if m.is_dir() {
+                        let _ = std::fs::set_permissions(staged, m.permissions());
+                    }
+                }
+                publish(staged, p)?;
+                Ok(p.clone())
+            }
             Target::Unique(base) => {
-                let mut i = 1u64;
-                loop {
+                for i in 1u64.. {
                     let p = if i == 1 {
                         base.clone()
                     } else {
@@ -256,58 +264,116 @@ impl StagingDir {
                         s.push(format!("-{i}"));
                         PathBuf::from(s)
                     };
-                    match std::fs::create_dir(&p) {
-                        Ok(()) => break (p, true),
-                        Err(e) if e.kind() == io::ErrorKind::AlreadyExists => i += 1,
-                        Err(e) => return Err(Error::io(&p, e)),
+                    match publish(staged, &p) {
+                        Ok(()) => return Ok(p),
+                        Err(Error::OutputDirNotEmpty(_)) => {}
+                        Err(e) => return Err(e),
                     }
                 }
-            }
-        };
-        let renamed = std::fs::rename(staged, &target).or_else(|e| {
-            // Where rename does not replace an empty folder (not POSIX), remove it first.
-            if !cfg!(unix) && is_empty_dir(&target).unwrap_or(false) {
-                std::fs::remove_dir(&target).and_then(|_| std::fs::rename(staged, &target))
-            } else {
-                Err(e)
-            }
-        });
-        match renamed {
-            Ok(()) => Ok(target),
-            Err(e) => {
-                if claimed {
-                    let _ = std::fs::remove_dir(&target);
-                }
-                if matches!(
-                    e.kind(),
-                    io::ErrorKind::DirectoryNotEmpty | io::ErrorKind::AlreadyExists
-                ) {
-                    Err(Error::OutputDirNotEmpty(target))
-                } else {
-                    Err(Error::io(&target, e))
-                }
+                unreachable!("u64 names are not exhausted")
             }
         }
     }
 }
 
-/// Moves every entry of `staged` into the empty folder `target` (renames within one file
-/// system) and removes `staged`; on failure the entries already moved are removed again.
-fn move_entries(staged: &Path, target: &Path) -> Result<(), Error> {
-    let names: Vec<std::ffi::OsString> = std::fs::read_dir(staged)
+/// Sleeps for `TA40_CALIB_TEST_COMMIT_DELAY_MS` milliseconds (at most 60 s) before an output
+/// folder is published and between simulate's two files: the fault tests widen those windows
+/// with it.
+pub fn test_delay() {
+    if let Some(ms) = std::env::var("TA40_CALIB_TEST_COMMIT_DELAY_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms.min(60_000)));
+    }
+}
+
+/// Whether `p` is the process's current directory.
+fn is_current_dir(p: &Path) -> bool {
+    match (std::fs::canonicalize(p), std::env::current_dir()) {
+        (Ok(a), Ok(b)) => std::fs::canonicalize(b).map(|b| a == b).unwrap_or(false),
+        _ => false,
+    }
+}
+
+/// `rename(staged, target)`: a missing target or an empty folder is replaced atomically, a
+/// folder with something in it (or anything else at `target`) is refused.
+fn publish(staged: &Path, target: &Path) -> Result<(), Error> {
+    let renamed = std::fs::rename(staged, target).or_else(|e| {
+        // Where rename does not replace an empty folder (not POSIX), remove it first.
+        if !cfg!(unix) && is_empty_dir(target).unwrap_or(false) {
+            std::fs::remove_dir(target).and_then(|_| std::fs::rename(staged, target))
+        } else {
+            Err(e)
+        }
+    });
+    renamed.map_err(|e| match e.kind() {
+        io::ErrorKind::DirectoryNotEmpty | io::ErrorKind::AlreadyExists => {
+            Error::OutputDirNotEmpty(target.to_path_buf())
+        }
+        io::ErrorKind::NotADirectory => Error::invalid(
+            "output folder",
+            format!("{}: exists and is not a folder", target.display()),
+        ),
+        _ => Error::io(target, e),
+    })
+}
+
+/// Name of the claim file [`fill_in_place`] holds while it moves entries into a folder.
+pub const CLAIM: &str = ".ta40-calib.incomplete";
+
+/// Fills the empty folder `target` with the entries of `staged`: first the claim file
+/// [`CLAIM`] (created exclusively: a second run is refused before it moves anything), then
+/// each entry by a hard link that refuses an existing name (never replacing a file), then the
+/// claim removed. On failure the entries linked are removed again; a kill leaves the claim
+/// file, which marks the folder as incomplete.
+fn fill_in_place(staged: &Path, target: &Path) -> Result<(), Error> {
+    let claim = target.join(CLAIM);
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&claim)
+        .map_err(|e| match e.kind() {
+            io::ErrorKind::AlreadyExists => Error::OutputDirNotEmpty(target.to_path_buf()),
+            _ => Error::io(&claim, e),
+        })?;
+    let names: Vec<std::ffi::OsString> = match std::fs::read_dir(staged)
         .and_then(|d| d.map(|e| e.map(|e| e.file_name())).collect())
-        .map_err(|e| Error::io(staged, e))?;
+    {
+        Ok(n) => n,
+        Err(e) => {
+            let _ = std::fs::remove_file(&claim);
+            return Err(Error::io(staged, e));
+        }
+    };
+    // Anything besides the claim: another writer got here first.
+    let others = std::fs::read_dir(target)
+        .map(|d| d.filter_map(|e| e.ok()).any(|e| e.file_name() != CLAIM))
+        .unwrap_or(true);
+    if others {
+        let _ = std::fs::remove_file(&claim);
+        return Err(Error::OutputDirNotEmpty(target.to_path_buf()));
+    }
     for (k, n) in names.iter().enumerate() {
         let to = target.join(n);
-        let moved = if occupied(&to) {
-            Err(io::Error::from(io::ErrorKind::AlreadyExists))
+        let from = staged.join(n);
+        // Files by a link that refuses an existing name; folders (the claim keeps other runs
+        // out) by a rename onto a free name.
+        let moved = if from.is_dir() {
+            if occupied(&to) {
+                Err(io::Error::from(io::ErrorKind::AlreadyExists))
+            } else {
+                std::fs::rename(&from, &to)
+            }
         } else {
-            std::fs::rename(staged.join(n), &to)
+            std::fs::hard_link(&from, &to)
         };
         if let Err(e) = moved {
             for n in &names[..k] {
-                let _ = std::fs::remove_file(target.join(n));
+                let t = target.join(n);
+                let _ = std::fs::remove_file(&t).or_else(|_| std::fs::remove_dir_all(&t));
             }
+            let _ = std::fs::remove_file(&claim);
             return Err(if e.kind() == io::ErrorKind::AlreadyExists {
                 Error::OutputDirNotEmpty(target.to_path_buf())
             } else {
@@ -315,7 +381,8 @@ fn move_entries(staged: &Path, target: &Path) -> Result<(), Error> {
             });
         }
     }
-    std::fs::remove_dir(staged).map_err(|e| Error::io(staged, e))
+    std::fs::remove_file(&claim).map_err(|e| Error::io(&claim, e))?;
+    std::fs::remove_dir_all(staged).map_err(|e| Error::io(staged, e))
 }
 
 impl Drop for StagingDir {

@@ -102,11 +102,23 @@ impl Flagged {
     }
 }
 
+impl OutlierReport {
+    /// The loss, and the redescending stage after it when one ran.
+    pub fn loss_text(&self) -> String {
+        match self.redescending {
+            Some(r) => format!("{}, then {}", loss_name(self.loss), loss_name(r)),
+            None => loss_name(self.loss),
+        }
+    }
+}
+
 /// The outlier screening of a calibration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutlierReport {
     /// The loss used.
     pub loss: RobustLoss,
+    /// The redescending stage that followed it, when one ran.
+    pub redescending: Option<RobustLoss>,
     /// Poses beyond this many robust σ are flagged.
     pub threshold: f64,
     /// The robust σ `ŝ` in units of the declared σ.
@@ -286,6 +298,12 @@ pub fn calibrate_source<R: ErrorModel>(
     let plausibility = options.plausibility && campaign.is_none();
     if plausibility {
         crate::plausibility::check_before_registration(data, &options.lines)?;
+    } else if options.plausibility {
+        crate::plausibility::check_campaign_units(
+            data,
+            &options.lines,
+            data.reading().has_position(),
+        )?;
     }
     let registration = match (&campaign, options.register) {
         (_, false) => None,
@@ -409,6 +427,7 @@ pub fn calibrate_source<R: ErrorModel>(
         }
         None => Vec::new(),
     };
+    let redescending = identification.redescending;
     Ok(Calibration {
         registration,
         identification,
@@ -416,6 +435,7 @@ pub fn calibrate_source<R: ErrorModel>(
         holdout,
         outliers: OutlierReport {
             loss: options.identify.robust,
+            redescending,
             threshold,
             scale,
             identification: identification_flags,
@@ -493,8 +513,13 @@ pub fn loss_name(loss: RobustLoss) -> String {
         RobustLoss::None => "l2 (least squares)".into(),
         RobustLoss::Huber { k } => format!("huber (k = {k} robust σ)"),
         RobustLoss::Cauchy { c } => format!("cauchy (c = {c} robust σ)"),
+        RobustLoss::Hampel { a, b, c } => format!("hampel (a, b, c = {a}, {b}, {c} robust σ)"),
     }
 }
+
+/// σ̂ above this is a warning ([`Calibration::warnings`]): for Gaussian noise of the declared σ
+/// it is 1, and above 3 even a few hundred rows of heavy-tailed noise are unlikely.
+pub const SUSPECT_SIGMA0: f64 = 3.0;
 
 /// At most this many flagged poses are listed in the summary (all are in `outliers.csv`).
 const LISTED: usize = 10;
@@ -522,7 +547,7 @@ impl OutlierReport {
             self.identification_poses,
             self.threshold,
             self.scale,
-            loss_name(self.loss)
+            self.loss_text()
         );
         if !self.identification.is_empty() {
             let _ = write!(t, ": {}", list(&self.identification));
@@ -581,6 +606,62 @@ impl<R: ErrorModel> Calibration<R> {
             Some(r) => m.with_registration(&r.tracker_from_world),
             None => m,
         })
+    }
+
+    /// What makes this calibration doubtful, one sentence each naming the likely causes (empty
+    /// for a sound fit): no convergence, a fit worse than the nominal model on the
+    /// identification or held-out set, σ̂ above [`SUSPECT_SIGMA0`], fewer poses than
+    /// [`crate::redundancy::recommended_poses`].
+    pub fn warnings(&self) -> Vec<String> {
+        let id = &self.identification;
+        let mut w = Vec::new();
+        if !id.converged {
+            w.push(format!(
+                "the identification did NOT converge in {} iterations: the parameters are not a \
+                 least-squares minimum; raise --max-iterations, or look for fixed values or \
+                 priors the data contradicts, data in the wrong units or frame, or a model that \
+                 does not describe the arm",
+                id.iterations
+            ));
+        }
+        let worse = |name: &str, c: &Comparison| {
+            let (b, a) = (c.before.stats.position.rms, c.after.stats.position.rms);
+            (a > b).then(|| {
+                format!(
+                    "the calibrated model fits the {name} data worse than the nominal model \
+                     ({:.1} µm vs {:.1} µm RMS): fixed values or priors the data contradicts \
+                     (--fix, --prior), a fit that did not converge, or a held-out set of another \
+                     arm or frame",
+                    a * 1e6,
+                    b * 1e6
+                )
+            })
+        };
+        w.extend(worse("identification", &self.training));
+        if let Some(h) = &self.holdout {
+            w.extend(worse("held-out", h));
+        }
+        if id.sigma0 > SUSPECT_SIGMA0 {
+            w.push(format!(
+                "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared σ \
+                 are too small, or the data has errors the model does not: a measured point other \
+                 than the compiled tool point (a target), deflection under load (--model \
+                 generalized), fixed values or priors the data contradicts",
+                id.sigma0, id.sigma0
+            ));
+        }
+        let p = id.unknowns.len() + id.setup.len();
+        let recommended = crate::redundancy::recommended_poses(id.kind, p);
+        if id.diagnostics.poses < recommended {
+            w.push(format!(
+                "{} poses for {p} parameters: fewer than the {recommended} recommended ({}× the \
+                 parameters in rows); the σ are optimistic and outliers cannot be told from \
+                 errors, measure more poses",
+                id.diagnostics.poses,
+                crate::redundancy::RECOMMENDED_RATIO
+            ));
+        }
+        w
     }
 
     /// A plain-text table: RMS / mean / max of the position (µm) and orientation (µrad) errors

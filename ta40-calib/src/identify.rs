@@ -247,6 +247,9 @@ pub struct Identification<R: ErrorModel> {
     pub pose_weights: Vec<f64>,
     /// The loss used ([`IdentifyOptions::robust`]).
     pub loss: RobustLoss,
+    /// The redescending stage that followed the loss's fit
+    /// ([`crate::robust::redescending_after`]), when a pose was beyond the loss's threshold.
+    pub redescending: Option<RobustLoss>,
     /// The robust σ `ŝ` of the final fit in units of the declared σ
     /// ([`crate::robust::robust_scale`]): ≈ 1 when the declared σ are right.
     pub robust_scale: f64,
@@ -279,6 +282,7 @@ impl<R: ErrorModel> Clone for Identification<R> {
             diagnostics: self.diagnostics.clone(),
             pose_weights: self.pose_weights.clone(),
             loss: self.loss,
+            redescending: self.redescending,
             robust_scale: self.robust_scale,
             outlier_threshold: self.outlier_threshold,
             standardised: self.standardised.clone(),
@@ -491,6 +495,13 @@ pub fn identify_source<R: ErrorModel>(
         .map(|j| params.name(j))
         .chain(setup_names.iter().cloned())
         .collect();
+    if p == 0 {
+        return Err(Error::invalid(
+            "parameters",
+            "every unknown is fixed: there is nothing to identify (free at least one, or use \
+             `validate` to evaluate a fixed model)",
+        ));
+    }
     options.check(p)?;
     if measurement.rows() > MAX_ROWS {
         return Err(Error::invalid(
@@ -687,6 +698,29 @@ pub fn identify_source<R: ErrorModel>(
             }
         }
     }
+    // A redescending stage from the robust fit when a pose is beyond the loss's threshold
+    // (never on clean data: the fit stays the least-squares one), at the robust scale of that
+    // fit, re-estimated until it settles.
+    let mut redescending = None;
+    if let (Some(stage), true) = (
+        crate::robust::redescending_after(loss),
+        options.method != Method::Linear,
+    ) {
+        let beyond =
+            |st: &State, scale: f64| st.current().u.iter().any(|&u| loss.weight(u / scale) < 1.0);
+        if beyond(&st, scale) {
+            redescending = Some(stage);
+            for _ in 0..MAX_SCALE_ROUNDS {
+                phase(&mut st, stage, scale)?;
+                let next = robust_scale(&st.current().u, rows_per_sample, used);
+                let settled = (next / scale - 1.0).abs() < 0.01;
+                scale = next;
+                if settled {
+                    break;
+                }
+            }
+        }
+    }
     let State {
         est,
         sys,
@@ -780,6 +814,7 @@ pub fn identify_source<R: ErrorModel>(
         diagnostics: diag,
         pose_weights,
         loss,
+        redescending,
         robust_scale: scale,
         outlier_threshold: options.outlier_threshold,
         standardised,

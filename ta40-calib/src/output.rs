@@ -110,8 +110,10 @@ pub fn check_yaml_nesting(text: &str) -> Result<(), (u64, String)> {
             } else {
                 match c {
                     '#' if prev_blank => break,
-                    '"' => double = true,
-                    '\'' if prev_blank || flow > 0 => single = true,
+                    // A quote opens a quoted scalar only where a scalar starts; inside a plain
+                    // scalar (`a"b`, `[a'b]`) it is a literal and must not hide what follows.
+                    '"' if prev_blank => double = true,
+                    '\'' if prev_blank => single = true,
                     '[' | '{' => {
                         flow += 1;
                         if flow > MAX_YAML_NESTING {

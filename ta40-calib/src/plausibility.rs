@@ -161,6 +161,28 @@ pub fn spread_ratio<R: Robot>(set: &dyn Samples<R>) -> Result<Option<f64>, Error
 
 /// Check 2 (see the module documentation).
 pub fn check_scale<R: Robot>(set: &dyn Samples<R>) -> Result<(), Error> {
+    scale_check(set, true)
+}
+
+/// Checks 1 and 2 for a campaign, whose positions are of targets away from the compiled tool
+/// point: the joints as in [`check_joints`] (they do not depend on the tool point), and of the
+/// length scale only a ratio near a unit's factor (1000, 100, 39.4 or their inverses), which a
+/// target offset of a fraction of the arm's reach cannot produce.
+pub fn check_campaign_units<R: Robot>(
+    set: &dyn Samples<R>,
+    lines: &[u64],
+    has_position: bool,
+) -> Result<(), Error> {
+    check_joints(set, lines)?;
+    if has_position {
+        scale_check(set, false)?;
+    }
+    Ok(())
+}
+
+/// Check 2; `strict`: any ratio beyond [`MAX_SPREAD_RATIO`] is an error, otherwise only one
+/// near a unit's factor.
+fn scale_check<R: Robot>(set: &dyn Samples<R>, strict: bool) -> Result<(), Error> {
     let Some(ratio) = spread_ratio(set)? else {
         return Ok(());
     };
@@ -187,6 +209,9 @@ pub fn check_scale<R: Robot>(set: &dyn Samples<R>) -> Result<(), Error> {
             "positions look converted twice (or given in kilometres): {what}; the data must be \
              in metres (drop --length-unit if the file is in metres)"
         )));
+    }
+    if !strict {
+        return Ok(());
     }
     Err(implausible(format!(
         "{what}: not a small geometric error; check the units of x, y, z and of the joints, the \

@@ -23,6 +23,19 @@ pub enum RobustLoss {
         /// The scale, in units of σ.
         c: f64,
     },
+    /// Hampel's three-part redescender (Hampel et al., *Robust Statistics*, 1986, §2.6):
+    /// `ψ(u) = u` up to `a`, `a` up to `b`, falling linearly to 0 at `c`, 0 beyond. Poses within
+    /// `a` keep weight 1, poses beyond `c` have none: a gross outlier has no pull at all. Not
+    /// convex, so it is only used from a fit that is already robust (the Huber fit,
+    /// [`redescending_after`]).
+    Hampel {
+        /// End of the quadratic part, in units of σ.
+        a: f64,
+        /// End of the constant-influence part.
+        b: f64,
+        /// Where the influence reaches 0.
+        c: f64,
+    },
 }
 
 impl RobustLoss {
@@ -38,6 +51,17 @@ impl RobustLoss {
                 }
             }
             RobustLoss::Cauchy { c } => 1.0 / (1.0 + (u / c).powi(2)),
+            RobustLoss::Hampel { a, b, c } => {
+                if u <= a {
+                    1.0
+                } else if u <= b {
+                    a / u
+                } else if u < c {
+                    a * (c - u) / ((c - b) * u)
+                } else {
+                    0.0
+                }
+            }
         }
     }
 
@@ -53,6 +77,18 @@ impl RobustLoss {
                 }
             }
             RobustLoss::Cauchy { c } => 0.5 * c * c * (u / c).powi(2).ln_1p(),
+            RobustLoss::Hampel { a, b, c } => {
+                let plateau = a * b - 0.5 * a * a;
+                if u <= a {
+                    0.5 * u * u
+                } else if u <= b {
+                    a * u - 0.5 * a * a
+                } else if u < c {
+                    plateau + 0.5 * a * (c - b) * (1.0 - ((c - u) / (c - b)).powi(2))
+                } else {
+                    plateau + 0.5 * a * (c - b)
+                }
+            }
         }
     }
 
@@ -66,6 +102,15 @@ impl RobustLoss {
             RobustLoss::None => return Ok(()),
             RobustLoss::Huber { k } => k,
             RobustLoss::Cauchy { c } => c,
+            RobustLoss::Hampel { a, b, c } => {
+                if !(a < b && b < c) {
+                    return Err(crate::Error::invalid(
+                        "robust loss",
+                        format!("Hampel needs a < b < c, not {a}, {b}, {c}"),
+                    ));
+                }
+                a
+            }
         };
         if t.is_finite() && t > 0.0 {
             Ok(())
@@ -126,6 +171,23 @@ pub const DEFAULT_LOSS: RobustLoss = RobustLoss::Huber {
     k: DEFAULT_THRESHOLD,
 };
 
+/// The redescending stage after a robust `loss`: Hampel with `(a, b, c) = (k, 2k, 3k)` after
+/// Huber with threshold `k` (the default: 3, 6, 9 robust σ), `None` after any other loss
+/// (Cauchy already redescends, least squares is not robust). Huber's influence stays `k` however
+/// far a pose is, so 5 % of gross errors still pull the Huber fit by about `k`σ each; the
+/// Hampel step from that fit keeps the least-squares weight of every pose within `k` and drops
+/// the gross ones, giving the fit of the clean poses.
+pub fn redescending_after(loss: RobustLoss) -> Option<RobustLoss> {
+    match loss {
+        RobustLoss::Huber { k } => Some(RobustLoss::Hampel {
+            a: k,
+            b: 2.0 * k,
+            c: 3.0 * k,
+        }),
+        _ => None,
+    }
+}
+
 /// Default outlier threshold: a pose whose RMS standardised residual `u_i/ŝ` exceeds it is
 /// flagged. For Gaussian noise a clean pose exceeds 3 with probability `P(χ²_6 > 54)` ≈ 7e-10
 /// (full pose) or `P(χ²_3 > 27)` ≈ 6e-6 (position only).
@@ -148,5 +210,38 @@ mod tests {
         assert!((robust_scale(&u, 6, 0.0) - 1.0).abs() < 1e-12);
         assert_eq!(robust_scale(&[0.0; 5], 3, 0.0), MIN_SCALE);
         assert_eq!(median(vec![1.0, 3.0, 2.0, 4.0]), 2.5);
+    }
+
+    #[test]
+    fn hampel_weight_is_psi_over_u_and_rho_its_integral() {
+        let l = redescending_after(DEFAULT_LOSS).unwrap();
+        assert_eq!(
+            l,
+            RobustLoss::Hampel {
+                a: 3.0,
+                b: 6.0,
+                c: 9.0
+            }
+        );
+        assert!(l.check().is_ok());
+        assert_eq!(l.weight(2.9), 1.0);
+        assert_eq!(l.weight(4.0), 0.75);
+        assert!((l.weight(7.5) - 3.0 * 1.5 / (3.0 * 7.5)).abs() < 1e-15);
+        assert_eq!(l.weight(9.0), 0.0);
+        assert_eq!(l.weight(1e9), 0.0);
+        // ρ' = u·w(u) by central differences, continuous at the knots.
+        for u in [0.5, 2.99, 3.01, 4.0, 5.99, 6.01, 7.0, 8.99, 9.5, 20.0] {
+            let h = 1e-6;
+            let d = (l.rho(u + h) - l.rho(u - h)) / (2.0 * h);
+            assert!((d - u * l.weight(u)).abs() < 1e-6, "u = {u}: {d}");
+        }
+        assert!(RobustLoss::Hampel {
+            a: 3.0,
+            b: 2.0,
+            c: 9.0
+        }
+        .check()
+        .is_err());
+        assert_eq!(redescending_after(RobustLoss::Cauchy { c: 2.0 }), None);
     }
 }

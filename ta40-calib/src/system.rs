@@ -339,6 +339,13 @@ pub(crate) struct Factor {
 impl Factor {
     pub fn new(tri: &Triangular, scaling: ColumnScaling) -> Result<Self, Error> {
         let n = tri.r.ncols();
+        // nalgebra's SVD panics on an empty matrix.
+        if n == 0 {
+            return Err(Error::invalid(
+                "parameters",
+                "the system has no unknowns: there is nothing to identify",
+            ));
+        }
         if !(tri.r.iter().all(|v| v.is_finite()) && tri.c.iter().all(|v| v.is_finite())) {
             return Err(Error::Numerical(
                 "the stacked Jacobian or residual is not finite".into(),

@@ -375,3 +375,64 @@ fn streamed_calibration_equals_the_in_memory_one() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("outliers: 0 of 200"), "{out}");
 }
+
+/// Every unknown fixed (all 30 errors, or the six joint offsets): an error saying there is
+/// nothing to identify, no output folder, never nalgebra's panic on an empty SVD.
+#[test]
+fn every_unknown_fixed_is_an_error_not_a_panic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let offsets: Vec<String> = (1..=6).map(|k| format!("dq{k}=0")).collect();
+    let mut args = vec!["--params", "joint-offsets"];
+    for f in &offsets {
+        args.extend(["--fix", f.as_str()]);
+    }
+    let every: Vec<String> =
+        <ta40_model::Ta40 as ta40_model::ErrorModel>::kept(ta40_model::Measurement::Pose)
+            .iter()
+            .map(|id| format!("{id}=0"))
+            .collect();
+    assert_eq!(every.len(), 30, "{every:?}");
+    let mut fix_all = Vec::new();
+    for f in &every {
+        fix_all.extend(["--fix", f.as_str()]);
+    }
+    for (extra, out) in [(args, "a"), (fix_all, "b")] {
+        let (code, _, err) = calibrate(cwd, "t.csv", out, &extra);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("every unknown is fixed"), "{err}");
+        assert!(!cwd.join(out).exists());
+    }
+}
+
+/// A fit that is doubtful prints a warning naming the likely causes: below the recommended
+/// pose count, a fixed value or prior that the data contradicts (a fit worse than the nominal
+/// model, σ̂ far above 1, no convergence); a sound fit prints none.
+#[test]
+fn doubtful_fits_are_warnings() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let (code, _, err) = calibrate(cwd, "t.csv", "sound", &["-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning"), "{err}");
+    // 6 poses: 36 rows for 30 parameters, allowed, but below the 15 recommended.
+    let text = std::fs::read_to_string(cwd.join("t.csv")).unwrap();
+    let few: Vec<&str> = text.lines().take(7).collect();
+    std::fs::write(cwd.join("few.csv"), few.join("\n") + "\n").unwrap();
+    let (code, _, err) = calibrate(cwd, "few.csv", "few", &["-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("6 poses for 30 parameters: fewer than the 15 recommended"),
+        "{err}"
+    );
+    // ε_y3 held at 0.5 m: the fit is far worse than the nominal model.
+    let (code, out, err) = calibrate(cwd, "t.csv", "fixed", &["-q", "--fix", "ey3=0.5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("worse than the nominal model") && err.contains("--fix"),
+        "{out}\n{err}"
+    );
+    assert!(err.contains("σ̂ = "), "{err}");
+}

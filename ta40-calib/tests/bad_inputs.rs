@@ -629,3 +629,127 @@ fn messages_are_capped_escaped_and_keep_their_line() {
     assert!(!cwd.join("o").exists() && !cwd.join("o.csv").exists() && !cwd.join("p0.csv").exists());
     assert!(!has_partial(cwd));
 }
+
+/// Spawns the binary in `cwd` with the publishing step delayed by `delay_ms`.
+fn spawn_delayed(args: &[&str], cwd: &Path, delay_ms: u64) -> std::process::Child {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env("TA40_CALIB_TEST_COMMIT_DELAY_MS", delay_ms.to_string())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs")
+}
+
+/// The model file's identification σ̂ line: tells two runs on different data apart.
+fn model_text(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("calibrated.yaml")).unwrap()
+}
+
+/// Publishing is one rename: two runs into one new `--out`, or into one existing empty folder,
+/// with the rename slowed: exactly one succeeds and the folder holds that run's files only; a
+/// kill while publishing leaves the target absent (or still empty) and no staging folder; a
+/// kill between simulate's two files never leaves the CSV without its ground truth.
+#[test]
+fn concurrent_runs_and_kills_never_leave_a_mixed_or_partial_output() {
+    let tmp = campaign("120");
+    let cwd = tmp.path();
+    ok(
+        &[
+            "simulate", "--poses", "120", "--seed", "9", "--out", "n.csv",
+        ],
+        cwd,
+    );
+    for (k, existing) in [(0, false), (1, true)] {
+        let out = format!("race{k}");
+        if existing {
+            std::fs::create_dir(cwd.join(&out)).unwrap();
+        }
+        let runs: Vec<_> = ["m.csv", "n.csv"]
+            .iter()
+            .map(|d| spawn_delayed(&["calibrate", "-q", "--data", d, "--out", &out], cwd, 1500))
+            .collect();
+        let results: Vec<Output> = runs
+            .into_iter()
+            .map(|c| c.wait_with_output().unwrap())
+            .collect();
+        let won: Vec<usize> = (0..2).filter(|&i| results[i].status.success()).collect();
+        assert_eq!(
+            won.len(),
+            1,
+            "{:?}",
+            results.iter().map(|o| text(&o.stderr)).collect::<Vec<_>>()
+        );
+        let lost = &results[1 - won[0]];
+        no_panic("the losing run", lost);
+        assert!(
+            text(&lost.stderr).contains("not empty"),
+            "{}",
+            text(&lost.stderr)
+        );
+        // The folder is the winner's alone: recalibrate the winner's data elsewhere and compare.
+        let data = ["m.csv", "n.csv"][won[0]];
+        let check = format!("check{k}");
+        ok(&["calibrate", "-q", "--data", data, "--out", &check], cwd);
+        assert_eq!(entries(&cwd.join(&out)), entries(&cwd.join(&check)));
+        let strip = |t: String| {
+            t.lines()
+                .filter(|l| !l.contains("created") && !l.contains("date"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        assert_eq!(
+            strip(model_text(&cwd.join(&out))),
+            strip(model_text(&cwd.join(&check)))
+        );
+        assert!(!has_partial(cwd), "{:?}", entries(cwd));
+    }
+    // Killed while publishing: nothing visible, no staging folder.
+    for existing in [false, true] {
+        let out = if existing { "killed-e" } else { "killed" };
+        if existing {
+            std::fs::create_dir(cwd.join(out)).unwrap();
+        }
+        let mut c = spawn_delayed(
+            &["calibrate", "-q", "--data", "m.csv", "--out", out],
+            cwd,
+            20_000,
+        );
+        let t = Instant::now();
+        // Wait until the run has staged its files (the staging folder exists), then kill it.
+        while !has_partial(cwd) && t.elapsed() < Duration::from_secs(120) {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        std::thread::sleep(Duration::from_millis(500));
+        c.kill().unwrap();
+        c.wait().unwrap();
+        if existing {
+            assert!(
+                entries(&cwd.join(out)).is_empty(),
+                "{:?}",
+                entries(&cwd.join(out))
+            );
+        } else {
+            assert!(!cwd.join(out).exists(), "{:?}", entries(cwd));
+        }
+        // A killed run cannot clean up its staging folder; it is hidden and named `.partial`.
+        for e in entries(cwd) {
+            if e.ends_with(".partial") {
+                let _ = std::fs::remove_dir_all(cwd.join(&e));
+                let _ = std::fs::remove_file(cwd.join(&e));
+            }
+        }
+    }
+    // simulate: the ground truth is published first; a kill before the CSV leaves no CSV.
+    let mut c = spawn_delayed(&["simulate", "--poses", "50", "--out", "k.csv"], cwd, 3000);
+    let t = Instant::now();
+    while !cwd.join("k.truth.yaml").exists() && t.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    c.kill().unwrap();
+    c.wait().unwrap();
+    assert!(!cwd.join("k.csv").exists() || cwd.join("k.truth.yaml").exists());
+    assert!(!cwd.join("k.csv").exists(), "{:?}", entries(cwd));
+}

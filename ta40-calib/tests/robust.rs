@@ -197,3 +197,81 @@ fn position_only_outliers_on_10_seeds() {
     }
     eprintln!("position only: largest clean standardised residual {max_clean_z:.2}");
 }
+
+/// The model's RMS position error against a noise-free truth (1000 configurations of another
+/// stream of the same simulated arm), metres.
+fn model_error(c: &Calibration<Ta40>, seed: u64) -> f64 {
+    let truth = Simulator::<Ta40>::new(SimConfig {
+        seed,
+        noise: ta40_calib::simulate::NoiseModel::None,
+        ..SimConfig::default()
+    })
+    .unwrap()
+    .sample(1000, 1)
+    .unwrap()
+    .data;
+    let eps = c.identification.errors().unwrap();
+    let ss: f64 = truth
+        .iter()
+        .map(|s| {
+            let p = <Ta40 as ta40_model::ErrorModel>::fk_with_errors(&s.q, &eps);
+            (p.translation.vector - s.position).norm_squared()
+        })
+        .sum();
+    (ss / truth.len() as f64).sqrt()
+}
+
+/// 5 % gross errors of 1–10 mm with the default options: the model against a noise-free truth
+/// within 1.2× the clean run's. Huber alone keeps each gross pose's pull at k σ (up to 2× the
+/// clean model error); the Hampel stage after it drops them. Returns the ratios.
+fn gross_errors_leave_no_pull(seeds: std::ops::RangeInclusive<u64>) -> Vec<f64> {
+    let mut ratios = Vec::new();
+    for seed in seeds {
+        let size = 1e-3 + 9e-3 * ((seed * 7919) % 100) as f64 / 99.0;
+        let gross = Outliers {
+            fraction: 0.05,
+            position: size,
+            orientation: size,
+        };
+        let clean_sim = sim(seed, None);
+        let clean = clean_sim.sample(200, 0).unwrap().data;
+        let holdout = clean_sim.sample(100, 1).unwrap().data;
+        let dirty = sim(seed, Some(gross)).sample(200, 0).unwrap();
+        let base = run(&clean, &holdout, &CalibrationOptions::default());
+        assert!(base.identification.redescending.is_none(), "seed {seed}");
+        let c = run(&dirty.data, &holdout, &CalibrationOptions::default());
+        let flagged: Vec<usize> = c.outliers.identification.iter().map(|f| f.index).collect();
+        assert_eq!(flagged, dirty.outliers, "seed {seed}");
+        for &i in &dirty.outliers {
+            assert_eq!(
+                c.identification.pose_weights[i], 0.0,
+                "seed {seed} pose {i}"
+            );
+        }
+        let ratio = model_error(&c, seed) / model_error(&base, seed);
+        assert!(
+            ratio <= 1.2,
+            "seed {seed} ({size} m): model error {ratio}× the clean run's"
+        );
+        ratios.push(ratio);
+    }
+    ratios
+}
+
+/// The CI-sized check (3 seeds).
+#[test]
+fn gross_errors_leave_no_pull_on_the_model() {
+    gross_errors_leave_no_pull(1..=3);
+}
+
+/// The acceptance run: 24 seeds (`cargo test --release -p ta40-calib --test robust -- --ignored`).
+#[test]
+#[ignore = "24 seeds; run in release"]
+fn gross_errors_leave_no_pull_on_the_model_24_seeds() {
+    let mut r = gross_errors_leave_no_pull(1..=24);
+    r.sort_by(f64::total_cmp);
+    eprintln!(
+        "model error vs the clean run: median {:.3}, worst {:.3} over 24 seeds",
+        r[12], r[23]
+    );
+}

@@ -26,13 +26,65 @@ pub struct Loaded {
 pub fn load(source: &Source, manifest_dir: &Path) -> Result<Loaded, DescError> {
     let file = source.path();
     let abs_path = manifest_dir.join(file);
-    let text = std::fs::read_to_string(&abs_path).map_err(|e| {
+    let text = read_capped(&abs_path).map_err(|e| {
         DescError::new(
             file,
             format!("cannot read the description: {e} (the path is relative to the directory of the crate's Cargo.toml)"),
         )
     })?;
     load_text(source, &text, abs_path)
+}
+
+/// Largest description file read (a URDF of a few hundred links is well under 1 MiB).
+pub const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
+
+/// Deepest bracket or indentation nesting accepted in a DH YAML table (a table nests 3 deep):
+/// the YAML parser's time grows faster than quadratically with the depth.
+pub const MAX_DH_NESTING: usize = 64;
+
+/// The file as UTF-8 text, at most [`MAX_DESCRIPTION_BYTES`] (`/dev/zero` or a huge file is an
+/// error, not an unbounded read).
+fn read_capped(path: &Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_DESCRIPTION_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_DESCRIPTION_BYTES {
+        return Err(std::io::Error::other(format!(
+            "larger than {} MiB",
+            MAX_DESCRIPTION_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
+}
+
+/// Refuses DH YAML nested deeper than [`MAX_DH_NESTING`]: every `[`/`{` counts (quoted or not,
+/// so no quote can hide one), and so does each indentation step of two columns.
+fn check_dh_nesting(file: &str, text: &str) -> Result<(), DescError> {
+    let mut depth = 0usize;
+    for (i, line) in text.lines().enumerate() {
+        let indent = line.len() - line.trim_start_matches([' ', '\t', '-']).len();
+        for c in line.chars() {
+            match c {
+                '[' | '{' => depth += 1,
+                ']' | '}' => depth = depth.saturating_sub(1),
+                _ => {}
+            }
+            if depth > MAX_DH_NESTING || indent / 2 > MAX_DH_NESTING {
+                return Err(DescError::new(
+                    file,
+                    format!(
+                        "line {}: nested more than {MAX_DH_NESTING} levels deep (a DH table \
+                         nests 3)",
+                        i + 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Same as [`load`] on text already read.
@@ -54,6 +106,7 @@ pub fn load_text(source: &Source, text: &str, abs_path: PathBuf) -> Result<Loade
             })
         }
         Source::Dh { .. } => {
+            check_dh_nesting(file, text)?;
             let model = parse_dh_yaml(file, text)?;
             Ok(Loaded {
                 model,

@@ -376,11 +376,13 @@ pub(super) fn simulate<R: ErrorModel>(
     };
     let mut truth = ground_truth(&sim, &s, progress)?;
     truth.setup = setup;
-    // Both or neither: each file is written atomically, and the CSV is removed again when the
-    // ground truth cannot be written.
-    s.data.write_csv(&a.out, Overwrite::Never)?;
-    if let Err(e) = truth.write_yaml(&truth_path, Overwrite::Never) {
-        let _ = std::fs::remove_file(&a.out);
+    // Each file is written atomically and refuses an existing one; the ground truth first, so
+    // that the CSV never appears without it (a kill in between leaves only the truth file) and a
+    // concurrent run into the same names fails at the truth before it writes anything.
+    truth.write_yaml(&truth_path, Overwrite::Never)?;
+    crate::atomic::test_delay();
+    if let Err(e) = s.data.write_csv(&a.out, Overwrite::Never) {
+        let _ = std::fs::remove_file(&truth_path);
         return Err(e.into());
     }
     say!(
@@ -483,6 +485,9 @@ fn calibrate_streamed<R: ErrorModel>(
     let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
     let dir = staging.commit()?;
     super::console::out(format_args!("{}", c.summary_table()));
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     say!(
         "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
         a.data.display(),
@@ -556,6 +561,9 @@ pub(super) fn calibrate<R: ErrorModel>(
 
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(

@@ -97,13 +97,38 @@ fn type_name(robot: &str) -> String {
     }
 }
 
-/// ASCII identifier that is not a keyword the derive could trip over.
+/// Rust keywords (strict, reserved and edition-dependent) and the primitive types: none of them
+/// can name the generated `pub struct` (a keyword does not parse, a primitive's name breaks the
+/// generated code that uses it).
+const NOT_A_TYPE_NAME: [&str; 70] = [
+    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for",
+    "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return",
+    "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where",
+    "while", "async", "await", "dyn", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "gen", "union", "bool",
+    "char", "str", "u8", "u16", "u32", "u64", "u128", "usize", "i8", "i16", "i32", "i64", "i128",
+    "isize", "f32", "f64",
+];
+
+/// ASCII identifier that can name the generated type (not `_`, a keyword or a primitive type).
 fn syn_ident_ok(s: &str) -> bool {
     !s.is_empty()
+        && s != "_"
         && s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
         && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !matches!(s, "Self" | "Crate" | "Super")
+        && !matches!(s, "Crate" | "Super")
+        && !NOT_A_TYPE_NAME.contains(&s)
 }
+
+/// The files and folders the scaffold writes: a description of that name would be replaced.
+const SCAFFOLD_NAMES: [&str; 6] = [
+    "Cargo.toml",
+    "Cargo.lock",
+    "README.md",
+    ".gitignore",
+    "src",
+    "target",
+];
 
 /// TOML basic string.
 fn toml_str(s: &str) -> String {
@@ -136,6 +161,16 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
         .map(|n| n.to_string_lossy().into_owned())
         .filter(|n| !n.is_empty())
         .ok_or_else(|| CliError::Usage(format!("{}: not a file name", desc.display())))?;
+    if let Some(taken) = SCAFFOLD_NAMES
+        .iter()
+        .find(|n| n.eq_ignore_ascii_case(&file_name))
+    {
+        return Err(CliError::Usage(format!(
+            "{}: the description cannot be named `{taken}` in the new crate, which has its own \
+             {taken}; rename the file (e.g. arm.urdf or arm.yaml)",
+            desc.display()
+        )));
+    }
     if let Some(n) = &a.name {
         if !syn_ident_ok(n) {
             return Err(CliError::Usage(format!(

@@ -235,7 +235,7 @@ pub fn render<R: ErrorModel>(c: &Calibration<R>, ctx: &ReportContext) -> String 
         o.identification_poses,
         o.threshold,
         o.scale,
-        escape(&crate::calibrate::loss_name(o.loss)),
+        escape(&o.loss_text()),
         if o.excluded {
             "; the flagged poses were excluded and the parameters identified again"
         } else {
