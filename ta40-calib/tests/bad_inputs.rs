@@ -753,3 +753,26 @@ fn concurrent_runs_and_kills_never_leave_a_mixed_or_partial_output() {
     assert!(!cwd.join("k.csv").exists() || cwd.join("k.truth.yaml").exists());
     assert!(!cwd.join("k.csv").exists(), "{:?}", entries(cwd));
 }
+
+/// The YAML nesting guard is not hidden by a stray quote inside a plain scalar (`a"b`, `[a'b`):
+/// 100,000 levels after one are refused at once, not parsed for half a minute.
+#[test]
+fn a_stray_quote_does_not_hide_deep_yaml() {
+    let tmp = campaign("60");
+    let cwd = tmp.path();
+    for stray in ["note: a\"b\n", "note: [a'b, 1]\n"] {
+        let deep = format!(
+            "{stray}x: {}1{}\n",
+            "[".repeat(100_000),
+            "]".repeat(100_000)
+        );
+        std::fs::write(cwd.join("deep.yaml"), deep).unwrap();
+        let t = Instant::now();
+        let err = fails(
+            &["validate", "--model", "deep.yaml", "--data", "m.csv"],
+            cwd,
+        );
+        assert!(err.contains("nested more than 64 levels"), "{err}");
+        assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    }
+}

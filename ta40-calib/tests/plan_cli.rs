@@ -266,3 +266,39 @@ fn demo_planned_prints_random_and_planned_side_by_side() {
         "{err}"
     );
 }
+
+/// Bounded plans: a candidate count or a start count beyond the documented caps is an error
+/// at once (not gigabytes or minutes); a negative first value after a space is a value.
+#[test]
+fn plan_caps_and_negative_values() {
+    let d = tempfile::tempdir().unwrap();
+    let t = std::time::Instant::now();
+    for (args, says) in [
+        (&["--candidates", "10000000"][..], "at most 100000"),
+        (&["--starts", "1000000"], "between 1 and 100"),
+    ] {
+        let mut a = vec!["plan", "--poses", "10", "--out", "p.csv"];
+        a.extend_from_slice(args);
+        let (code, _, err) = run(&a, d.path());
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert!(t.elapsed().as_secs() < 30, "{:?}", t.elapsed());
+    let (code, _, err) = run(
+        &[
+            "plan",
+            "--poses",
+            "10",
+            "--candidates",
+            "300",
+            "--tracker",
+            "-2,0.5,0.8",
+            "--smr-axis",
+            "-1,0,0",
+            "--out",
+            "n.csv",
+        ],
+        d.path(),
+    );
+    assert_eq!(code, 0, "{err}");
+}

@@ -269,3 +269,39 @@ fn a_description_that_does_not_compile_gets_the_builds_error_and_no_crate() {
     assert!(err.contains("--name"), "{err}");
     assert!(!dir.exists());
 }
+
+/// The scaffold never replaces the description with its own file, never writes a type that is
+/// a keyword or a primitive, and reads at most a bounded description (`/dev/zero` is an error
+/// naming the cap, not a read that grows without end).
+#[test]
+fn scaffold_names_keywords_and_unbounded_descriptions_are_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("arm");
+    let d = dir.to_str().unwrap();
+    let ws = workspace();
+    let ta40 = std::fs::read(ws.join("urdf/ta40.urdf")).unwrap();
+    for name in ["Cargo.lock", "README.md", "cargo.toml"] {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, &ta40).unwrap();
+        let (code, _, err) = new(&[d, "--urdf", f.to_str().unwrap()]);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains("rename the file"), "{name}: {err}");
+        assert!(!dir.exists());
+    }
+    let urdf = ws.join("urdf/ta40.urdf");
+    for name in ["fn", "self", "struct", "f64", "_"] {
+        let (code, _, err) = new(&[d, "--urdf", urdf.to_str().unwrap(), "--name", name]);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains("--name"), "{name}: {err}");
+        assert!(!dir.exists());
+    }
+    #[cfg(unix)]
+    {
+        let t = std::time::Instant::now();
+        let (code, _, err) = new(&[d, "--urdf", "/dev/zero"]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("larger than 64 MiB"), "{err}");
+        assert!(t.elapsed().as_secs() < 60);
+        assert!(!dir.exists());
+    }
+}

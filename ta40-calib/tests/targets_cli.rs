@@ -129,3 +129,72 @@ fn calibrate_validate_compensate_with_a_runtime_target() {
     );
     assert!(rms <= 10e-6, "{rms:e}");
 }
+
+/// A target campaign in millimetres or with joints in degrees is refused by name, as the
+/// tool-point data is (the joint check does not depend on the measured point, the unit check
+/// looks only for a unit's factor, which a target offset cannot produce).
+#[test]
+fn campaign_data_in_millimetres_or_degrees_is_an_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let truth = TrueArm::new(11, 1e-3, 1e-3, &[Vector3::new(0.1, 0.0, 0.0)], 2e-3);
+    let set = truth.measure(&configurations(21, 120), &[0]);
+    set.write_csv(cwd.join("m.csv"), Overwrite::Never).unwrap();
+    let text = std::fs::read_to_string(cwd.join("m.csv")).unwrap();
+    let header: Vec<String> = text
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let scaled = |columns: &[&str], f: f64| -> String {
+        let mut out = vec![header.join(",")];
+        for l in text.lines().skip(1) {
+            let fields: Vec<String> = l
+                .split(',')
+                .zip(&header)
+                .map(|(v, h)| {
+                    if columns.contains(&h.as_str()) {
+                        format!("{:?}", v.parse::<f64>().unwrap() * f)
+                    } else {
+                        v.to_string()
+                    }
+                })
+                .collect();
+            out.push(fields.join(","));
+        }
+        out.join("\n") + "\n"
+    };
+    std::fs::write(cwd.join("mm.csv"), scaled(&["x", "y", "z", "sigma_p"], 1e3)).unwrap();
+    let q: Vec<String> = (1..=6).map(|k| format!("q{k}")).collect();
+    let q: Vec<&str> = q.iter().map(String::as_str).collect();
+    std::fs::write(
+        cwd.join("deg.csv"),
+        scaled(&q, 180.0 / std::f64::consts::PI),
+    )
+    .unwrap();
+    let run = |data: &str, out: &str| {
+        bin(
+            &[
+                "calibrate",
+                "--quiet",
+                "--data",
+                data,
+                "--target",
+                "0.1,0,0",
+                "--register",
+                "--out",
+                out,
+            ],
+            cwd,
+        )
+    };
+    let (ok, _, err) = run("m.csv", "ok");
+    assert!(ok, "{err}");
+    let (ok, _, err) = run("mm.csv", "a");
+    assert!(!ok && err.contains("--length-unit mm"), "{err}");
+    let (ok, _, err) = run("deg.csv", "b");
+    assert!(!ok && err.contains("--angle-unit deg"), "{err}");
+    assert!(!cwd.join("a").exists() && !cwd.join("b").exists());
+}

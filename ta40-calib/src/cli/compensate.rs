@@ -48,7 +48,7 @@ pub struct CompensateArgs {
     pub force: bool,
     /// Payload the arm carries at the tool (kg): evaluates a model with generalized
     /// (load-dependent) terms under it
-    #[arg(long, value_name = "KG")]
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub payload: Option<f64>,
 }
 

@@ -88,11 +88,11 @@ pub struct PlanArgs {
         long = "box",
         value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
         value_delimiter = ',',
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub workspace: Option<Vec<f64>>,
     /// The tracker's position in the world (m): noise model, range and incidence
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [2.5, 0.0, 0.5], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [2.5, 0.0, 0.5], allow_hyphen_values = true)]
     pub tracker: Vec<f64>,
     /// Largest tracker-to-tool distance (m)
     #[arg(long, value_name = "M")]
@@ -101,7 +101,7 @@ pub struct PlanArgs {
     #[arg(long, value_name = "RAD")]
     pub max_incidence: Option<f64>,
     /// The SMR normal in the tool frame (normalised)
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [0.0, 0.0, 1.0], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [0.0, 0.0, 1.0], allow_hyphen_values = true)]
     pub smr_axis: Vec<f64>,
     /// Smallest joint-space (Euclidean) distance between two chosen configurations (rad)
     #[arg(long, default_value_t = 0.0, value_name = "RAD")]

@@ -23,6 +23,7 @@ pub const CANDIDATE_STREAM: u64 = 0x706c_616e; // "plan"
 /// `m` configurations uniform within the joint limits narrowed by `margin` (stream
 /// [`CANDIDATE_STREAM`] of `seed`).
 pub fn random<R: Robot>(m: usize, margin: f64, seed: u64) -> Result<Vec<R::Joints>, Error> {
+    super::check_candidate_count(m)?;
     let ranges = joint_ranges::<R>(margin)?;
     let mut r = rng(seed, CANDIDATE_STREAM);
     Ok((0..m)
@@ -40,7 +41,23 @@ const IGNORED: [&str; 9] = ["x", "y", "z", "qw", "qx", "qy", "qz", "sigma_p", "s
 
 /// Reads a configuration CSV (see the module documentation).
 pub fn read<R: Robot>(path: &Path) -> Result<Vec<R::Joints>, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    // MAX_CANDIDATES rows of a few hundred bytes each at most.
+    const MAX_BYTES: u64 = 256 << 20;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(
+        &mut std::io::Read::take(
+            std::fs::File::open(path).map_err(|e| Error::io(path, e))?,
+            MAX_BYTES + 1,
+        ),
+        &mut bytes,
+    )
+    .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(Error::invalid(
+            "candidates",
+            format!("{}: larger than {} MiB", path.display(), MAX_BYTES >> 20),
+        ));
+    }
     parse::<R>(&bytes).map_err(|e| match e {
         Error::Data { source, .. } => Error::Data {
             path: Some(path.to_path_buf()),
@@ -140,6 +157,7 @@ pub fn parse<R: Robot>(bytes: &[u8]) -> Result<Vec<R::Joints>, Error> {
             q.as_mut()[*j] = v;
         }
         out.push(q);
+        super::check_candidate_count(out.len())?;
     }
     if out.is_empty() {
         return Err(Error::invalid(

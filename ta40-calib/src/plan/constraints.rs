@@ -216,6 +216,9 @@ pub fn incidence(n: &Vector3<f64>, to_tracker: &Vector3<f64>) -> f64 {
 pub struct Separation {
     dof: usize,
     q: Vec<f64>,
+    /// Per joint: whether it turns without end stops (no limits, or a range of 2π or more), so
+    /// that its difference wraps to (−π, π] (q = 2.911 and −3.039 are 0.33 apart, not 5.95).
+    wraps: Vec<bool>,
     /// The smallest allowed Euclidean distance between two chosen configurations.
     pub min: f64,
 }
@@ -226,6 +229,14 @@ impl Separation {
         (min > 0.0).then(|| Separation {
             dof: R::DOF,
             q: qs.iter().flat_map(|q| q.as_ref().iter().copied()).collect(),
+            wraps: R::joints()
+                .iter()
+                .map(|j| {
+                    j.kind == JointKind::Revolute
+                        && j.limits
+                            .is_none_or(|(lo, hi)| hi - lo >= std::f64::consts::TAU)
+                })
+                .collect(),
             min,
         })
     }
@@ -238,6 +249,7 @@ impl Separation {
                 .iter()
                 .flat_map(|&j| self.q[j * self.dof..(j + 1) * self.dof].iter().copied())
                 .collect(),
+            wraps: self.wraps.clone(),
             min: self.min,
         }
     }
@@ -248,7 +260,22 @@ impl Separation {
             &self.q[a * self.dof..(a + 1) * self.dof],
             &self.q[b * self.dof..(b + 1) * self.dof],
         );
-        x.iter().zip(y).map(|(u, v)| (u - v) * (u - v)).sum::<f64>() < self.min * self.min
+        let d2: f64 = x
+            .iter()
+            .zip(y)
+            .zip(&self.wraps)
+            .map(|((u, v), &wraps)| {
+                let d = if wraps {
+                    let t = std::f64::consts::TAU;
+                    let d = (u - v).rem_euclid(t);
+                    d.min(t - d)
+                } else {
+                    u - v
+                };
+                d * d
+            })
+            .sum();
+        d2 < self.min * self.min
     }
 
     /// Adds `sign` to the count of every other candidate near `j`.

@@ -121,6 +121,27 @@ pub struct Plan<R: ErrorModel> {
     pub random_values: Values,
 }
 
+/// Most candidates a plan takes: each holds its whitened rows and scores (≈ 1 KB for a 6-joint
+/// arm), so memory stays under ≈ 100 MB; more are an error, not an allocation failure.
+pub const MAX_CANDIDATES: usize = 100_000;
+
+/// Most starts of the exchange (each a full DETMAX search; a few are enough, see `detmax`).
+pub const MAX_STARTS: usize = 100;
+
+/// Refuses a candidate count above [`MAX_CANDIDATES`] (before anything is allocated for them).
+pub fn check_candidate_count(m: usize) -> Result<(), Error> {
+    if m > MAX_CANDIDATES {
+        return Err(Error::invalid(
+            "candidates",
+            format!(
+                "{m} candidates: at most {MAX_CANDIDATES} (about 1 KB of memory each); a few \
+                 thousand random ones are plenty for a design of tens of poses"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Plans `options.poses` configurations among `candidates` for measurement `kind`
 /// (`working`: the configurations the arm will work at, for the test-pose criterion and the
 /// predicted working error).
@@ -139,7 +160,14 @@ pub fn plan<R: ErrorModel>(
             "test-pose needs the working configurations (--working)",
         ));
     }
+    if options.starts == 0 || options.starts > MAX_STARTS {
+        return Err(Error::invalid(
+            "starts",
+            format!("{}: between 1 and {MAX_STARTS}", options.starts),
+        ));
+    }
     let given = candidates.len();
+    check_candidate_count(given)?;
     let feasible = options.constraints.filter::<R>(candidates, options.poses)?;
     let rows = CandidateRows::build::<R>(&feasible, kind, &options.noise)?;
     let sep = constraints::Separation::new::<R>(&feasible, options.constraints.min_distance);
