@@ -247,12 +247,18 @@ impl StagingDir {
                     check_out_dir(p)?;
                     return fill_in_place(staged, p).map(|()| p.clone());
                 }
+                // An existing folder by its real path (`out/.` cannot be renamed onto).
+                let mut real = p.clone();
                 if let Ok(m) = std::fs::metadata(p) {
                     if m.is_dir() {
                         let _ = std::fs::set_permissions(staged, m.permissions());
+                        real = std::fs::canonicalize(p).map_err(|e| Error::io(p, e))?;
                     }
                 }
-                publish(staged, p)?;
+                publish(staged, &real).map_err(|e| match e {
+                    Error::OutputDirNotEmpty(_) => Error::OutputDirNotEmpty(p.clone()),
+                    e => e,
+                })?;
                 Ok(p.clone())
             }
             Target::Unique(base) => {

@@ -279,6 +279,7 @@ pub fn calibrate_source<R: ErrorModel>(
     per_pose: bool,
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Calibration<R>, Error> {
+    check_target_indices(data, options.campaign.targets.len(), &options.lines)?;
     // Unknown target offsets get their first guess from the positions (setup::guess).
     let campaign = options
         .campaign
@@ -515,6 +516,35 @@ pub fn loss_name(loss: RobustLoss) -> String {
         RobustLoss::Cauchy { c } => format!("cauchy (c = {c} robust σ)"),
         RobustLoss::Hampel { a, b, c } => format!("hampel (a, b, c = {a}, {b}, {c} robust σ)"),
     }
+}
+
+/// Every row's `target` names one of the campaign's `count` targets (none given: only target
+/// 1, the tool point). The error names the CSV line (`lines`: each sample's, when the set does
+/// not carry it) or the 1-based data row.
+fn check_target_indices<R: ErrorModel>(
+    data: &dyn Samples<R>,
+    count: usize,
+    lines: &[u64],
+) -> Result<(), Error> {
+    let count = count.max(1);
+    data.for_each(&mut |i, line, s| {
+        let k = usize::from(s.target) + 1;
+        if k <= count {
+            return Ok(());
+        }
+        let place = match line.or_else(|| lines.get(i).copied()) {
+            Some(l) => format!("line {l}"),
+            None => format!("data row {}", i + 1),
+        };
+        Err(Error::invalid(
+            "measurements",
+            format!(
+                "{place}: target {k} does not exist: the campaign has {count} target{} \
+                 (--target once per target, in the order of the `target` column)",
+                if count == 1 { "" } else { "s" }
+            ),
+        ))
+    })
 }
 
 /// σ̂ above this is a warning ([`Calibration::warnings`]): for Gaussian noise of the declared σ

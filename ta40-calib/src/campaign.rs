@@ -250,6 +250,7 @@ impl Campaign {
     }
 
     fn check(&self) -> Result<(), Error> {
+        const MAX_SETUP_COORDINATE: f64 = 1e3;
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let targets: Vec<[f64; 3]> = self.targets.iter().filter_map(TargetSpec::offset).collect();
         for (what, list) in [("targets", &targets), ("pivots", &self.pivots)] {
@@ -257,6 +258,20 @@ impl Campaign {
                 return Err(Error::invalid(
                     what,
                     format!("entry {} is not finite", k + 1),
+                ));
+            }
+            // Beyond any cell: the fit would overflow and fail as a "numerical failure".
+            if let Some(k) = list
+                .iter()
+                .position(|v| v.iter().any(|x| x.abs() > MAX_SETUP_COORDINATE))
+            {
+                return Err(Error::invalid(
+                    what,
+                    format!(
+                        "entry {} = {:?}: a coordinate beyond ±{MAX_SETUP_COORDINATE} m",
+                        k + 1,
+                        list[k]
+                    ),
                 ));
             }
         }

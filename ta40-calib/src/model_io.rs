@@ -213,6 +213,10 @@ impl CalibratedModel {
                     "description" => "description_sha256",
                     w => w,
                 }),
+                Error::InvalidOption {
+                    option: "model errors",
+                    ..
+                } => Some("errors"),
                 _ => None,
             };
             Error::InFile {
@@ -348,10 +352,42 @@ impl CalibratedModel {
             .collect();
         values_for::<R>("parameters", R::kept(self.kind), &named)?;
         values_for::<R>("errors", R::error_ids(), &self.errors)?;
+        self.check_expansion::<R>()?;
         if let Some(g) = &self.generalized {
             g.check::<R>()?;
         }
         self.check_values()
+    }
+
+    /// `errors` must be `expand(parameters)` (what `calibrate` writes): a file whose
+    /// `parameters` were edited without its `errors`, or the other way round, would be used
+    /// with one and reported with the other. Tolerance: 1e-9 of the largest error plus 1e-15.
+    fn check_expansion<R: ErrorModel>(&self) -> Result<(), Error> {
+        let Some(full) = R::expand_dyn(self.kind, &self.estimate()) else {
+            return Ok(());
+        };
+        let full = full.as_ref().to_vec();
+        let scale = self
+            .errors
+            .iter()
+            .map(|e| e.value.abs())
+            .fold(0.0, f64::max);
+        let tol = 1e-9 * scale + 1e-15;
+        for (e, x) in self.errors.iter().zip(&full) {
+            if (e.value - x).abs() > tol || !x.is_finite() {
+                return Err(Error::invalid(
+                    "model errors",
+                    format!(
+                        "`errors` is not the expansion of `parameters`: {} is {} in `errors`, \
+                         {x} from `parameters`; the file was edited: change both together, or \
+                         calibrate again",
+                        crate::message::echo(&e.name),
+                        e.value
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The identified `ε*` values.

@@ -70,12 +70,43 @@ fn far_joint<R: Robot>(q: &[f64], scale: f64) -> Option<(usize, f64)> {
         .map(|(k, (_, &v))| (k, v))
 }
 
+/// The whole turns `k_j` that bring every revolute joint of `q` that is far outside its limits
+/// back within them (`q_j − 2π·k_j`; 0 for the others), if they do and one is not 0. Data off by
+/// whole turns has the same `k` on every row; degrees read as radians do not.
+fn whole_turns_off<R: Robot>(q: &[f64]) -> Option<Vec<i64>> {
+    let tau = std::f64::consts::TAU;
+    let mut k = vec![0i64; q.len()];
+    for (i, (j, &v)) in R::joints().iter().zip(q).enumerate() {
+        if j.kind != JointKind::Revolute || beyond(j.limits, v) <= FAR_BEYOND_LIMITS {
+            continue;
+        }
+        let (lo, hi) = j.limits?;
+        let turns = ((v - 0.5 * (lo + hi)) / tau).round();
+        if beyond(j.limits, v - tau * turns) > FAR_BEYOND_LIMITS || turns.abs() > 1e6 {
+            return None;
+        }
+        k[i] = turns as i64;
+    }
+    k.iter().any(|&t| t != 0).then_some(k)
+}
+
 /// Check 1 (see the module documentation). `lines`: the CSV line of each sample when the
 /// source does not give it (may be empty).
 pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(), Error> {
     let n = set.len();
     let (mut far_rows, mut first, mut as_degrees, mut largest) = (0usize, None, 0usize, 0.0f64);
+    let (mut as_turns, mut first_q, mut all_same) = (0usize, None::<R::Joints>, true);
+    let mut turns: Option<Vec<i64>> = None;
     set.for_each(&mut |i, line, s| {
+        match &first_q {
+            None => first_q = Some(s.q),
+            Some(q) => all_same &= q.as_ref() == s.q.as_ref(),
+        }
+        if let Some(k) = whole_turns_off::<R>(s.q.as_ref()) {
+            if turns.get_or_insert_with(|| k.clone()) == &k {
+                as_turns += 1;
+            }
+        }
         if let Some((k, v)) = far_joint::<R>(s.q.as_ref(), 1.0) {
             far_rows += 1;
             if first.is_none() {
@@ -101,6 +132,12 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
              radians, do not pass --angle-unit deg"
         )));
     }
+    if n >= MIN_ROWS_FOR_SPAN && all_same {
+        return Err(implausible(format!(
+            "all {n} rows have the same joint values: a calibration needs configurations \
+             spread over the workspace (is the joint columns' logging stuck?)"
+        )));
+    }
     let Some((line, i, k, v)) = first else {
         return Ok(());
     };
@@ -120,6 +157,13 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
          its limits (first: {place}: q{} = {v} rad, {limits})",
         k + 1,
     );
+    if as_turns as f64 >= 0.95 * n as f64 {
+        return Err(implausible(format!(
+            "joint values look shifted by whole turns: {example}; less or more a multiple of \
+             2π, {as_turns} of {n} rows are within the limits: give each joint's angle within \
+             its limits (an encoder that counts turns?)"
+        )));
+    }
     if as_degrees as f64 >= 0.95 * n as f64 {
         Err(implausible(format!(
             "joint values look like degrees: {example}; read as degrees, {as_degrees} of {n} rows \

@@ -436,3 +436,46 @@ fn doubtful_fits_are_warnings() {
     );
     assert!(err.contains("σ̂ = "), "{err}");
 }
+
+/// Messages that name the cause: joints off by a whole turn are not "degrees"; identical
+/// configurations are not a unit problem; a fixed value of 1e300 names `--fix`; a target index
+/// beyond the campaign names the CSV line; a payload of 1e300 is printed short.
+#[test]
+fn messages_name_the_cause() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    campaign(cwd);
+    let fails = |data: &str, extra: &[&str], says: &str| {
+        let (code, out, err) = calibrate(cwd, data, "x", extra);
+        assert_eq!(code, 1, "{data} {extra:?}: {out}\n{err}");
+        assert!(err.contains(says), "{data} {extra:?}: {err}");
+        assert!(err.len() < 600, "{err}");
+        assert!(!cwd.join("x").exists());
+    };
+    rewrite(cwd, "turn.csv", &["q1"], |v| v + std::f64::consts::TAU);
+    fails("turn.csv", &[], "shifted by whole turns");
+    let text = std::fs::read_to_string(cwd.join("t.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let row = lines.next().unwrap();
+    let same = format!("{header}\n{}", format!("{row}\n").repeat(200));
+    std::fs::write(cwd.join("same.csv"), same).unwrap();
+    fails("same.csv", &[], "all 200 rows have the same joint values");
+    fails(
+        "t.csv",
+        &["--fix", "ey3=1e300"],
+        "fixed value (--fix): ey3 = 1e300",
+    );
+    let mut with_target = vec![format!("{header},target")];
+    for (k, l) in text.lines().skip(1).enumerate() {
+        with_target.push(format!("{l},{}", if k == 4 { 2 } else { 1 }));
+    }
+    std::fs::write(cwd.join("tg.csv"), with_target.join("\n") + "\n").unwrap();
+    fails("tg.csv", &[], "line 6: target 2 does not exist");
+    let mut heavy = vec![format!("{header},payload_kg")];
+    for l in text.lines().skip(1) {
+        heavy.push(format!("{l},1e300"));
+    }
+    std::fs::write(cwd.join("heavy.csv"), heavy.join("\n") + "\n").unwrap();
+    fails("heavy.csv", &[], "1e300 is not a valid load");
+}

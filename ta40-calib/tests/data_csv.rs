@@ -262,3 +262,49 @@ fn writer_refuses_to_overwrite_unless_asked() {
     set.write_csv(&path, Overwrite::Allow).unwrap();
     assert_eq!(Set::read_csv(&path).unwrap().set, set);
 }
+
+/// A streamed file that changes between passes — same row count, even the same size and
+/// modification time — is an error naming the file, never a calibration of one file with the
+/// statistics of another.
+#[test]
+fn a_streamed_file_that_changes_between_passes_is_an_error() {
+    use ta40_calib::data::{CsvSource, Samples};
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("m.csv");
+    let row = |x: &str| format!("0.1,0.2,0.3,0.4,0.5,0.6,{x},0.2,0.9\n");
+    std::fs::write(&p, format!("{HEAD}\n{}{}", row("0.5"), row("0.6"))).unwrap();
+    let src = CsvSource::<Ta40>::open(&p, 1.0, 1.0).unwrap();
+    let count = |s: &CsvSource<Ta40>| {
+        let mut n = 0;
+        s.for_each(&mut |_, _, _| {
+            n += 1;
+            Ok(())
+        })
+        .map(|_| n)
+    };
+    assert_eq!(count(&src).unwrap(), 2);
+    // Rewritten in place: same length, same row count, modification time put back.
+    let modified = std::fs::metadata(&p).unwrap().modified().unwrap();
+    std::fs::write(&p, format!("{HEAD}\n{}{}", row("0.5"), row("0.7"))).unwrap();
+    std::fs::File::options()
+        .write(true)
+        .open(&p)
+        .unwrap()
+        .set_modified(modified)
+        .unwrap();
+    let e = count(&src).unwrap_err().to_string();
+    assert!(
+        e.contains("m.csv: the file changed while it was being read"),
+        "{e}"
+    );
+    // A new modification time alone (the first content back) is caught before the pass.
+    std::fs::write(&p, format!("{HEAD}\n{}{}", row("0.5"), row("0.6"))).unwrap();
+    std::fs::File::options()
+        .write(true)
+        .open(&p)
+        .unwrap()
+        .set_modified(modified + std::time::Duration::from_secs(1))
+        .unwrap();
+    let e = count(&src).unwrap_err().to_string();
+    assert!(e.contains("the file changed"), "{e}");
+}

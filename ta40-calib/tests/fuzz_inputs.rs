@@ -224,3 +224,244 @@ fn seeds_are_valid() {
     CalibratedModel::from_yaml::<Ta40>(&s.model, Path::new("m.yaml")).unwrap();
     GroundTruth::from_yaml(&s.truth, Path::new("t.yaml")).unwrap();
 }
+
+/// Hostile option values: out of range, non-finite, negative after a space, malformed lists.
+const VALUES: &[&str] = &[
+    "1e300",
+    "-1e300",
+    "-1",
+    "0",
+    "1",
+    "3",
+    "nan",
+    "inf",
+    "-inf",
+    "",
+    " ",
+    "-2,0.5,0.8",
+    "1,2",
+    "1,2,3,4,5,6",
+    "ey3=1e300",
+    "ey3=0.5",
+    "dq1=0",
+    "dq9=0",
+    "ey3=1±0",
+    "ey3=1+-1e-300",
+    "ey3",
+    "=",
+    "unknown",
+    "0.1,0,0",
+    "1e300,0,0",
+    "all",
+    "joint-offsets",
+    "angular",
+    "huber",
+    "cauchy",
+    "l2",
+    "mm",
+    "deg",
+    "generalized",
+    "18446744073709551616",
+    "10000000",
+    "1e-300",
+    "\u{7f}",
+    "a\tb",
+    "--",
+    "-q",
+    "é",
+];
+
+/// Options of `calibrate`, `validate` and `compensate` (name, takes a value).
+const OPTIONS: &[(&str, bool)] = &[
+    ("--fix", true),
+    ("--prior", true),
+    ("--params", true),
+    ("--target", true),
+    ("--loss", true),
+    ("--outlier-threshold", true),
+    ("--max-iterations", true),
+    ("--length-unit", true),
+    ("--angle-unit", true),
+    ("--model", true),
+    ("--register", false),
+    ("--exclude-outliers", false),
+    ("--no-plausibility", false),
+    ("--payload", true),
+    ("--point", true),
+    ("--frame", true),
+    ("--world-frame", false),
+    ("--force", false),
+];
+
+/// Files the option fuzz runs against: a 4-row CSV (too few rows: every run that gets past its
+/// options stops at once), a model, targets.
+struct Files {
+    dir: tempfile::TempDir,
+}
+
+fn files() -> &'static Files {
+    static F: OnceLock<Files> = OnceLock::new();
+    F.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let s = seeds();
+        let tiny: String = s.csv.lines().take(6).collect::<Vec<_>>().join("\n") + "\n";
+        std::fs::write(dir.path().join("tiny.csv"), tiny).unwrap();
+        std::fs::write(dir.path().join("m.yaml"), &s.model).unwrap();
+        std::fs::write(
+            dir.path().join("t.csv"),
+            "x,y,z,qw,qx,qy,qz\n1.0,0.2,1.0,0,0,1,0\n",
+        )
+        .unwrap();
+        Files { dir }
+    })
+}
+
+fn options_strategy() -> impl Strategy<Value = (usize, Vec<(usize, usize)>)> {
+    (
+        0usize..3,
+        prop::collection::vec((0..OPTIONS.len(), 0..VALUES.len()), 0..5),
+    )
+}
+
+/// Runs one generated command line in process; `Ok(Err(message))` for a refused one.
+fn run_options(command: usize, picks: &[(usize, usize)], case: u64) -> Result<(), String> {
+    use clap::Parser;
+    let d = files().dir.path();
+    let p = |n: &str| d.join(n).to_string_lossy().into_owned();
+    let out = p(&format!("out-{case}"));
+    let mut args: Vec<String> = vec!["ta40-calib".into(), "-q".into()];
+    match command {
+        0 => args.extend([
+            "calibrate".into(),
+            "--data".into(),
+            p("tiny.csv"),
+            "--out".into(),
+            out,
+        ]),
+        1 => args.extend([
+            "validate".into(),
+            "--data".into(),
+            p("tiny.csv"),
+            "--model".into(),
+            p("m.yaml"),
+        ]),
+        _ => args.extend([
+            "compensate".into(),
+            "--model".into(),
+            p("m.yaml"),
+            "--targets".into(),
+            p("t.csv"),
+            "--out".into(),
+            out,
+        ]),
+    }
+    for &(o, v) in picks {
+        let (name, takes) = OPTIONS[o];
+        args.push(name.into());
+        if takes {
+            args.push(VALUES[v].into());
+        }
+    }
+    let cli = match ta40_calib::cli::Cli::try_parse_from(&args) {
+        Ok(c) => c,
+        Err(e) => return Err(e.to_string()),
+    };
+    ta40_calib::cli::execute::<Ta40>(&cli).map_err(|e| e.to_string())
+}
+
+/// 10⁵ generated inputs in all (`TA40_FUZZ_CASES` scales them): small mutated CSVs, mutated
+/// model YAML, and command lines of hostile option values executed in process against tiny
+/// files. No panic, each answer within 1 s, every refusal one line (CSV and YAML: naming the
+/// line).
+fn cases(share: u32) -> u32 {
+    let total: u32 = std::env::var("TA40_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100_000);
+    (total / 100 * share).max(1)
+}
+
+fn small_edit() -> impl Strategy<Value = Edit> {
+    let at = any::<usize>();
+    prop_oneof![
+        (at, any::<u8>()).prop_map(|(a, b)| Edit::Flip(a, b)),
+        (at, prop::collection::vec(any::<u8>(), 1..8)).prop_map(|(a, v)| Edit::Insert(a, v)),
+        (at, 1usize..40).prop_map(|(a, n)| Edit::Delete(a, n)),
+        (at, 1usize..60).prop_map(|(a, n)| Edit::Duplicate(a, n)),
+        (at, 0..TOKENS.len()).prop_map(|(a, t)| Edit::Token(a, t)),
+        (at, 0..TOKENS.len(), 1u32..200).prop_map(|(a, t, n)| Edit::Repeat(a, t, n)),
+    ]
+}
+
+#[test]
+fn hundred_thousand_inputs_without_a_panic() {
+    use proptest::test_runner::{Config, TestRunner};
+    let t0 = Instant::now();
+    let small_csv: String = seeds().csv.lines().take(4).collect::<Vec<_>>().join("\n") + "\n";
+    let mut runner = TestRunner::new(Config {
+        cases: cases(80),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&prop::collection::vec(small_edit(), 1..4), |edits| {
+            let bytes = apply(&small_csv, &edits);
+            if let Err(e) = MeasurementSet::<Ta40>::from_reader(&bytes[..]) {
+                check_message("csv", &e.to_string())?;
+            }
+            Ok(())
+        })
+        .unwrap();
+    eprintln!("csv: {:?}", t0.elapsed());
+    let mut runner = TestRunner::new(Config {
+        cases: cases(10),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&prop::collection::vec(small_edit(), 1..3), |edits| {
+            let bytes = apply(&seeds().model, &edits);
+            let text = String::from_utf8_lossy(&bytes);
+            let t = Instant::now();
+            let r = CalibratedModel::from_yaml::<Ta40>(&text, Path::new("m.yaml"));
+            prop_assert!(t.elapsed() < LIMIT, "{:?}", t.elapsed());
+            match r {
+                Err(e) => check_message("model", &e.to_string())?,
+                Ok(m) => prop_assert!(m.full_errors::<Ta40>().is_ok()),
+            }
+            Ok(())
+        })
+        .unwrap();
+    eprintln!("csv + yaml: {:?}", t0.elapsed());
+    let mut runner = TestRunner::new(Config {
+        cases: cases(10),
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let case = std::sync::atomic::AtomicU64::new(0);
+    runner
+        .run(&options_strategy(), |(command, picks)| {
+            let case = case.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let t = Instant::now();
+            let r = std::panic::catch_unwind(|| run_options(command, &picks, case));
+            prop_assert!(r.is_ok(), "panicked on {command} {picks:?}");
+            prop_assert!(
+                t.elapsed() < LIMIT * 5,
+                "{:?}: {command} {picks:?}",
+                t.elapsed()
+            );
+            if let Ok(Err(m)) = r {
+                // clap's usage errors span lines; the commands' own are one line.
+                if !m.contains("Usage:") && !m.contains("For more information") {
+                    prop_assert!(!m.trim_end().contains('\n'), "{m}");
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    eprintln!(
+        "{} inputs in {:?}",
+        cases(80) + cases(10) + cases(10),
+        t0.elapsed()
+    );
+}

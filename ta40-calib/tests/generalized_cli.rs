@@ -174,6 +174,48 @@ fn simulate_calibrate_validate_export_compensate() {
     assert_ne!(a, b);
 }
 
+/// `compensate` says which payload it used: without `--payload` on a load-dependent model a
+/// warning (no load assumed), `--payload` on a geometric model a warning that it has no
+/// effect, an absurd payload an error naming the option.
+#[test]
+fn compensate_says_which_payload_it_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    ok(&["simulate", "--poses", "60", "--out", "m.csv"], d);
+    ok(&["calibrate", "--data", "m.csv", "--out", "geo"], d);
+    std::fs::write(d.join("t.csv"), "x,y,z,qw,qx,qy,qz\n1.0,0.2,1.0,0,0,1,0\n").unwrap();
+    let run = |extra: &[&str], out: &str| {
+        let mut a = vec![
+            "compensate",
+            "--model",
+            "geo/calibrated.yaml",
+            "--targets",
+            "t.csv",
+            "--out",
+            out,
+        ];
+        a.extend_from_slice(extra);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
+            .args(&a)
+            .current_dir(d)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, err) = run(&["--payload", "20"], "a.csv");
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("--payload 20 kg has no effect"), "{err}");
+    let (code, err) = run(&["--payload", "1e300"], "b.csv");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("--payload: 1.000e300 is not a mass"), "{err}");
+    let (code, err) = run(&["--payload", "-40"], "c.csv");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("--payload: -4.000e1"), "{err}");
+}
+
 #[test]
 fn tracker_frame_data_is_registered() {
     let dir = tempfile::tempdir().unwrap();

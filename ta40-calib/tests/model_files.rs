@@ -130,3 +130,20 @@ fn ground_truth_round_trips() {
         .write_csv(dir.join("m.csv"), Overwrite::Never)
         .unwrap();
 }
+
+/// A hand-edited model: a value changed in `parameters` but not in `errors` (or the other way)
+/// is refused on load, naming both values; the unedited file loads.
+#[test]
+fn parameters_and_errors_are_cross_checked_on_load() {
+    let (model, _) = calibrated(Measurement::Pose);
+    let text = model.to_yaml();
+    let path = std::path::Path::new("m.yaml");
+    assert!(CalibratedModel::from_yaml::<Ta40>(&text, path).is_ok());
+    let mut edited = model.clone();
+    edited.parameters[3].value += 1e-3;
+    let changed = edited.to_yaml();
+    let e = CalibratedModel::from_yaml::<Ta40>(&changed, path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("is not the expansion of `parameters`"), "{e}");
+}

@@ -305,3 +305,35 @@ fn scaffold_names_keywords_and_unbounded_descriptions_are_errors() {
         assert!(!dir.exists());
     }
 }
+
+/// The derive's loader: a DH table nested 60,000 deep (a quote before the brackets hides none
+/// of them) or indented 200 columns is refused before the YAML parser sees it; `/dev/zero` as
+/// a description is an error naming the size cap.
+#[test]
+fn deep_dh_yaml_and_unbounded_files_are_refused_by_the_loader() {
+    use ta40_codegen::attr::Source;
+    let source = Source::Dh {
+        path: "deep.yaml".into(),
+    };
+    let deep = format!(
+        "name: \"a\nrows: {}1{}\n",
+        "[".repeat(60_000),
+        "]".repeat(60_000)
+    );
+    let t = std::time::Instant::now();
+    let e = ta40_codegen::load::load_text(&source, &deep, PathBuf::from("deep.yaml")).unwrap_err();
+    assert!(e.to_string().contains("nested more than 64"), "{e}");
+    assert!(t.elapsed().as_secs() < 2);
+    let indented = format!("a:\n{}b: 1\n", " ".repeat(200));
+    let e =
+        ta40_codegen::load::load_text(&source, &indented, PathBuf::from("deep.yaml")).unwrap_err();
+    assert!(e.to_string().contains("nested more than 64"), "{e}");
+    #[cfg(unix)]
+    {
+        let zero = Source::Dh {
+            path: "/dev/zero".into(),
+        };
+        let e = ta40_codegen::load::load(&zero, Path::new("/")).unwrap_err();
+        assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
+    }
+}

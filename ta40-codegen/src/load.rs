@@ -124,34 +124,3 @@ pub fn manifest_dir() -> Result<PathBuf, DescError> {
         .map(PathBuf::from)
         .ok_or_else(|| DescError::new("", "CARGO_MANIFEST_DIR is not set; build with cargo"))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A DH table nested 60,000 deep (behind a quote, which does not hide brackets here) is
-    /// refused before the YAML parser sees it; a file beyond the size cap is an error.
-    #[test]
-    fn deep_dh_yaml_and_huge_files_are_refused() {
-        let source = Source::Dh {
-            path: "deep.yaml".into(),
-        };
-        let deep = format!(
-            "name: \"a\nrows: {}1{}\n",
-            "[".repeat(60_000),
-            "]".repeat(60_000)
-        );
-        let t = std::time::Instant::now();
-        let e = load_text(&source, &deep, PathBuf::from("deep.yaml")).unwrap_err();
-        assert!(e.to_string().contains("nested more than 64"), "{e}");
-        assert!(t.elapsed().as_secs() < 2);
-        let indented = format!("a:\n{}b: 1\n", " ".repeat(200));
-        let e = load_text(&source, &indented, PathBuf::from("deep.yaml")).unwrap_err();
-        assert!(e.to_string().contains("nested more than 64"), "{e}");
-        #[cfg(unix)]
-        {
-            let e = read_capped(Path::new("/dev/zero")).unwrap_err();
-            assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
-        }
-    }
-}

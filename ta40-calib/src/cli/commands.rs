@@ -586,6 +586,51 @@ pub(super) fn calibrate<R: ErrorModel>(
     Ok(())
 }
 
+/// `validate` of a geometric model without per-pose output: the file is streamed (one pass,
+/// memory independent of its length), the output is the in-memory path's.
+fn validate_streamed<R: ErrorModel>(
+    a: &ValidateArgs,
+    model: &crate::CalibratedModel,
+) -> Result<(), CliError> {
+    use crate::data::{Samples, Transformed};
+    let src = open_source::<R>(&a.data, &a.units)?;
+    let moved;
+    let set: &dyn Samples<R> = match (&model.registration, a.world_frame) {
+        (Some(reg), false) => {
+            moved = Transformed {
+                inner: &src,
+                transform: reg.to_isometry().inverse(),
+            };
+            &moved
+        }
+        _ => &src,
+    };
+    let kind = match (model.kind, set.kind()) {
+        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+        _ => Measurement::Position,
+    };
+    let eps = model.full_errors::<R>()?;
+    let c = crate::validate::compare_source(set, kind, &eps, false)?;
+    say!(
+        "{}: {} model ({} parameters) on {} ({} poses, {})",
+        R::NAME,
+        crate::kind::kind_name(model.kind),
+        model.parameters.len(),
+        a.data.display(),
+        set.len(),
+        crate::kind::kind_name(kind)
+    );
+    super::console::out(format_args!(
+        "{}",
+        stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
+    ));
+    say!(
+        "RMS position error {} smaller",
+        ratio(c.before.stats.position.rms, c.after.stats.position.rms)
+    );
+    Ok(())
+}
+
 /// A model with a run-time setup used on data its campaign gives no kind for.
 fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
     CliError::Input(format!(
@@ -596,6 +641,9 @@ fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
 
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
+    if model.generalized.is_none() && model.setup.is_none() && a.residuals.is_none() {
+        return validate_streamed::<R>(a, &model);
+    }
     let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
     if let (Some(reg), false) = (&model.registration, a.world_frame) {
         // The model was identified from tracker data registered with this transform.

@@ -191,10 +191,29 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     })?;
     let ik = CalibratedIk::<R>::new(&eps)
         .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
-    if let Some(p) = a.payload.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+    if let Some(p) = a
+        .payload
+        .filter(|p| !(p.is_finite() && (0.0..=crate::data::MAX_LOAD).contains(p)))
+    {
         return Err(CliError::Usage(format!(
-            "--payload: {p} is not a mass ≥ 0 kg"
+            "--payload: {p:.3e} is not a mass in [0, {:.0e}] kg",
+            crate::data::MAX_LOAD
         )));
+    }
+    let load_terms = model
+        .generalized
+        .as_ref()
+        .is_some_and(crate::generalized::GeneralizedModel::depends_on_load);
+    match (a.payload, load_terms) {
+        (None, true) => tell!(
+            "warning: the model has load-dependent terms and no --payload was given: the \
+             commands are for no load at the tool (give --payload KG for the load carried)"
+        ),
+        (Some(p), false) => {
+            tell!("warning: --payload {p} kg has no effect: the model has no load-dependent terms")
+        }
+        (Some(p), true) => say!("payload: {p} kg at the tool"),
+        (None, false) => {}
     }
     let load = a.payload.map(crate::data::Load::payload);
     // A model with generalized terms: its errors at the commands and the load.

@@ -160,7 +160,7 @@ pub enum DataErrorKind {
     /// Some but not all of the wrench columns.
     IncompleteWrench,
     #[error(
-        "column `{column}`: {value} is not a valid load (finite, payload ≥ 0, magnitude ≤ 1e7)"
+        "column `{column}`: {value:e} is not a valid load (finite, payload ≥ 0, magnitude ≤ 1e7)"
     )]
     /// A payload < 0 or a load value beyond any arm's.
     InvalidLoad {

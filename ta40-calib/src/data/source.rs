@@ -92,8 +92,31 @@ pub struct CsvSource<R: Robot> {
     /// Number of joint values outside their limits.
     pub warning_count: usize,
     passes: std::cell::Cell<usize>,
+    /// The file as the first pass read it: size, modification time, checksum.
+    fingerprint: std::cell::Cell<Option<Fingerprint>>,
     _robot: std::marker::PhantomData<fn() -> R>,
 }
+
+/// What identifies a file's content between passes: its size and modification time (checked
+/// before a pass) and the FNV-1a checksum of its bytes (checked after): a file rewritten with
+/// the same row count is caught before its rows mix with the first pass's statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Fingerprint {
+    size: u64,
+    modified: Option<std::time::SystemTime>,
+    checksum: u64,
+}
+
+/// FNV-1a (64-bit) of `bytes` continued from `h`.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 impl<R: Robot> CsvSource<R> {
     /// Warnings kept by [`CsvSource::open`].
@@ -116,6 +139,7 @@ impl<R: Robot> CsvSource<R> {
             warnings: Vec::new(),
             warning_count: 0,
             passes: std::cell::Cell::new(0),
+            fingerprint: std::cell::Cell::new(None),
             _robot: std::marker::PhantomData,
         };
         let (reading, len) = src.pass(&mut |_, _, _| Ok(()), true)?;
@@ -155,6 +179,23 @@ impl<R: Robot> CsvSource<R> {
         self.passes.set(self.passes.get() + 1);
         let path = &self.path;
         let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+        let meta = file.metadata().map_err(|e| Error::io(path, e))?;
+        let (size, modified) = (meta.len(), meta.modified().ok());
+        let changed = || {
+            Error::invalid(
+                "measurement file",
+                format!(
+                    "{}: the file changed while it was being read (it is read once per \
+                     iteration); calibrate a copy that nothing writes to",
+                    path.display()
+                ),
+            )
+        };
+        let before = self.fingerprint.get();
+        if before.is_some_and(|b| (b.size, b.modified) != (size, modified)) {
+            return Err(changed());
+        }
+        let mut checksum = FNV_OFFSET;
         let mut reader = io::BufReader::with_capacity(1 << 16, file);
         let in_file = |line: u64, kind: DataErrorKind| Error::Data {
             path: Some(path.clone()),
@@ -176,6 +217,7 @@ impl<R: Robot> CsvSource<R> {
             if n == 0 {
                 break;
             }
+            checksum = fnv1a(checksum, &buf);
             number += 1;
             let mut text: &[u8] = &buf;
             if number == 1 {
@@ -200,6 +242,16 @@ impl<R: Robot> CsvSource<R> {
             }
         }
         let header = header.ok_or_else(|| in_file(1, DataErrorKind::NoHeader))?;
+        let now = Fingerprint {
+            size,
+            modified,
+            checksum,
+        };
+        match before {
+            None => self.fingerprint.set(Some(now)),
+            Some(b) if b != now => return Err(changed()),
+            Some(_) => {}
+        }
         if self.len != 0 && index != self.len {
             return Err(Error::invalid(
                 "measurement file",

@@ -38,11 +38,21 @@ fn attribute(
 ) -> Result<Option<String>, Error> {
     let pos = reader.buffer_position();
     match e.try_get_attribute(name).map_err(|x| xml_error(x, pos))? {
-        Some(a) => Ok(Some(
-            a.decode_and_unescape_value(reader.decoder())
-                .map_err(|x| xml_error(x, pos))?
-                .into_owned(),
-        )),
+        Some(a) => {
+            // Attribute-value normalisation (XML 1.0 §3.3.3, as the compiler's parser does):
+            // a literal tab, newline or carriage return (CR LF as one) is a space; a character
+            // reference (`&#9;`) keeps its character.
+            let raw = reader
+                .decoder()
+                .decode(&a.value)
+                .map_err(|x| xml_error(x, pos))?;
+            let normalised = raw.replace("\r\n", " ").replace(['\t', '\n', '\r'], " ");
+            Ok(Some(
+                quick_xml::escape::unescape(&normalised)
+                    .map_err(|x| xml_error(x, pos))?
+                    .into_owned(),
+            ))
+        }
         None => Ok(None),
     }
 }
@@ -288,4 +298,24 @@ pub(super) fn edit_urdf<R: ErrorModel>(
         changed,
         added_tip,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Joint and link names are read as XML normalises attributes (as the compiler's parser
+    /// does): a tab, newline or CR LF in a name is a space, `&#9;` stays a tab.
+    #[test]
+    fn names_are_normalised_like_the_compilers() {
+        let text = "<robot name=\"r\">\n<link name=\"a\tb\"/>\n<link name=\"c\"/>\n\
+                    <joint name=\"j\t1\r\nx\" type=\"revolute\"><parent link=\"a\tb\"/>\
+                    <child link=\"c\"/><origin xyz=\"0\t0 1\" rpy=\"0 0 0\"/></joint>\n\
+                    <joint name=\"k&#9;2\" type=\"fixed\"><parent link=\"c\"/><child link=\"d\"/>\
+                    </joint>\n</robot>\n";
+        let s = scan(text).unwrap();
+        let names: Vec<&str> = s.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names, ["j 1 x", "k\t2"]);
+        assert!(s.links.contains(&"a b".to_string()), "{:?}", s.links);
+    }
 }

@@ -65,6 +65,14 @@ impl GeneralizedModel {
         }
     }
 
+    /// Whether a term depends on the load at the tool (`εp4·load`): such a model needs the
+    /// payload it is used under.
+    pub fn depends_on_load(&self) -> bool {
+        self.terms
+            .iter()
+            .any(|t| t.term.function == super::basis::Function::Load)
+    }
+
     /// Checks the values (finite, σ ≥ 0) and the terms against `R`.
     pub fn check<R: ErrorModel>(&self) -> Result<(), Error> {
         for t in &self.terms {

@@ -112,6 +112,24 @@ impl<R: ErrorModel> Parametrisation<R> for Geometric {
     }
 }
 
+/// Largest magnitude of a fixed value or prior (m or rad): an error of a kilometre or a thousand
+/// radians is no geometric error, and 1e300 would overflow the fit into a "numerical failure".
+pub const MAX_VALUE: f64 = 1e3;
+
+/// Refuses a non-finite `value` or one beyond ±[`MAX_VALUE`], naming the option.
+fn check_magnitude(what: &'static str, name: &str, value: f64) -> Result<(), Error> {
+    if value.is_finite() && value.abs() <= MAX_VALUE {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        what,
+        format!(
+            "{} = {value:e}: expected a finite value within ±{MAX_VALUE} (m or rad)",
+            crate::message::echo(name.trim())
+        ),
+    ))
+}
+
 /// `ε* = T·θ + c` with constant `T` and `c` (subsets, fixed values, joint offsets), with priors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linear {
@@ -157,6 +175,7 @@ impl Linear {
         let mut offset = vec![0.0; p];
         let mut is_fixed = vec![false; p];
         for &(name, value) in fixed {
+            check_magnitude("fixed value (--fix)", name, value)?;
             let k = kept_index::<R>(observation, name)?;
             if !value.is_finite() {
                 return Err(Error::invalid("fixed value", format!("{name} = {value}")));
@@ -288,6 +307,8 @@ impl Linear {
     /// Adds the prior `name = value ± sigma` on an unknown.
     pub fn with_prior(mut self, name: &str, value: f64, sigma: f64) -> Result<Self, Error> {
         let index = self.position(name, "prior")?;
+        check_magnitude("prior (--prior)", name, value)?;
+        check_magnitude("prior (--prior)", name, sigma)?;
         if !(value.is_finite() && sigma.is_finite() && sigma > 0.0) {
             return Err(Error::invalid(
                 "prior",
@@ -306,9 +327,7 @@ impl Linear {
     /// `T` moves into `c`. Priors on later unknowns keep their targets.
     pub fn fix(mut self, name: &str, value: f64) -> Result<Self, Error> {
         let j = self.position(name, "fixed value")?;
-        if !value.is_finite() {
-            return Err(Error::invalid("fixed value", format!("{name} = {value}")));
-        }
+        check_magnitude("fixed value (--fix)", name, value)?;
         if self.priors.iter().any(|p| p.index == j) {
             return Err(Error::invalid(
                 "fixed value",
