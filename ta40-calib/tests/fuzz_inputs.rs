@@ -369,15 +369,20 @@ fn run_options(command: usize, picks: &[(usize, usize)], case: u64) -> Result<()
     ta40_calib::cli::execute::<Ta40>(&cli).map_err(|e| e.to_string())
 }
 
-/// 10⁵ generated inputs in all (`TA40_FUZZ_CASES` scales them): small mutated CSVs, mutated
-/// model YAML, and command lines of hostile option values executed in process against tiny
-/// files. No panic, each answer within 1 s, every refusal one line (CSV and YAML: naming the
-/// line).
+/// Generated inputs in all: 10⁵ in release, 10⁴ in a debug build (its CI time);
+/// `TA40_FUZZ_CASES` sets the count. 80 % small mutated CSVs, 10 % mutated model YAML, 10 %
+/// command lines of hostile option values executed in process against tiny files. No panic,
+/// each answer within 1 s, every refusal one line (CSV and YAML: naming the line).
 fn cases(share: u32) -> u32 {
+    let default = if cfg!(debug_assertions) {
+        10_000
+    } else {
+        100_000
+    };
     let total: u32 = std::env::var("TA40_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(100_000);
+        .unwrap_or(default);
     (total / 100 * share).max(1)
 }
 
