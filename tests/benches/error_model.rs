@@ -5,8 +5,16 @@
 //!
 //! `cargo bench -p ta40-tests --bench error_model -- --warm-up-time 1 --measurement-time 3`
 //!
+//! After criterion's wall-clock figures, the same functions' thread CPU time per call (least of
+//! many rounds, see `common/cpu_time.rs`) and their ratios to the generated FK of the same run:
+//! the figures to compare when the machine is shared.
+//!
 //! Each result is left in place and only its address goes through `black_box` (passing a 2 KB
 //! `J_e` by value to `black_box` copied it once more, a fifth of the time measured).
+
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::{cpu_per_call, ROUNDS};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -91,5 +99,52 @@ fn bench(c: &mut Criterion) {
     grp.finish();
 }
 
-criterion_group!(benches, bench);
+/// Thread CPU time per call and the ratio to the generated FK, measured back to back.
+fn cpu_time_report(_: &mut Criterion) {
+    let qs = sample::random_qs::<Ta40>(0x3e, N_Q);
+    let eps = [1e-3; 42];
+    let reps = 400_000;
+    macro_rules! row {
+        ($f:expr) => {
+            cpu_per_call(reps, |i| {
+                let r = $f(black_box(&qs[i % N_Q]));
+                black_box(&r);
+            })
+        };
+    }
+    let fk = row!(Ta40::fk);
+    let rows = [
+        ("fk (generated)", fk),
+        ("J_e (generated)", row!(Ta40::error_jacobian)),
+        (
+            "G_e pose (generated)",
+            row!(Ta40::independent_jacobian_pose),
+        ),
+        (
+            "G_e position (generated)",
+            row!(Ta40::independent_jacobian_position),
+        ),
+        (
+            "J_e at estimate (generated)",
+            row!(|q| Ta40::error_jacobian_at(q, &eps)),
+        ),
+        (
+            "fk_with_errors (generated)",
+            row!(|q| Ta40::fk_with_errors(q, &eps)),
+        ),
+        ("frames (generated)", row!(Ta40::frames)),
+    ];
+    println!("\nCPU time per call (CLOCK_THREAD_CPUTIME_ID, least of {ROUNDS} rounds), same run:");
+    for (name, t) in rows {
+        match (t, fk) {
+            (Some(ns), Some(f)) => println!(
+                "  ta40_error_model/{name:<30} {ns:>8.1} ns  = {:.2} × fk",
+                ns / f
+            ),
+            _ => println!("  ta40_error_model/{name:<30} (no thread CPU clock)"),
+        }
+    }
+}
+
+criterion_group!(benches, bench, cpu_time_report);
 criterion_main!(benches);

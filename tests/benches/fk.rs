@@ -7,10 +7,16 @@
 //! Every variant evaluates the same 64 seeded random configurations in turn; the inputs and the
 //! outputs go through `black_box`. Before timing, the three are checked to agree (1e-12).
 //!
-//! `generated_pinocchio_inputs` feeds the generated FK the configurations Pinocchio's benchmark
-//! loop uses (`/work/shared/tools/pinocchio-fk`: q_i = 0.1·i, only q_1 cycling through 100
-//! values, so every branch in `sincos` and the quaternion conversion is predicted):
-//! `bench/fk_vs_pinocchio.sh` compares both with Pinocchio in the same run.
+//! `generated_pinocchio_inputs` feeds the generated FK the configurations of the Pinocchio
+//! timer that `bench/fk_vs_pinocchio.sh` runs (its loop writes `q[0] = 1e-3·(i mod 100)` just
+//! before each call, the other q_i = 0.1·i stay: every branch in `sincos` and the quaternion
+//! conversion is predicted, and the call reads q right after a store to it).
+//! `bench/fk_vs_pinocchio.sh` compares both patterns with Pinocchio in the same run, on the
+//! TA-40 and on the UR5 (group `ur5_fk`).
+
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::{cpu_per_call, ROUNDS};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -130,5 +136,76 @@ fn bench_fk(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_fk);
+/// The UR5 of urdf/ur5.urdf: random q, and the Pinocchio timer's pattern (all six joints
+/// revolute there: q_i = 0.1·i, q_1 cycling).
+fn bench_ur5(c: &mut Criterion) {
+    use ta40_tests::models::Ur5;
+    let qs = sample::random_qs::<Ur5>(0xbe4d, N_Q);
+    for q in &qs {
+        let d = (Ur5::fk(q).to_homogeneous()
+            - dh_loop_isometry(Ur5::dh(), &Ur5::BASE, &Ur5::TOOL, q).to_homogeneous())
+        .abs()
+        .max();
+        assert!(d < 1e-12, "UR5 fk differs from the DH loop at {q:?}: {d:e}");
+    }
+    let mut g = c.benchmark_group("ur5_fk");
+    g.bench_function("generated", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % N_Q;
+            black_box(Ur5::fk(black_box(&qs[i])))
+        })
+    });
+    g.bench_function("generated_pinocchio_inputs", |b| {
+        let mut q = [0.0, 0.2, 0.3, 0.4, 0.5, 0.6f64];
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % 100;
+            q[0] = 1e-3 * i as f64;
+            black_box(Ur5::fk(black_box(&q)))
+        })
+    });
+    g.finish();
+}
+
+/// Thread CPU time per call of the generated FKs on both input patterns, back to back.
+fn cpu_time_report(_: &mut Criterion) {
+    use ta40_tests::models::Ur5;
+    let qs = qs();
+    let ur5 = sample::random_qs::<Ur5>(0xbe4d, N_Q);
+    let reps = 1_000_000;
+    let random = |f: fn(&[f64; 6]) -> ta40_model::nalgebra::Isometry3<f64>, qs: &[[f64; 6]]| {
+        cpu_per_call(reps, |i| {
+            black_box(f(black_box(&qs[i % N_Q])));
+        })
+    };
+    let pinocchio = |f: fn(&[f64; 6]) -> ta40_model::nalgebra::Isometry3<f64>, q0: [f64; 6]| {
+        let mut q = q0;
+        cpu_per_call(reps, |i| {
+            q[0] = 1e-3 * (i % 100) as f64;
+            black_box(f(black_box(&q)));
+        })
+    };
+    let rows = [
+        ("ta40_fk/generated", random(Ta40::fk, &qs)),
+        (
+            "ta40_fk/generated_pinocchio_inputs",
+            pinocchio(Ta40::fk, [0.0, 0.2, 0.3, 0.4, 0.5, 0.7f64.atan2(0.6)]),
+        ),
+        ("ur5_fk/generated", random(Ur5::fk, &ur5)),
+        (
+            "ur5_fk/generated_pinocchio_inputs",
+            pinocchio(Ur5::fk, [0.0, 0.2, 0.3, 0.4, 0.5, 0.6]),
+        ),
+    ];
+    println!("\nCPU time per call (CLOCK_THREAD_CPUTIME_ID, least of {ROUNDS} rounds), same run:");
+    for (name, t) in rows {
+        match t {
+            Some(ns) => println!("  {name:<36} {ns:>7.1} ns"),
+            None => println!("  {name:<36} (no thread CPU clock)"),
+        }
+    }
+}
+
+criterion_group!(benches, bench_fk, bench_ur5, cpu_time_report);
 criterion_main!(benches);

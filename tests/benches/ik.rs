@@ -10,6 +10,10 @@
 //! inside the limits) in turn; inputs and outputs go through `black_box`. Before timing, the
 //! analytic solutions are checked (FK(IK(x)) = x) and compared with rs-opw-kinematics'.
 
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+use cpu_time::{cpu_per_call, ROUNDS};
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use rs_opw_kinematics::glam::{DQuat, DVec3};
 use rs_opw_kinematics::kinematic_traits::Kinematics;
@@ -304,32 +308,6 @@ fn bench_families(c: &mut Criterion) {
     g.finish();
 }
 
-/// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
-fn thread_cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
-}
-
-/// Per-call *CPU* time: the least over 5 rounds of `reps / 5` calls. Unlike criterion's
-/// wall-clock figures it does not count time the thread waits while other processes use the
-/// cores (the development machine's 2 cores usually are shared); the minimum drops rounds
-/// slowed by cache or frequency effects of that sharing.
-fn cpu_per_call(reps: usize, mut f: impl FnMut(usize)) -> Option<f64> {
-    for i in 0..reps / 10 {
-        f(i);
-    }
-    let round = reps / 5;
-    let mut best = f64::INFINITY;
-    for _ in 0..5 {
-        let t0 = thread_cpu_ns()?;
-        for i in 0..round {
-            f(i);
-        }
-        best = best.min((thread_cpu_ns()? - t0) as f64 / round as f64);
-    }
-    Some(best)
-}
-
 /// Prints the CPU-time figures next to criterion's.
 fn cpu_time_report(_: &mut Criterion) {
     let qs = qs();
@@ -430,12 +408,12 @@ fn cpu_time_report(_: &mut Criterion) {
         ),
     ];
     println!(
-        "\nCPU time per call (thread CPU time, least of 5 rounds; independent of other load):"
+        "\nCPU time per call (CLOCK_THREAD_CPUTIME_ID, least of {ROUNDS} rounds; independent of other load):"
     );
     for (name, t) in rows {
         match t {
             Some(ns) => println!("  ta40_ik/{name:<32} {:>8.3} µs", ns / 1e3),
-            None => println!("  ta40_ik/{name:<32} (no /proc/thread-self/schedstat)"),
+            None => println!("  ta40_ik/{name:<32} (no thread CPU clock)"),
         }
     }
 }

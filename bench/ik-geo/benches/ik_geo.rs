@@ -192,20 +192,29 @@ fn bench_all(c: &mut Criterion) {
     }
 }
 
-/// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
+/// CPU time of the calling thread (ns): `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, kept to the
+/// nanosecond (`/proc/thread-self/schedstat` advances only at scheduler ticks, 0.8–4 ms here).
 fn thread_cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid, writable timespec for the call.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    (rc == 0).then(|| t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64)
 }
 
-/// Per-call CPU time (ns): the least over 5 rounds of `reps / 5` calls (as tests/benches/ik.rs).
+/// Rounds [`cpu_per_call`] takes the least of (as tests/benches/ik.rs).
+const ROUNDS: usize = 10;
+
+/// Per-call CPU time (ns): the least over [`ROUNDS`] rounds of `reps / ROUNDS` calls.
 fn cpu_per_call(reps: usize, mut f: impl FnMut(usize)) -> Option<f64> {
     for i in 0..reps / 10 {
         f(i);
     }
-    let round = reps / 5;
+    let round = reps / ROUNDS;
     let mut best = f64::INFINITY;
-    for _ in 0..5 {
+    for _ in 0..ROUNDS {
         let t0 = thread_cpu_ns()?;
         for i in 0..round {
             f(i);
@@ -220,7 +229,9 @@ fn cpu_time_report(_: &mut Criterion) {
     let [ur5, ta40, ow] = cases();
     let opw = ta40_opw();
     let opw_poses: Vec<Pose> = ta40.poses.iter().map(to_opw).collect();
-    println!("\nCPU time per call (thread CPU time, least of 5 rounds), same poses:");
+    println!(
+        "\nCPU time per call (CLOCK_THREAD_CPUTIME_ID, least of {ROUNDS} rounds), same poses:"
+    );
     let row = |name: &str, ours: Option<f64>, geo: Option<f64>| match (ours, geo) {
         (Some(a), Some(b)) => println!(
             "  {name:<14} ta40 {:>9.3} µs   ik-geo {:>9.3} µs   ik-geo / ta40 = {:.2}",
@@ -228,7 +239,7 @@ fn cpu_time_report(_: &mut Criterion) {
             b / 1e3,
             b / a
         ),
-        _ => println!("  {name:<14} (no /proc/thread-self/schedstat)"),
+        _ => println!("  {name:<14} (no thread CPU clock)"),
     };
     let geo = |c: &Case, reps: usize| {
         cpu_per_call(reps, |i| {
