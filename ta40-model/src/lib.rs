@@ -48,7 +48,7 @@ pub mod __private {
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
     pub use crate::pose::{pose_from_columns, sin_cos};
     #[cfg(target_arch = "x86_64")]
-    pub use crate::sincos::{has_avx2_fma, sin_cos_array_fma};
+    pub use crate::sincos::{has_avx2_fma, load_scalars, sin_cos_array_fma};
     pub use ta40_core::exp_and_left_jacobian;
     pub use ta40_core::ik_family::{Search1dParams, ThreeParallelParams};
     pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};

@@ -30,6 +30,19 @@ pub fn has_avx2_fma() -> bool {
             && std::arch::is_x86_feature_detected!("fma"))
 }
 
+/// The entries of `q`, each read by its own 8-byte load (volatile, so the optimiser does not
+/// merge them into one 256-bit read). A caller commonly writes a joint value just before the
+/// call (`q[0] = …; fk(&q)`); a 256-bit load that overlaps that narrower store cannot take its
+/// value from the store buffer and waits until the store has reached the cache (a
+/// store-forwarding stall, about 15 ns per call of the FK in that pattern). Scalar loads forward;
+/// the lanes are then assembled in registers.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub fn load_scalars<const N: usize>(q: &[f64; N]) -> [f64; N] {
+    // SAFETY: `&q[i]` is a valid, aligned reference to an initialised f64.
+    core::array::from_fn(|i| unsafe { core::ptr::read_volatile(&q[i]) })
+}
+
 /// `(sin x_i, cos x_i)` for every entry of `x`, within 1 ulp of `libm::sincos(x_i)`, four
 /// angles per AVX2 register. It inlines into AVX2 + FMA callers (the generated FK's fast copy),
 /// so the angles and results stay in registers.

@@ -85,9 +85,11 @@ fn rotate(e: &mut Emitter, r: &SymFrame, v: &[Lin; 3], hint: &str) -> [Lin; 3] {
     })
 }
 
-/// Unrolls the chain for `J_e`: nominal (`with_eps = false`) or with the errors applied.
-fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> JacFrames {
+/// Unrolls the chain for `J_e`: nominal (`with_eps = false`) or with the errors applied;
+/// `batch_sincos` as [`Emitter::batch_sincos`].
+fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool, batch_sincos: bool) -> JacFrames {
     let mut e = Emitter::new("");
+    e.batch_sincos = batch_sincos;
     q_lets(&mut e, m);
     let mut out = Vec::new();
     let mut f = SymFrame::constant(&m.base);
@@ -132,7 +134,8 @@ fn translation_column(jf: &JacFrames, lay: &ErrorLayout, full: usize) -> [Lin; 6
     ]
 }
 
-/// A function body returning `SMatrix<f64, rows, cols>` with the given full-index columns.
+/// A function body returning `SMatrix<f64, rows, cols>` with the given full-index columns:
+/// its AVX2 + FMA copy ([`super::fast_copy`]), then the portable code.
 fn jacobian_body(
     m: &DhModel,
     lay: &ErrorLayout,
@@ -140,17 +143,34 @@ fn jacobian_body(
     rows: usize,
     with_eps: bool,
 ) -> TokenStream {
-    let (stmts, entries) = jacobian_entries(m, lay, cols, rows, with_eps);
-    let entries: Vec<_> = entries.iter().map(Lin::to_tokens).collect();
     let nc = cols.len();
-    // The array literal is built in the return slot: `from_column_slice(&[…])` built it on the
-    // stack and copied the 2 KB of J_e.
-    let columns = entries.chunks(rows).map(|c| quote!([#(#c),*]));
-    quote! {
-        #(#stmts)*
-        ::ta40_model::nalgebra::SMatrix::<f64, #rows, #nc>::from_array_storage(
-            ::ta40_model::nalgebra::ArrayStorage([#(#columns),*]),
-        )
+    let body = |batch_sincos: bool| {
+        let (stmts, entries) = jacobian_entries(m, lay, cols, rows, with_eps, batch_sincos);
+        let entries: Vec<_> = entries.iter().map(Lin::to_tokens).collect();
+        // The array literal is built in the return slot: `from_column_slice(&[…])` built it on
+        // the stack and copied the 2 KB of J_e.
+        let columns = entries.chunks(rows).map(|c| quote!([#(#c),*]));
+        quote! {
+            #(#stmts)*
+            ::ta40_model::nalgebra::SMatrix::<f64, #rows, #nc>::from_array_storage(
+                ::ta40_model::nalgebra::ArrayStorage([#(#columns),*]),
+            )
+        }
+    };
+    let (params, args) = signature(m, lay, with_eps);
+    let ret = quote!(::ta40_model::nalgebra::SMatrix<f64, #rows, #nc>);
+    let fast = super::fast_copy(&params, &args, &ret, &body(true));
+    let slow = body(false);
+    quote!(#fast #slow)
+}
+
+/// The parameters `q` (and `eps`) of a generated error-model function and their names.
+fn signature(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> (TokenStream, TokenStream) {
+    let (dof, ne) = (m.dof(), lay.n_errors());
+    if with_eps {
+        (quote!(q: &[f64; #dof], eps: &[f64; #ne]), quote!(q, eps))
+    } else {
+        (quote!(q: &[f64; #dof]), quote!(q))
     }
 }
 
@@ -161,8 +181,9 @@ fn jacobian_entries(
     cols: &[usize],
     rows: usize,
     with_eps: bool,
+    batch_sincos: bool,
 ) -> (Vec<TokenStream>, Vec<Lin>) {
-    let mut jf = jac_frames(m, lay, with_eps);
+    let mut jf = jac_frames(m, lay, with_eps, batch_sincos);
     let mut e = std::mem::take(&mut jf.e);
     // p_t − o_k is shared by the three rotation columns of frame k: bind it once per frame.
     let mut cache: std::collections::BTreeMap<usize, [Lin; 3]> = Default::default();
@@ -235,9 +256,10 @@ pub fn error_items(
     let pose_idx = pose.kept.iter().map(|&f| lay.slot(f));
     let pos_idx = position.kept.iter().map(|&f| lay.slot(f));
 
-    // fk_with_errors: the chain with every E_k applied.
-    let fkw = {
+    // fk_with_errors: the chain with every E_k applied (AVX2 + FMA copy, then portable).
+    let fkw_body = |batch_sincos: bool| {
         let mut e = Emitter::new("");
+        e.batch_sincos = batch_sincos;
         q_lets(&mut e, m);
         let mut f = SymFrame::constant(&m.base);
         for k in 0..=n {
@@ -253,6 +275,13 @@ pub fn error_items(
         let stmts = e.stmts;
         let out = t.to_isometry();
         quote!(#(#stmts)* #out)
+    };
+    let fkw = {
+        let (params, args) = signature(m, lay, true);
+        let ret = quote!(::ta40_model::nalgebra::Isometry3<f64>);
+        let fast = super::fast_copy(&params, &args, &ret, &fkw_body(true));
+        let slow = fkw_body(false);
+        quote!(#fast #slow)
     };
     let je = jacobian_body(m, lay, &all, 6, false);
     let je_at = jacobian_body(m, lay, &all, 6, true);

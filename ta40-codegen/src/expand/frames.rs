@@ -194,7 +194,14 @@ pub struct ChainCode {
 /// independent joints), a coupled row is `m·q_leader + o` (`<mimic>`), after all reads. With
 /// [`Emitter::batch_sincos`], then binds `s{r+1}`, `c{r+1}` of every revolute row with one
 /// `sin_cos_array_fma` call (four angles per AVX2 register, within 1 ulp of `libm::sincos`).
+///
+/// The batched copy first reads `q` with scalar loads (`load_scalars`): the kernel's lanes are
+/// then assembled in registers instead of by one 256-bit load that stalls when the caller has
+/// just written an entry of `q`.
 pub fn q_lets(e: &mut Emitter, model: &crate::dh::DhModel) {
+    if e.batch_sincos {
+        e.push(quote!(let q = &::ta40_model::__private::load_scalars(q);));
+    }
     let mut next = 0usize;
     for (r, j) in model.joints.iter().enumerate() {
         if j.mimic.is_none() {

@@ -117,22 +117,33 @@ pub fn expand_robot(
     let fk_hom = fk.tool.to_homogeneous();
     let fast = unroll(m, false, true);
     let fast_stmts = &fast.emitter.stmts;
+    let q_param = quote!(q: &[f64; #n]);
     let fast_fk = fast_copy(
-        quote!(::ta40_model::nalgebra::Isometry3<f64>),
-        n,
-        fast_stmts,
-        &fast.tool.to_isometry(),
+        &q_param,
+        &quote!(q),
+        &quote!(::ta40_model::nalgebra::Isometry3<f64>),
+        &fast_body(fast_stmts, &fast.tool.to_isometry()),
     );
     let fast_hom = fast_copy(
-        quote!(::ta40_model::nalgebra::Matrix4<f64>),
-        n,
-        fast_stmts,
-        &fast.tool.to_homogeneous(),
+        &q_param,
+        &quote!(q),
+        &quote!(::ta40_model::nalgebra::Matrix4<f64>),
+        &fast_body(fast_stmts, &fast.tool.to_homogeneous()),
     );
 
     let fr = unroll(m, true, false);
     let fr_stmts = &fr.emitter.stmts;
     let fr_out = fr.frames.iter().map(|f| f.to_isometry());
+    let fast_fr = {
+        let f = unroll(m, true, true);
+        let out = f.frames.iter().map(|f| f.to_isometry());
+        fast_copy(
+            &q_param,
+            &quote!(q),
+            &quote!([::ta40_model::nalgebra::Isometry3<f64>; #rows_n + 1]),
+            &fast_body(&f.emitter.stmts, &quote!([#(#out),*])),
+        )
+    };
 
     let file = attr.source.path();
     let kind = match attr.source {
@@ -201,10 +212,12 @@ pub fn expand_robot(
                 #fk_hom
             }
 
-            /// World poses of DH frames 0…n (frame 0 = B), unrolled.
+            /// World poses of DH frames 0…n (frame 0 = B), unrolled (sines and cosines as
+            /// [`Self::fk`]'s).
             #[inline]
             #[allow(unused_variables, clippy::all)]
             pub fn frames(q: &[f64; #n]) -> [::ta40_model::nalgebra::Isometry3<f64>; #rows_n + 1] {
+                #fast_fr
                 #(#fr_stmts)*
                 [#(#fr_out),*]
             }
@@ -261,26 +274,37 @@ pub fn expand_robot(
     }
 }
 
-/// The AVX2 + FMA copy of an FK body, run when the CPU has both: the same chain, all sines and
-/// cosines from one `sin_cos_array_fma` call at the start. The body is compiled inside a
-/// `#[target_feature]` function so that call inlines and its results stay in registers (a
-/// plain call to it was slower than six `libm` calls: the FK is latency-bound).
-fn fast_copy(ret: TokenStream, n: usize, stmts: &[TokenStream], out: &TokenStream) -> TokenStream {
+/// The AVX2 + FMA copy of a generated function's body, run when the CPU has both: the same
+/// straight-line code with all joint sines and cosines from one `sin_cos_array_fma` call at the
+/// start (an [`Emitter::batch_sincos`](symbolic::Emitter::batch_sincos) unrolling). The body
+/// is compiled inside a `#[target_feature]` function so that call inlines and its results stay
+/// in registers (a plain call to it was slower than six `libm` calls: the FK is
+/// latency-bound). `params` and `args` are the enclosing function's parameters and their names.
+pub(crate) fn fast_copy(
+    params: &TokenStream,
+    args: &TokenStream,
+    ret: &TokenStream,
+    body: &TokenStream,
+) -> TokenStream {
     quote! {
         #[cfg(target_arch = "x86_64")]
         {
             #[target_feature(enable = "avx2,fma")]
             #[allow(unused_variables, clippy::all)]
-            unsafe fn fast(q: &[f64; #n]) -> #ret {
-                #(#stmts)*
-                #out
+            unsafe fn fast(#params) -> #ret {
+                #body
             }
             if ::ta40_model::__private::has_avx2_fma() {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { fast(q) };
+                return unsafe { fast(#args) };
             }
         }
     }
+}
+
+/// Statements followed by the result expression.
+pub(crate) fn fast_body(stmts: &[TokenStream], out: &TokenStream) -> TokenStream {
+    quote!(#(#stmts)* #out)
 }
 
 /// `G_k` for every DH frame of a URDF-derived model: link frame in DH frame k, at q = 0.
