@@ -461,30 +461,70 @@ fn check_count(rows: &CandidateRows, n: usize) -> Result<(), Error> {
 
 /// The D-optimal plan: the greedy design and `starts − 1` random designs, each improved by
 /// exchanges; the best by `log det M`. Deterministic for `options.seed`.
+///
+/// The greedy start and the random starts are independent searches: they run on two threads
+/// (`std::thread::scope`), the random starts one after the other on the second, and the result
+/// is the one the sequential order gives (the greedy design wins ties).
 pub fn d_optimal(
     rows: &CandidateRows,
     options: &ExchangeOptions,
     sep: Option<&Separation>,
 ) -> Result<Design, Error> {
     check_count(rows, options.poses)?;
-    let mut lds = Vec::with_capacity(options.starts.max(1));
-    // Start 0: the greedy design over all candidates, improved by exchanges over all.
+    let (greedy_start, random) = std::thread::scope(|scope| {
+        let random =
+            (options.starts > 1).then(|| scope.spawn(|| random_starts(rows, options, sep)));
+        let greedy_start = greedy_exchange(rows, options, sep);
+        let random = random.map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+        (greedy_start, random)
+    });
+    let mut best = greedy_start?;
+    let mut lds = vec![best.log_det];
+    if let Some(random) = random {
+        let (start_lds, polished) = random?;
+        lds.extend(start_lds);
+        if let Some(d) = polished.filter(|d| d.log_det > best.log_det) {
+            best = Design {
+                greedy_log_det: best.greedy_log_det,
+                ..d
+            };
+        }
+    }
+    best.start_log_dets = lds;
+    Ok(best)
+}
+
+/// Start 0: the greedy design over all candidates, improved by exchanges over all.
+fn greedy_exchange(
+    rows: &CandidateRows,
+    options: &ExchangeOptions,
+    sep: Option<&Separation>,
+) -> Result<Design, Error> {
     let g = greedy(rows, options.poses, sep)?;
     let greedy_ld = log_det(&rows.information(&g)).unwrap_or(f64::NEG_INFINITY);
     let (indices, exchanges) = exchange(rows, &g, sep, options.max_exchanges)?;
     let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
-    lds.push(ld);
-    let mut best = Some(Design {
+    Ok(Design {
         indices,
         log_det: ld,
         exchanges,
         start: 0,
         start_log_dets: Vec::new(),
         greedy_log_det: greedy_ld,
-    });
-    // Random starts. For a large candidate set they are exchanged on a pool of [`POOL`]
-    // candidates spread evenly over it (cheap passes), and only the best of them is then
-    // polished by exchanges over all candidates.
+    })
+}
+
+/// Starts 1 … `starts − 1`: random designs improved by exchanges; `log det M` reached from each,
+/// and the best of them polished (its `greedy_log_det` is left NaN for the caller to fill).
+///
+/// For a large candidate set they are exchanged on a pool of [`POOL`] candidates spread evenly
+/// over it (cheap passes), and only the best of them is then polished by exchanges over all
+/// candidates.
+fn random_starts(
+    rows: &CandidateRows,
+    options: &ExchangeOptions,
+    sep: Option<&Separation>,
+) -> Result<(Vec<f64>, Option<Design>), Error> {
     let pool: Option<Vec<usize>> =
         (rows.len() > POOL + POOL / 2).then(|| (0..POOL).map(|i| i * rows.len() / POOL).collect());
     let pooled = pool
@@ -494,6 +534,7 @@ pub fn d_optimal(
         Some((r, s)) => (r, s.as_ref()),
         None => (rows, sep),
     };
+    let mut lds = Vec::with_capacity(options.starts.saturating_sub(1));
     let mut best_random: Option<(f64, Vec<usize>, usize, usize)> = None;
     for s in 1..options.starts.max(1) {
         let start = random_start(r0, options.poses, options.seed, 1000 + s as u64, s0)?;
@@ -504,27 +545,24 @@ pub fn d_optimal(
             best_random = Some((ld, d, made, s));
         }
     }
-    if let Some((_, d, made, s)) = best_random {
-        let (indices, more) = match &pool {
-            Some(idx) => {
-                let full: Vec<usize> = d.iter().map(|&i| idx[i]).collect();
-                exchange(rows, &full, sep, options.max_exchanges)?
-            }
-            None => (d, 0),
-        };
-        let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
-        if best.as_ref().is_none_or(|b| ld > b.log_det) {
-            best = Some(Design {
-                indices,
-                log_det: ld,
-                exchanges: made + more,
-                start: s,
-                start_log_dets: Vec::new(),
-                greedy_log_det: greedy_ld,
-            });
+    let Some((_, d, made, s)) = best_random else {
+        return Ok((lds, None));
+    };
+    let (indices, more) = match &pool {
+        Some(idx) => {
+            let full: Vec<usize> = d.iter().map(|&i| idx[i]).collect();
+            exchange(rows, &full, sep, options.max_exchanges)?
         }
-    }
-    let mut d = best.expect("the greedy start");
-    d.start_log_dets = lds;
-    Ok(d)
+        None => (d, 0),
+    };
+    let ld = log_det(&rows.information(&indices)).unwrap_or(f64::NEG_INFINITY);
+    let design = Design {
+        indices,
+        log_det: ld,
+        exchanges: made + more,
+        start: s,
+        start_log_dets: Vec::new(),
+        greedy_log_det: f64::NAN,
+    };
+    Ok((lds, Some(design)))
 }
