@@ -1,21 +1,21 @@
 //! `simulate`, `calibrate`, `validate`, `export`, and the output helpers `demo` shares.
 
-use super::console::{say, tell};
+use super::console::{self, say, tell};
 use super::progress::{show_iteration, Progress};
 use super::{
     CalibrateArgs, CliError, ExportArgs, SimulateArgs, SolverArgs, UnitArgs, ValidateArgs,
 };
-use crate::atomic::StagingDir;
-use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
-use crate::data::{LimitWarning, MeasurementSet};
-use crate::export_urdf::write_urdf;
-use crate::identify::IdentifyOptions;
-use crate::model_io::CalibratedModel;
-use crate::named::values_for;
-use crate::output::Overwrite;
+use crate::io::atomic::StagingDir;
+use crate::io::data::{LimitWarning, MeasurementSet};
+use crate::io::named::values_for;
+use crate::io::output::Overwrite;
 use crate::report::{write_html, ReportContext};
-use crate::simulate::{GroundTruth, Simulation, Simulator};
-use crate::validate::{compare, ErrorStats};
+use crate::solve::identify::IdentifyOptions;
+use crate::workflow::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
+use crate::workflow::export_urdf::write_urdf;
+use crate::workflow::model_io::CalibratedModel;
+use crate::workflow::simulate::{GroundTruth, Simulation, Simulator};
+use crate::workflow::validate::{compare, ErrorStats};
 use crate::Error;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -24,26 +24,20 @@ use ta40_model::{DescriptionKind, ErrorModel, Measurement};
 /// A nominal-model RMS position error above this (m) suggests tracker-frame data.
 const SUSPECT_FRAME_RMS: f64 = 0.05;
 
-/// At most this many joint-limit warnings are printed per file.
-const MAX_WARNINGS: usize = 10;
-
 /// Refuses an output folder that is a file or already has something in it (a missing folder is
 /// fine: [`StagingDir`] makes it once everything is written).
 pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
-    Ok(crate::atomic::check_out_dir(dir)?)
+    Ok(crate::io::atomic::check_out_dir(dir)?)
 }
 
-/// Prints joint-limit warnings of a loaded file on stderr.
-fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
-    for w in warnings.iter().take(MAX_WARNINGS) {
-        tell!("warning: {}: {w}", path.display());
+/// Prints the joint-limit warnings of a loaded file on stderr as one line (`total`: all of them,
+/// of which `warnings` are the first), unless `--quiet`.
+fn warn_limits(path: &Path, warnings: &[LimitWarning], total: usize) {
+    if console::quiet() {
+        return;
     }
-    if warnings.len() > MAX_WARNINGS {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            warnings.len() - MAX_WARNINGS
-        );
+    if let Some(s) = crate::data::summarise_limits(warnings, total) {
+        tell!("warning: {}: {s}", path.display());
     }
 }
 
@@ -71,8 +65,8 @@ pub(super) fn read_set_lines<R: ErrorModel>(
     for w in &mut warnings {
         w.line = loaded.lines.get(w.sample).copied();
     }
-    if crate::plausibility::check_joints(&set, &loaded.lines).is_ok() {
-        warn_limits(path, &warnings);
+    if crate::solve::plausibility::check_joints(&set, &loaded.lines).is_ok() {
+        warn_limits(path, &warnings, warnings.len());
     }
     Ok((set, loaded.lines))
 }
@@ -144,7 +138,7 @@ pub(super) fn stats_table(rows: &[(&str, &ErrorStats)]) -> String {
         "{:<14} {:>6}  {:>27}  {:>27}",
         "set", "poses", "position µm rms/mean/max", "orientation µrad rms/mean/max"
     );
-    let cells = |s: &crate::validate::Stat| {
+    let cells = |s: &crate::workflow::validate::Stat| {
         format!(
             "{:>8.1} {:>8.1} {:>9.1}",
             s.rms * 1e6,
@@ -261,10 +255,10 @@ pub(super) fn write_outputs<R: ErrorModel>(
         files.push(p);
     }
     let p = name("outliers.csv");
-    crate::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
+    crate::io::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
     files.push(p);
     let p = name("summary.txt");
-    crate::output::write_with(&dir.join(&p), never, |w| {
+    crate::io::output::write_with(&dir.join(&p), never, |w| {
         std::io::Write::write_all(w, c.summary_table().as_bytes())
     })?;
     files.push(p);
@@ -408,23 +402,16 @@ fn streams(a: &CalibrateArgs) -> bool {
 fn open_source<R: ErrorModel>(
     path: &Path,
     units: &UnitArgs,
-) -> Result<crate::data::CsvSource<R>, CliError> {
+) -> Result<crate::io::data::CsvSource<R>, CliError> {
     let (m, r) = units.factors();
-    let src = crate::data::CsvSource::<R>::open(path, m, r)?;
-    if crate::data::Samples::is_empty(&src) {
+    let src = crate::io::data::CsvSource::<R>::open(path, m, r)?;
+    if crate::io::data::Samples::is_empty(&src) {
         return Err(CliError::Input(format!(
             "{}: no measurements: the file has no data rows after its header",
             path.display()
         )));
     }
-    warn_limits(path, &src.warnings);
-    if src.warning_count > src.warnings.len() {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            src.warning_count - src.warnings.len()
-        );
-    }
+    warn_limits(path, &src.warnings, src.warning_count);
     Ok(src)
 }
 
@@ -434,7 +421,7 @@ fn calibrate_streamed<R: ErrorModel>(
     identify: IdentifyOptions,
     progress: Progress,
 ) -> Result<(), CliError> {
-    use crate::data::Samples;
+    use crate::io::data::Samples;
     let data = open_source::<R>(&a.data, &a.units)?;
     let holdout = a
         .holdout
@@ -444,10 +431,18 @@ fn calibrate_streamed<R: ErrorModel>(
     let (kind, truth) = kind_and_truth::<R>(a, data.kind())?;
     if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
+            crate::solve::plausibility::check_before_registration(h, &[])
+                .map_err(|e| in_file(p, e))?;
         }
     }
     let (campaign, params) = a.setup.build()?;
+    if a.setup.selection()?.is_some() {
+        return Err(CliError::Usage(
+            "--params auto cross-validates in memory: not with streamed data (--stream or a \
+             file above --stream-above); choose --params all|joint-offsets|angular"
+                .into(),
+        ));
+    }
     let options = CalibrationOptions {
         identify: IdentifyOptions { kind, ..identify },
         register: a.register,
@@ -458,7 +453,7 @@ fn calibrate_streamed<R: ErrorModel>(
         ..CalibrationOptions::default()
     };
     let pb = progress.iterations(options.identify.max_iterations);
-    let c = crate::calibrate::calibrate_source(
+    let c = crate::workflow::calibrate::calibrate_source(
         &data,
         holdout.as_ref().map(|h| h as &dyn Samples<R>),
         &options,
@@ -519,7 +514,7 @@ pub(super) fn calibrate<R: ErrorModel>(
     if !a.no_plausibility && campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &holdout_lines)
+            crate::solve::plausibility::check_before_registration(h, &holdout_lines)
                 .map_err(|e| in_file(p, e))?;
         }
     }
@@ -533,13 +528,25 @@ pub(super) fn calibrate<R: ErrorModel>(
         campaign,
         params,
     };
-    let c =
-        calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
-            |e| match e {
-                CliError::Calib(e) => in_file(&a.data, e),
-                e => e,
-            },
-        )?;
+    let (c, selection) = match a.setup.selection()? {
+        Some(sel) => crate::model_selection::calibrate_selected(
+            &data,
+            holdout.as_ref(),
+            &options,
+            &sel,
+            &mut |_| {},
+        )
+        .map_err(|e| in_file(&a.data, e))?,
+        None => (
+            calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(|e| {
+                match e {
+                    CliError::Calib(e) => in_file(&a.data, e),
+                    e => e,
+                }
+            })?,
+            None,
+        ),
+    };
     let mut facts = vec![("data".to_string(), a.data.display().to_string())];
     if let Some(h) = &a.holdout {
         facts.push(("held-out data".into(), h.display().to_string()));
@@ -556,6 +563,24 @@ pub(super) fn calibrate<R: ErrorModel>(
 
     // The files are safe: now the summary.
     super::console::out(format_args!("{}", c.summary_table()));
+    if let (Some(h), Some(cmp)) = (&holdout, &c.holdout) {
+        say!(
+            "{}",
+            crate::extrapolation::strata(&data, h, &cmp.after.residuals)
+        );
+    }
+    if let Some(s) = &selection {
+        super::console::out(format_args!("{}", s.table()));
+        let measured = c.holdout.as_ref().map(|h| h.after.stats.position.rms);
+        say!("{}", s.prediction_line(measured));
+        let sigma = options.identify.weights.position;
+        say!(
+            "variance components per position coordinate: instrument σ {:.1} µm (declared), \
+             unmodelled floor {:.1} µm",
+            sigma * 1e6,
+            s.floor(sigma) * 1e6
+        );
+    }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(
@@ -579,7 +604,7 @@ pub(super) fn calibrate<R: ErrorModel>(
 }
 
 /// A model with a run-time setup used on data its campaign gives no kind for.
-fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
+fn no_setup(setup: &crate::workflow::campaign::SetupRecord) -> CliError {
     CliError::Input(format!(
         "the model was calibrated with {} but the data holds no readings of that kind",
         setup.kind
@@ -602,7 +627,7 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         say!(
             "{}: {} model with {} generalized terms on {} ({} poses)",
             R::NAME,
-            crate::kind::kind_name(model.kind),
+            crate::io::kind::kind_name(model.kind),
             model.generalized.as_ref().map_or(0, |g| g.terms.len()),
             a.data.display(),
             set.len()
@@ -620,14 +645,14 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
             let [before, after] = kinds;
             let (before, after) = (before??, after??);
             let zero = <R::Errors as ta40_model::FixedVector>::zeros();
-            let b = crate::validate::compare_kind(
+            let b = crate::workflow::validate::compare_kind(
                 &set,
                 before.as_kind::<R>(),
                 (&zero, &[]),
                 (&zero, &[]),
                 true,
             )?;
-            let mut c = crate::validate::compare_kind(
+            let mut c = crate::workflow::validate::compare_kind(
                 &set,
                 after.as_kind::<R>(),
                 (&eps, &[]),
@@ -644,11 +669,11 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
     say!(
         "{}: {} model ({} parameters) on {} ({} poses, {})",
         R::NAME,
-        crate::kind::kind_name(model.kind),
+        crate::io::kind::kind_name(model.kind),
         model.parameters.len(),
         a.data.display(),
         set.len(),
-        crate::kind::kind_name(kind)
+        crate::io::kind::kind_name(kind)
     );
     super::console::out(format_args!(
         "{}",

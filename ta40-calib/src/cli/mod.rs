@@ -24,7 +24,7 @@
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
 //! must be new or empty. Outputs are all or nothing: files are written under temporary names
-//! beside their targets and renamed into place when complete ([`crate::atomic`]); a failure
+//! beside their targets and renamed into place when complete ([`crate::io::atomic`]); a failure
 //! removes everything the command wrote. Results are printed only after the files are safe.
 //! Errors print `error: …` (one line, echoed input capped) on standard error and exit with
 //! status 1; command-line usage errors: status 2; a closed standard output (`| head -1`) is
@@ -47,8 +47,8 @@ pub mod sim_setup;
 pub use generalized::{ElasticArgs, ModelArgs, ModelKind};
 pub use progress::Progress;
 
-use crate::identify::Method;
-use crate::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
+use crate::solve::identify::Method;
+use crate::workflow::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, TrueErrors};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 use std::path::PathBuf;
@@ -65,7 +65,8 @@ use ta40_model::{ErrorModel, Measurement};
     propagate_version = true
 )]
 pub struct Cli {
-    /// No progress bars (results, warnings and errors are still printed).
+    /// No progress bars and no joint-limit warnings (results, other warnings and errors are
+    /// still printed).
     #[arg(long, short, global = true)]
     pub quiet: bool,
     /// The command to run.
@@ -211,7 +212,7 @@ pub struct SolverArgs {
     pub loss: LossArg,
     /// Poses whose RMS standardised residual exceeds this many robust σ are flagged as outliers
     /// (listed in the summary, the report and outliers.csv)
-    #[arg(long, default_value_t = crate::robust::DEFAULT_THRESHOLD, value_name = "SIGMAS")]
+    #[arg(long, default_value_t = crate::solve::robust::DEFAULT_THRESHOLD, value_name = "SIGMAS")]
     pub outlier_threshold: f64,
     /// Identify again without the flagged poses (the result is that second fit)
     #[arg(long)]
@@ -232,12 +233,12 @@ pub enum LossArg {
 /// Cauchy's c for 95 % efficiency on Gaussian data.
 pub const CAUCHY_C: f64 = 2.385;
 
-impl From<LossArg> for crate::robust::RobustLoss {
+impl From<LossArg> for crate::solve::robust::RobustLoss {
     fn from(l: LossArg) -> Self {
         match l {
-            LossArg::L2 => crate::robust::RobustLoss::None,
-            LossArg::Huber => crate::robust::DEFAULT_LOSS,
-            LossArg::Cauchy => crate::robust::RobustLoss::Cauchy { c: CAUCHY_C },
+            LossArg::L2 => crate::solve::robust::RobustLoss::None,
+            LossArg::Huber => crate::solve::robust::DEFAULT_LOSS,
+            LossArg::Cauchy => crate::solve::robust::RobustLoss::Cauchy { c: CAUCHY_C },
         }
     }
 }
@@ -366,7 +367,8 @@ pub struct SimulateArgs {
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header q1..qn or the joint names of the description in any order,
+    /// then x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)
@@ -421,9 +423,19 @@ pub struct SetupArgs {
     /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
-    /// The unknowns: all independent errors, the joints' zero offsets only, or the angular errors only
-    #[arg(long, default_value = "all", value_name = "all|joint-offsets|angular")]
+    /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors
+    /// only, or `auto`: the candidate (joint offsets ⊂ DH lengths and angles ⊂ all [⊂ all with
+    /// the --tolerance prior]) with the best cross-validated error over postures
+    #[arg(
+        long,
+        default_value = "all",
+        value_name = "all|joint-offsets|angular|auto"
+    )]
     pub params: String,
+    /// With --params auto: manufacturing tolerance LENGTH,ANGLE (m, rad), the σ of a prior on
+    /// every geometric error, offered as one more candidate
+    #[arg(long, value_name = "LENGTH,ANGLE")]
+    pub tolerance: Option<String>,
     /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
     #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub fixed: Vec<String>,
@@ -441,12 +453,23 @@ impl SetupArgs {
     /// The campaign and the parametrisation asked for.
     pub fn build(
         &self,
-    ) -> Result<(crate::campaign::Campaign, crate::param::ParamSpec), crate::Error> {
-        use crate::campaign::Campaign;
-        use crate::param::{ParamSet, ParamSpec};
+    ) -> Result<
+        (
+            crate::workflow::campaign::Campaign,
+            crate::model::param::ParamSpec,
+        ),
+        crate::Error,
+    > {
+        use crate::model::param::{ParamSet, ParamSpec};
+        use crate::workflow::campaign::Campaign;
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
+        let set = match self.params.trim() {
+            // The selection replaces it ([`SetupArgs::selection`]).
+            "auto" => ParamSet::All,
+            other => ParamSet::parse(other)?,
+        };
         let spec = ParamSpec {
-            set: ParamSet::parse(&self.params)?,
+            set,
             fixed: self
                 .fixed
                 .iter()
@@ -459,6 +482,27 @@ impl SetupArgs {
                 .collect::<Result<_, _>>()?,
         };
         Ok((campaign, spec))
+    }
+}
+
+impl SetupArgs {
+    /// `--params auto` (with `--tolerance`): the selection's options; `None` otherwise.
+    pub fn selection(
+        &self,
+    ) -> Result<Option<crate::model_selection::SelectionOptions>, crate::Error> {
+        let tolerance = self
+            .tolerance
+            .as_deref()
+            .map(crate::model_selection::parse_tolerance)
+            .transpose()?;
+        match (self.params.trim() == "auto", tolerance) {
+            (true, tolerance) => Ok(Some(crate::model_selection::SelectionOptions { tolerance })),
+            (false, Some(_)) => Err(crate::Error::invalid(
+                "--tolerance",
+                "is a candidate of --params auto; with a fixed parametrisation give --prior",
+            )),
+            (false, None) => Ok(None),
+        }
     }
 }
 
@@ -566,7 +610,7 @@ where
             }
         },
         Err(e) => {
-            console::tell!("error: {}", crate::message::one_line(&e.to_string()));
+            console::tell!("error: {}", crate::io::message::one_line(&e.to_string()));
             ExitCode::FAILURE
         }
     }
@@ -575,6 +619,7 @@ where
 /// Runs a parsed command line for robot `R` (output on stdout, progress and warnings on stderr).
 pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
     let progress = Progress::new(cli.quiet);
+    console::set_quiet(cli.quiet);
     match &cli.command {
         Command::Demo(a) => demo::demo::<R>(a, progress).map(|_| ()),
         Command::Simulate(a) => commands::simulate::<R>(a, progress),
