@@ -2,20 +2,22 @@
 //! the report and the calibrated YAML and URDF.
 
 use super::commands::{
-    calibrate_with_progress, check_out_dir, identify_options, in_file, print_files, read_set_lines,
-    relabel, truth_for, warn_limits, write_outputs,
+    calibrate_with_progress, check_out_dir, identify_options, in_file, open_source, print_files,
+    read_set_lines, relabel, truth_for, write_outputs,
 };
 use super::console::{say, tell};
 use super::progress::{show_iteration, Progress};
 use super::{CliError, ModelArgs, SolverArgs, UnitArgs};
-use crate::atomic::StagingDir;
-use crate::calibrate::{Calibration, CalibrationOptions};
-use crate::data::MeasurementSet;
-use crate::identify::IdentifyOptions;
+use crate::io::atomic::StagingDir;
+use crate::io::data::MeasurementSet;
+use crate::model::param::LinearSpec;
 use crate::report::ReportContext;
-use crate::simulate::GroundTruth;
+use crate::solve::identify::IdentifyOptions;
+use crate::workflow::calibrate::{Calibration, CalibrationOptions};
+use crate::workflow::model_selection::{Selection, SelectionOptions};
+use crate::workflow::simulate::GroundTruth;
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use ta40_model::{DescriptionKind, ErrorModel, Measurement};
 
 /// A nominal-model RMS position error above this (m) suggests tracker-frame data.
@@ -24,7 +26,8 @@ const SUSPECT_FRAME_RMS: f64 = 0.05;
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header q1..qn or the joint names of the description in any order,
+    /// then x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)
@@ -79,9 +82,19 @@ pub struct SetupArgs {
     /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
-    /// The unknowns: all independent errors, the joints' zero offsets only, or the angular errors only
-    #[arg(long, default_value = "all", value_name = "all|joint-offsets|angular")]
+    /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors
+    /// only, or `auto`: the candidate (joint offsets ⊂ DH lengths and angles ⊂ all [⊂ all with
+    /// the --tolerance prior]) with the best cross-validated error over postures
+    #[arg(
+        long,
+        default_value = "all",
+        value_name = "all|joint-offsets|angular|auto"
+    )]
     pub params: String,
+    /// With --params auto: manufacturing tolerance LENGTH,ANGLE (m, rad), the σ of a prior on
+    /// every geometric error, offered as one more candidate
+    #[arg(long, value_name = "LENGTH,ANGLE")]
+    pub tolerance: Option<String>,
     /// Hold an unknown at a known value, NAME=VALUE in m or rad (repeatable; e.g. ey3=0.0002)
     #[arg(long = "fix", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub fixed: Vec<String>,
@@ -97,26 +110,46 @@ pub struct SetupArgs {
 
 impl SetupArgs {
     /// The campaign and the parametrisation asked for.
-    pub fn build(
-        &self,
-    ) -> Result<(crate::campaign::Campaign, crate::param::LinearSpec), crate::Error> {
-        use crate::campaign::Campaign;
-        use crate::param::{LinearSpec as ParamSpec, ParamSet};
+    pub fn build(&self) -> Result<(crate::workflow::campaign::Campaign, LinearSpec), crate::Error> {
+        use crate::model::param::ParamSet;
+        use crate::workflow::campaign::Campaign;
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
-        let spec = ParamSpec {
-            set: ParamSet::parse(&self.params)?,
+        let set = match self.params.trim() {
+            // The selection replaces it ([`SetupArgs::selection`]).
+            "auto" => ParamSet::All,
+            other => ParamSet::parse(other)?,
+        };
+        let spec = LinearSpec {
+            set,
             fixed: self
                 .fixed
                 .iter()
-                .map(|f| ParamSpec::parse_fixed(f))
+                .map(|f| LinearSpec::parse_fixed(f))
                 .collect::<Result<_, _>>()?,
             priors: self
                 .priors
                 .iter()
-                .map(|f| ParamSpec::parse_prior(f))
+                .map(|f| LinearSpec::parse_prior(f))
                 .collect::<Result<_, _>>()?,
         };
         Ok((campaign, spec))
+    }
+
+    /// `--params auto` (with `--tolerance`): the selection's options; `None` otherwise.
+    pub fn selection(&self) -> Result<Option<SelectionOptions>, crate::Error> {
+        let tolerance = self
+            .tolerance
+            .as_deref()
+            .map(crate::workflow::model_selection::parse_tolerance)
+            .transpose()?;
+        match (self.params.trim() == "auto", tolerance) {
+            (true, tolerance) => Ok(Some(SelectionOptions { tolerance })),
+            (false, Some(_)) => Err(crate::Error::invalid(
+                "--tolerance",
+                "is a candidate of --params auto; with a fixed parametrisation give --prior",
+            )),
+            (false, None) => Ok(None),
+        }
     }
 }
 
@@ -149,30 +182,6 @@ fn streams(a: &CalibrateArgs) -> bool {
             .unwrap_or(false)
 }
 
-/// Opens a CSV for streaming (warnings on stderr); no data rows is an error.
-fn open_source<R: ErrorModel>(
-    path: &Path,
-    units: &UnitArgs,
-) -> Result<crate::data::CsvSource<R>, CliError> {
-    let (m, r) = units.factors();
-    let src = crate::data::CsvSource::<R>::open(path, m, r)?;
-    if crate::data::Samples::is_empty(&src) {
-        return Err(CliError::Input(format!(
-            "{}: no measurements: the file has no data rows after its header",
-            path.display()
-        )));
-    }
-    warn_limits(path, &src.warnings);
-    if src.warning_count > src.warnings.len() {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            src.warning_count - src.warnings.len()
-        );
-    }
-    Ok(src)
-}
-
 /// The calibration options of `calibrate` for data of kind `data_kind`, and the true `ε*` of
 /// `--truth`.
 fn calibration_options<R: ErrorModel>(
@@ -181,6 +190,13 @@ fn calibration_options<R: ErrorModel>(
 ) -> Result<(CalibrationOptions, Option<Vec<f64>>), CliError> {
     let (kind, truth) = kind_and_truth::<R>(a, data_kind)?;
     let (campaign, linear) = a.setup.build()?;
+    if a.setup.params.trim() == "auto" && a.model.model == super::ModelKind::Generalized {
+        return Err(CliError::Usage(
+            "--params auto chooses among geometric parametrisations: not with --model \
+             generalized"
+                .into(),
+        ));
+    }
     let options = CalibrationOptions {
         identify: IdentifyOptions {
             kind,
@@ -229,7 +245,7 @@ fn calibrate_streamed<R: ErrorModel>(
     a: &CalibrateArgs,
     progress: Progress,
 ) -> Result<(), CliError> {
-    use crate::data::Samples;
+    use crate::io::data::Samples;
     if a.model.folds > 0 {
         return Err(CliError::Usage(
             "--folds cross-validates on data in memory; not with --stream".into(),
@@ -243,12 +259,20 @@ fn calibrate_streamed<R: ErrorModel>(
         .transpose()?;
     if !a.no_plausibility && a.setup.targets.is_empty() && a.setup.campaign.is_none() {
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &[]).map_err(|e| in_file(p, e))?;
+            crate::solve::plausibility::check_before_registration(h, &[])
+                .map_err(|e| in_file(p, e))?;
         }
+    }
+    if a.setup.selection()?.is_some() {
+        return Err(CliError::Usage(
+            "--params auto cross-validates in memory: not with streamed data (--stream or a \
+             file above --stream-above); choose --params all|joint-offsets|angular"
+                .into(),
+        ));
     }
     let (options, truth) = calibration_options::<R>(a, data.kind())?;
     let pb = progress.iterations(options.identify.max_iterations);
-    let c = crate::calibrate::calibrate_source(
+    let c = crate::workflow::calibrate::calibrate_source(
         &data,
         holdout.as_ref().map(|h| h as &dyn Samples<R>),
         &options,
@@ -260,6 +284,9 @@ fn calibrate_streamed<R: ErrorModel>(
     let data_fact = format!("{} (streamed, {} poses)", a.data.display(), data.len());
     let ctx = report_context(a, data_fact, truth);
     let (dir, files) = publish(a, &c, &ctx, "")?;
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     say!(
         "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
         a.data.display(),
@@ -278,7 +305,7 @@ fn cross_validation<R: ErrorModel>(
     options: &CalibrationOptions,
     progress: Progress,
 ) -> Result<String, CliError> {
-    let crate::prepare::ParamSpec::Generalized(spec) = &options.params else {
+    let crate::workflow::prepare::ParamSpec::Generalized(spec) = &options.params else {
         return Ok(String::new());
     };
     if a.model.folds == 0 {
@@ -288,7 +315,7 @@ fn cross_validation<R: ErrorModel>(
         Some(r) => r.to_world(data),
         None => data.clone(),
     };
-    let fit = crate::generalized::FitOptions {
+    let fit = crate::workflow::generalized::FitOptions {
         identify: options.identify.clone(),
         families: spec.families.clone(),
         select: spec.select,
@@ -297,7 +324,7 @@ fn cross_validation<R: ErrorModel>(
         "{}-fold cross-validation of the selection",
         a.model.folds
     ));
-    let cv = crate::generalized::cross_validate(&world, &fit, a.model.folds, 1);
+    let cv = crate::workflow::generalized::cross_validate(&world, &fit, a.model.folds, 1);
     pb.finish_and_clear();
     let cv = cv?;
     Ok(format!(
@@ -335,23 +362,69 @@ pub(super) fn calibrate<R: ErrorModel>(
     if !a.no_plausibility && options.campaign.is_empty() {
         // The held-out set is checked here (the calibration checks the identification set).
         if let (Some(h), Some(p)) = (&holdout, &a.holdout) {
-            crate::plausibility::check_before_registration(h, &options.holdout_lines)
+            crate::solve::plausibility::check_before_registration(h, &options.holdout_lines)
                 .map_err(|e| in_file(p, e))?;
         }
     }
-    let c =
-        calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(
-            |e| match e {
-                CliError::Calib(e) => in_file(&a.data, e),
-                e => e,
-            },
-        )?;
+    let (c, selection) = match a.setup.selection()? {
+        Some(sel) => crate::workflow::model_selection::calibrate_selected(
+            &data,
+            holdout.as_ref(),
+            &options,
+            &sel,
+            &mut |_| {},
+        )
+        .map_err(|e| in_file(&a.data, e))?,
+        None => (
+            calibrate_with_progress(&data, holdout.as_ref(), &options, progress).map_err(|e| {
+                match e {
+                    CliError::Calib(e) => in_file(&a.data, e),
+                    e => e,
+                }
+            })?,
+            None,
+        ),
+    };
     let notes = cross_validation(a, &c, &data, &options, progress)?;
     let ctx = report_context(a, a.data.display().to_string(), truth);
     let (dir, files) = publish(a, &c, &ctx, &notes)?;
+    extrapolation_and_selection(&c, &data, holdout.as_ref(), selection.as_ref(), &options);
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     hints(a, &c, &data, &options);
     print_files(&dir, &files);
     Ok(())
+}
+
+/// After the summary: the held-out strata by the identification range
+/// ([`crate::workflow::extrapolation`]) and, with `--params auto`, the selection's table, its
+/// predicted held-out error and the variance components.
+fn extrapolation_and_selection<R: ErrorModel>(
+    c: &Calibration<R>,
+    data: &MeasurementSet<R>,
+    holdout: Option<&MeasurementSet<R>>,
+    selection: Option<&Selection>,
+    options: &CalibrationOptions,
+) {
+    if let (Some(h), Some(cmp)) = (holdout, &c.holdout) {
+        say!(
+            "{}",
+            crate::workflow::extrapolation::strata(data, h, &cmp.after.residuals)
+        );
+    }
+    if let Some(s) = selection {
+        super::console::out(format_args!("{}", s.table()));
+        let measured = c.holdout.as_ref().map(|h| h.after.stats.position.rms);
+        say!("{}", s.prediction_line(measured));
+        let sigma = options.identify.weights.position;
+        say!(
+            "variance components per position coordinate: instrument σ {:.1} µm (declared), \
+             unmodelled floor {:.1} µm",
+            sigma * 1e6,
+            s.floor(sigma) * 1e6
+        );
+    }
 }
 
 /// What the data suggests after a calibration: a load-dependent model, a tracker frame.
@@ -362,7 +435,10 @@ fn hints<R: ErrorModel>(
     options: &CalibrationOptions,
 ) {
     let s0 = c.identification.sigma0;
-    let geometric = matches!(options.params, crate::prepare::ParamSpec::Linear(_));
+    let geometric = matches!(
+        options.params,
+        crate::workflow::prepare::ParamSpec::Linear(_)
+    );
     if geometric && s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(
             "hint: σ̂ = {s0:.1} on data with a load column: configuration- or load-dependent \

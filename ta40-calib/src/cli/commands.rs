@@ -1,43 +1,37 @@
 //! What the subcommands share: reading data and models, identification options, writing and
 //! listing the outputs, tables.
 
-use super::console::{say, tell};
+use super::console::{self, say, tell};
 use super::progress::{show_iteration, Progress};
 use super::{CliError, SolverArgs, UnitArgs};
-use crate::atomic::StagingDir;
-use crate::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
-use crate::data::{LimitWarning, MeasurementSet};
-use crate::export_urdf::write_urdf;
-use crate::identify::IdentifyOptions;
-use crate::model_io::CalibratedModel;
-use crate::named::values_for;
-use crate::output::Overwrite;
+use crate::io::atomic::StagingDir;
+use crate::io::data::{LimitWarning, MeasurementSet};
+use crate::io::named::values_for;
+use crate::io::output::Overwrite;
 use crate::report::{write_html, ReportContext};
-use crate::simulate::{GroundTruth, Simulation, Simulator};
+use crate::solve::identify::IdentifyOptions;
+use crate::workflow::calibrate::{calibrate as run_calibration, Calibration, CalibrationOptions};
+use crate::workflow::export_urdf::write_urdf;
+use crate::workflow::model_io::CalibratedModel;
+use crate::workflow::simulate::{GroundTruth, Simulation, Simulator};
 use crate::Error;
 use std::path::{Path, PathBuf};
 use ta40_model::{ErrorModel, Measurement};
 
-/// At most this many joint-limit warnings are printed per file.
-const MAX_WARNINGS: usize = 10;
-
 /// Refuses an output folder that is a file or already has something in it (a missing folder is
 /// fine: [`StagingDir`] makes it once everything is written).
 pub(super) fn check_out_dir(dir: &Path) -> Result<(), CliError> {
-    Ok(crate::atomic::check_out_dir(dir)?)
+    Ok(crate::io::atomic::check_out_dir(dir)?)
 }
 
-/// Prints joint-limit warnings of a loaded file on stderr.
-pub(super) fn warn_limits(path: &Path, warnings: &[LimitWarning]) {
-    for w in warnings.iter().take(MAX_WARNINGS) {
-        tell!("warning: {}: {w}", path.display());
+/// Prints the joint-limit warnings of a loaded file on stderr as one line (`total`: all of them,
+/// of which `warnings` are the first), unless `--quiet`.
+pub(super) fn warn_limits(path: &Path, warnings: &[LimitWarning], total: usize) {
+    if console::quiet() {
+        return;
     }
-    if warnings.len() > MAX_WARNINGS {
-        tell!(
-            "warning: {}: {} more joint values outside their limits",
-            path.display(),
-            warnings.len() - MAX_WARNINGS
-        );
+    if let Some(s) = crate::io::data::summarise_limits(warnings, total) {
+        tell!("warning: {}: {s}", path.display());
     }
 }
 
@@ -65,10 +59,27 @@ pub(super) fn read_set_lines<R: ErrorModel>(
     for w in &mut warnings {
         w.line = loaded.lines.get(w.sample).copied();
     }
-    if crate::plausibility::check_joints(&set, &loaded.lines).is_ok() {
-        warn_limits(path, &warnings);
+    if crate::solve::plausibility::check_joints(&set, &loaded.lines).is_ok() {
+        warn_limits(path, &warnings, warnings.len());
     }
     Ok((set, loaded.lines))
+}
+
+/// Opens a CSV for streaming (warnings on stderr); no data rows is an error.
+pub(super) fn open_source<R: ErrorModel>(
+    path: &Path,
+    units: &UnitArgs,
+) -> Result<crate::io::data::CsvSource<R>, CliError> {
+    let (m, r) = units.factors();
+    let src = crate::io::data::CsvSource::<R>::open(path, m, r)?;
+    if crate::io::data::Samples::is_empty(&src) {
+        return Err(CliError::Input(format!(
+            "{}: no measurements: the file has no data rows after its header",
+            path.display()
+        )));
+    }
+    warn_limits(path, &src.warnings, src.warning_count);
+    Ok(src)
 }
 
 /// A plausibility error names the file.
@@ -130,7 +141,7 @@ pub(super) fn ratio(before: f64, after: f64) -> String {
     }
 }
 
-pub(super) use crate::calibrate::stats_table;
+pub(super) use crate::workflow::calibrate::stats_table;
 
 /// The identification options of the command line for a measurement kind.
 pub(super) fn identify_options(
@@ -210,10 +221,10 @@ pub(super) fn write_outputs<R: ErrorModel>(
         files.push(p);
     }
     let p = name("outliers.csv");
-    crate::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
+    crate::io::output::write_with(&dir.join(&p), never, |w| c.outliers.write_to(w))?;
     files.push(p);
     let p = name("summary.txt");
-    crate::output::write_with(&dir.join(&p), never, |w| {
+    crate::io::output::write_with(&dir.join(&p), never, |w| {
         std::io::Write::write_all(w, c.summary_table().as_bytes())?;
         std::io::Write::write_all(w, notes.as_bytes())
     })?;

@@ -13,9 +13,9 @@
 
 use super::console::{say, tell};
 use super::CliError;
-use crate::data::tokenizer::{csv_lines, parse_number};
-use crate::message::echo;
-use crate::output::{self, Overwrite};
+use crate::io::data::tokenizer::{csv_lines, parse_number};
+use crate::io::message::echo;
+use crate::io::output::{self, Overwrite};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -48,7 +48,7 @@ pub struct CompensateArgs {
     pub force: bool,
     /// Payload the arm carries at the tool (kg): evaluates a model with generalized
     /// (load-dependent) terms under it
-    #[arg(long, value_name = "KG")]
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub payload: Option<f64>,
 }
 
@@ -72,7 +72,7 @@ pub struct Target {
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 
-/// Reads the targets with the measurements' tokenizer ([`crate::data::tokenizer`]): 1-based
+/// Reads the targets with the measurements' tokenizer ([`crate::io::data::tokenizer`]): 1-based
 /// lines counting every line, `#` comments and blank lines skipped; errors name the line.
 pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
     let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));
@@ -133,14 +133,14 @@ pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
                 format!("the quaternion has norm {:.9}, expected 1", q.norm()),
             ));
         }
-        if let Some(k) = (0..3).find(|&k| v[k].abs() > crate::data::MAX_ABS_VALUE) {
+        if let Some(k) = (0..3).find(|&k| v[k].abs() > crate::io::data::MAX_ABS_VALUE) {
             return Err(bad(
                 line,
                 format!(
                     "column `{}`: {:e} is outside ±{:e} m",
                     COLUMNS[k],
                     v[k],
-                    crate::data::MAX_ABS_VALUE
+                    crate::io::data::MAX_ABS_VALUE
                 ),
             ));
         }
@@ -191,20 +191,41 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     })?;
     let ik = CalibratedIk::<R>::new(&eps)
         .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
-    if let Some(p) = a.payload.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+    if let Some(p) = a
+        .payload
+        .filter(|p| !(p.is_finite() && (0.0..=crate::io::data::MAX_LOAD).contains(p)))
+    {
         return Err(CliError::Usage(format!(
-            "--payload: {p} is not a mass ≥ 0 kg"
+            "--payload: {p:.3e} is not a mass in [0, {:.0e}] kg",
+            crate::io::data::MAX_LOAD
         )));
     }
-    let load = a.payload.map(crate::data::Load::payload);
+    let load_terms = model
+        .generalized
+        .as_ref()
+        .is_some_and(crate::workflow::generalized::GeneralizedModel::depends_on_load);
+    match (a.payload, load_terms) {
+        (None, true) => tell!(
+            "warning: the model has load-dependent terms and no --payload was given: the \
+             commands are for no load at the tool (give --payload KG for the load carried)"
+        ),
+        (Some(p), false) => {
+            tell!("warning: --payload {p} kg has no effect: the model has no load-dependent terms")
+        }
+        (Some(p), true) => say!("payload: {p} kg at the tool"),
+        (None, false) => {}
+    }
+    let load = a.payload.map(crate::io::data::Load::payload);
     // A model with generalized terms: its errors at the commands and the load.
     let generalized = model
         .generalized
         .as_ref()
-        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .map(|g| crate::workflow::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
         .transpose()?;
     let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
-        Some(ev) => crate::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed),
+        Some(ev) => {
+            crate::workflow::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed)
+        }
         None => ik.solve(t, seed),
     };
     // The whole table first, then one atomic write: never a file cut mid-row.

@@ -5,11 +5,11 @@ use super::commands::{
     simulate_set, truth_for, write_outputs,
 };
 use super::{CliError, Progress, SimArgs, SolverArgs};
-use crate::atomic::StagingDir;
-use crate::calibrate::CalibrationOptions;
-use crate::output::Overwrite;
+use crate::io::atomic::StagingDir;
+use crate::io::output::Overwrite;
 use crate::report::ReportContext;
-use crate::simulate::{NoiseModel, Simulator, TrackerPlacement};
+use crate::workflow::calibrate::CalibrationOptions;
+use crate::workflow::simulate::{NoiseModel, Simulator, TrackerPlacement};
 use clap::Args;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -216,13 +216,13 @@ pub fn demo<R: ErrorModel>(a: &DemoArgs, progress: Progress) -> Result<DemoOutco
 fn checked_counts<R: ErrorModel>(
     a: &DemoArgs,
     kind: ta40_model::Measurement,
-) -> Result<(usize, crate::identify::IdentifyOptions), CliError> {
+) -> Result<(usize, crate::solve::identify::IdentifyOptions), CliError> {
     let poses = a.planned.unwrap_or(a.poses);
     if poses == 0 {
         return Err(CliError::Usage("--poses must be at least 1".into()));
     }
     let p = R::kept(kind).len();
-    if let Err(e) = crate::redundancy::check(kind, poses, poses * kind.rows(), p) {
+    if let Err(e) = crate::solve::redundancy::check(kind, poses, poses * kind.rows(), p) {
         let option = if a.planned.is_some() {
             "--planned"
         } else {
@@ -275,7 +275,10 @@ fn header<R: ErrorModel>(a: &DemoArgs, poses: usize, registered: bool) -> String
 }
 
 /// The largest `|estimate − truth|/σ` over the parameters.
-fn largest_deviation<R: ErrorModel>(id: &crate::identify::Identification<R>, truth: &[f64]) -> f64 {
+fn largest_deviation<R: ErrorModel>(
+    id: &crate::solve::identify::Identification<R>,
+    truth: &[f64],
+) -> f64 {
     id.estimate
         .iter()
         .zip(&id.sigma)
@@ -287,7 +290,7 @@ fn largest_deviation<R: ErrorModel>(id: &crate::identify::Identification<R>, tru
 /// The held-out line (if any) into `text`; the RMS position error before and after (of the
 /// identification set without a held-out set).
 fn holdout_lines<R: ErrorModel>(
-    c: &crate::calibrate::Calibration<R>,
+    c: &crate::workflow::calibrate::Calibration<R>,
     text: &mut String,
 ) -> (f64, f64) {
     match &c.holdout {

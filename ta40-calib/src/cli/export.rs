@@ -3,8 +3,8 @@
 use super::commands::read_model;
 use super::console::say;
 use super::CliError;
-use crate::export_urdf::write_urdf;
-use crate::output::Overwrite;
+use crate::io::output::Overwrite;
+use crate::workflow::export_urdf::write_urdf;
 use clap::Args;
 use std::path::PathBuf;
 use ta40_model::ErrorModel;

@@ -1,14 +1,14 @@
 //! The command-line options of the generalized (configuration- and load-dependent) errors:
 //! `simulate --elastic --payload 0,50,100` and `calibrate --model generalized --basis …` (the
-//! calibration itself is the common one, [`crate::calibrate`], with
-//! [`crate::prepare::GeneralizedSpec`]).
+//! calibration itself is the common one, [`crate::workflow::calibrate`], with
+//! [`crate::workflow::prepare::GeneralizedSpec`]).
 
 use super::CliError;
-use crate::generalized::{Family, SelectOptions};
-use crate::param::LinearSpec;
-use crate::prepare::{GeneralizedSpec, ParamSpec};
-use crate::simulate::elastic::ElasticArm;
-use crate::simulate::{Simulation, Simulator};
+use crate::model::param::LinearSpec;
+use crate::workflow::generalized::{Family, SelectOptions};
+use crate::workflow::prepare::{GeneralizedSpec, ParamSpec};
+use crate::workflow::simulate::elastic::ElasticArm;
+use crate::workflow::simulate::{Simulation, Simulator};
 use clap::{Args, ValueEnum};
 use ta40_model::ErrorModel;
 
@@ -45,7 +45,7 @@ pub struct ModelArgs {
     #[arg(long, default_value = "gravity,load", value_name = "LIST")]
     pub basis: String,
     /// Smallest partial t statistic of a selected generalized term
-    #[arg(long, default_value_t = crate::generalized::select::DEFAULT_THRESHOLD, value_name = "T")]
+    #[arg(long, default_value_t = crate::workflow::generalized::select::DEFAULT_THRESHOLD, value_name = "T")]
     pub select_threshold: f64,
     /// Also cross-validate the selection with this many folds (0: no)
     #[arg(long, default_value_t = 0, value_name = "K")]

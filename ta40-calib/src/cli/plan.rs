@@ -1,12 +1,12 @@
-//! `plan`: choose the configurations to measure (see [`crate::plan`]), write them as the
+//! `plan`: choose the configurations to measure (see [`crate::workflow::plan`]), write them as the
 //! measurement CSV's joint columns and a report page, and print the criteria and predictions.
 
 use super::console::say;
 use super::CliError;
-use crate::output::{self, Overwrite};
-use crate::plan::report::{self, ReportInfo};
-use crate::plan::{self, Constraints, Criterion, NoiseSpec, PlanOptions, Sight};
-use crate::simulate::NoiseModel;
+use crate::io::output::{self, Overwrite};
+use crate::workflow::plan::report::{self, ReportInfo};
+use crate::workflow::plan::{self, Constraints, Criterion, NoiseSpec, PlanOptions, Sight};
+use crate::workflow::simulate::NoiseModel;
 use crate::Error;
 use clap::ValueEnum;
 use nalgebra::Vector3;
@@ -88,11 +88,11 @@ pub struct PlanArgs {
         long = "box",
         value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
         value_delimiter = ',',
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub workspace: Option<Vec<f64>>,
     /// The tracker's position in the world (m): noise model, range and incidence
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [2.5, 0.0, 0.5], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [2.5, 0.0, 0.5], allow_hyphen_values = true)]
     pub tracker: Vec<f64>,
     /// Largest tracker-to-tool distance (m)
     #[arg(long, value_name = "M")]
@@ -101,7 +101,7 @@ pub struct PlanArgs {
     #[arg(long, value_name = "RAD")]
     pub max_incidence: Option<f64>,
     /// The SMR normal in the tool frame (normalised)
-    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [0.0, 0.0, 1.0], allow_negative_numbers = true)]
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', default_values_t = [0.0, 0.0, 1.0], allow_hyphen_values = true)]
     pub smr_axis: Vec<f64>,
     /// Smallest joint-space (Euclidean) distance between two chosen configurations (rad)
     #[arg(long, default_value_t = 0.0, value_name = "RAD")]

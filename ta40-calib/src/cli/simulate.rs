@@ -3,8 +3,8 @@
 use super::commands::{ground_truth, simulate_set};
 use super::console::say;
 use super::{sim_setup, CliError, ElasticArgs, Progress, SimArgs};
-use crate::output::Overwrite;
-use crate::simulate::Simulator;
+use crate::io::output::Overwrite;
+use crate::workflow::simulate::Simulator;
 use crate::Error;
 use clap::Args;
 use std::path::PathBuf;
@@ -83,11 +83,13 @@ pub(super) fn simulate<R: ErrorModel>(
     };
     let mut truth = ground_truth(&sim, &s, progress)?;
     truth.setup = setup;
-    // Both or neither: each file is written atomically, and the CSV is removed again when the
-    // ground truth cannot be written.
-    s.data.write_csv(&a.out, Overwrite::Never)?;
-    if let Err(e) = truth.write_yaml(&truth_path, Overwrite::Never) {
-        let _ = std::fs::remove_file(&a.out);
+    // Each file is written atomically and refuses an existing one; the ground truth first, so
+    // that the CSV never appears without it (a kill in between leaves only the truth file) and a
+    // concurrent run into the same names fails at the truth before it writes anything.
+    truth.write_yaml(&truth_path, Overwrite::Never)?;
+    crate::io::atomic::test_delay();
+    if let Err(e) = s.data.write_csv(&a.out, Overwrite::Never) {
+        let _ = std::fs::remove_file(&truth_path);
         return Err(e.into());
     }
     say!(

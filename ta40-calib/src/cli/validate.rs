@@ -1,14 +1,14 @@
 //! `validate`: before/after statistics of a calibrated model on a measurement CSV, and its
 //! per-pose residuals.
 
-use super::commands::{ratio, read_model, read_set_lines, stats_table};
+use super::commands::{open_source, ratio, read_model, read_set_lines, stats_table};
 use super::console::say;
 use super::{CliError, UnitArgs};
-use crate::data::MeasurementSet;
-use crate::model_io::CalibratedModel;
-use crate::output::Overwrite;
-use crate::param::ModelErrors;
-use crate::validate::{compare, compare_at, ErrorStats, GroupedStats};
+use crate::io::data::MeasurementSet;
+use crate::io::output::Overwrite;
+use crate::model::param::ModelErrors;
+use crate::workflow::model_io::CalibratedModel;
+use crate::workflow::validate::{compare, compare_at, ErrorStats, GroupedStats};
 use clap::Args;
 use std::path::PathBuf;
 use ta40_model::{ErrorModel, Measurement};
@@ -37,7 +37,7 @@ pub struct ValidateArgs {
 }
 
 /// A model with a run-time setup used on data its campaign gives no kind for.
-fn no_setup(setup: &crate::campaign::SetupRecord) -> CliError {
+fn no_setup(setup: &crate::workflow::campaign::SetupRecord) -> CliError {
     CliError::Input(format!(
         "the model was calibrated with {} but the data holds no readings of that kind",
         setup.kind
@@ -56,10 +56,10 @@ fn model_label(model: &CalibratedModel) -> String {
         (Some(s), _) => format!("{} model", s.kind),
         (None, Some(g)) => format!(
             "{} model with {} generalized terms",
-            crate::kind::kind_name(model.kind),
+            crate::io::kind::kind_name(model.kind),
             g.terms.len()
         ),
-        (None, None) => format!("{} model", crate::kind::kind_name(model.kind)),
+        (None, None) => format!("{} model", crate::io::kind::kind_name(model.kind)),
     };
     format!("{kind} ({identified} parameters)")
 }
@@ -68,9 +68,9 @@ fn model_label(model: &CalibratedModel) -> String {
 /// with the campaign as given; after, both calibrated.
 fn compare_setup<R: ErrorModel>(
     set: &MeasurementSet<R>,
-    setup: &crate::campaign::SetupRecord,
+    setup: &crate::workflow::campaign::SetupRecord,
     after: &ModelErrors<'_, R>,
-) -> Result<crate::validate::Comparison, CliError> {
+) -> Result<crate::workflow::validate::Comparison, CliError> {
     let kinds = [&setup.nominal, &setup.calibrated]
         .map(|c| c.kind::<R>(set).map(|k| k.ok_or_else(|| no_setup(setup))));
     let [before, calibrated] = kinds;
@@ -96,8 +96,55 @@ fn compare_setup<R: ErrorModel>(
     Ok(c)
 }
 
+/// `validate` of a geometric model without per-pose output: the file is streamed (one pass,
+/// memory independent of its length), the output is the in-memory path's.
+fn validate_streamed<R: ErrorModel>(
+    a: &ValidateArgs,
+    model: &CalibratedModel,
+) -> Result<(), CliError> {
+    use crate::io::data::{Samples, Transformed};
+    let src = open_source::<R>(&a.data, &a.units)?;
+    let moved;
+    let set: &dyn Samples<R> = match (&model.registration, a.world_frame) {
+        (Some(reg), false) => {
+            moved = Transformed {
+                inner: &src,
+                transform: reg.to_isometry().inverse(),
+            };
+            &moved
+        }
+        _ => &src,
+    };
+    let kind = match (model.kind, set.kind()) {
+        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+        _ => Measurement::Position,
+    };
+    let eps = model.full_errors::<R>()?;
+    let c = crate::workflow::validate::compare_source(set, kind, &eps, false)?;
+    say!(
+        "{}: {} on {} ({} poses, {})",
+        R::NAME,
+        model_label(model),
+        a.data.display(),
+        set.len(),
+        crate::io::kind::kind_name(kind)
+    );
+    super::console::out(format_args!(
+        "{}",
+        stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
+    ));
+    say!(
+        "RMS position error {} smaller",
+        ratio(c.before.stats.position.rms, c.after.stats.position.rms)
+    );
+    Ok(())
+}
+
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
+    if model.generalized.is_none() && model.setup.is_none() && a.residuals.is_none() {
+        return validate_streamed::<R>(a, &model);
+    }
     let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
     if let (Some(reg), false) = (&model.registration, a.world_frame) {
         // The model was identified from tracker data registered with this transform.
@@ -111,7 +158,7 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
     let generalized = model
         .generalized
         .as_ref()
-        .map(|g| crate::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
+        .map(|g| crate::workflow::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
         .transpose()?;
     let after = match &generalized {
         Some(ev) => ev.model_errors::<R>(),
@@ -121,9 +168,10 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
     let mut groups = GroupedStats::default();
     let c = match &model.setup {
         None => {
-            let mut by_payload = |s: &crate::data::Sample<R>, r: &crate::residual::Residual| {
-                groups.add(crate::generalized::model::payload_group(s), r)
-            };
+            let mut by_payload =
+                |s: &crate::io::data::Sample<R>, r: &crate::model::residual::Residual| {
+                    groups.add(crate::workflow::generalized::model::payload_group(s), r)
+                };
             let nominal = ModelErrors::<R>::nominal();
             let mut c = compare_at(
                 &set,
@@ -133,7 +181,7 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
                 true,
                 generalized
                     .is_some()
-                    .then_some(&mut by_payload as &mut crate::validate::PoseHook<'_, R>),
+                    .then_some(&mut by_payload as &mut crate::workflow::validate::PoseHook<'_, R>),
             )?;
             c.kind = kind;
             c
@@ -149,7 +197,7 @@ pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> 
         model_label(&model),
         a.data.display(),
         set.len(),
-        crate::kind::kind_name(kind)
+        crate::io::kind::kind_name(kind)
     );
     let geometric = match (&generalized, &model.setup) {
         (Some(_), None) => Some(compare(&set, kind, &eps)?.after.stats),

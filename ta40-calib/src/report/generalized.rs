@@ -1,12 +1,12 @@
-//! What a parametrisation adds to the report ([`crate::prepare::Prepared`]): its sections (for
+//! What a parametrisation adds to the report ([`crate::workflow::prepare::Prepared`]): its sections (for
 //! the generalized model the selected terms with their coefficients ± σ and the terms removed by
 //! the rank test), its reference model beside the calibrated one, and the held-out residuals
 //! against the values it depends on (the payload and each joint, inline SVG).
 
 use super::plots::{svg, tick};
 use super::{escape, table};
-use crate::calibrate::Calibration;
-use crate::residual::Residual;
+use crate::model::residual::Residual;
+use crate::workflow::calibrate::Calibration;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use ta40_model::ErrorModel;
@@ -65,8 +65,8 @@ fn scatter(title: &str, x_desc: &str, x: &[f64], series: [&[f64]; 2], size: (u32
     })
 }
 
-/// The sections a parametrisation adds ([`crate::prepare::Prepared::sections`]) and, for the
-/// values it depends on ([`crate::prepare::Prepared::covariates`]), the held-out residuals of
+/// The sections a parametrisation adds ([`crate::workflow::prepare::Prepared::sections`]) and, for the
+/// values it depends on ([`crate::workflow::prepare::Prepared::covariates`]), the held-out residuals of
 /// its reference model (red) and of the calibrated one (blue) against each of them.
 pub fn sections<R: ErrorModel>(c: &Calibration<R>) -> String {
     let mut h = String::new();
