@@ -3,6 +3,9 @@
 use super::LimitWarning;
 use std::fmt::Write as _;
 
+/// One joint's warnings: name, rows, largest excursion, limits, first place.
+type JointTally = (&'static str, usize, f64, (f64, f64), String);
+
 /// `N joint values outside their limits: torso_lift_joint on 12 rows (up to 0.004 beyond
 /// [0, 0.35], first at line 7), …` — per joint in chain order of first appearance, from
 /// `warnings` (the first ones collected) out of `total`; `None` when there are none.
@@ -11,7 +14,7 @@ pub fn summarise_limits(warnings: &[LimitWarning], total: usize) -> Option<Strin
         return None;
     }
     // Per joint: rows, largest excursion beyond the limits, the first place.
-    let mut joints: Vec<(&str, usize, f64, (f64, f64), String)> = Vec::new();
+    let mut joints: Vec<JointTally> = Vec::new();
     for w in warnings {
         let beyond = (w.limits.0 - w.value).max(w.value - w.limits.1).max(0.0);
         let place = match w.line {
