@@ -189,6 +189,17 @@ describe!(
     tip = "left_inner_finger_pad"
 );
 
+/// Kinova JACO2 j2s6s200 (example-robot-data): spherical wrist, axes 2 and 3 anti-parallel to
+/// 2.07e-13 rad (snapped, with a residual `K_2`); the tree has the hand's finger links.
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(urdf = "../urdf/kinova_j2s6s200.urdf", tip = "j2s6s200_end_effector")]
+pub struct KinovaJ2s6s200;
+describe!(
+    KinovaJ2s6s200,
+    urdf = "../urdf/kinova_j2s6s200.urdf",
+    tip = "j2s6s200_end_effector"
+);
+
 /// The Rust names of all models, in the order [`for_each_model!`](crate::for_each_model) visits them.
 pub const NAMES: &[&str] = &[
     "Ta40Urdf",
@@ -208,6 +219,7 @@ pub const NAMES: &[&str] = &[
     "Continuous6",
     "PiRounded",
     "MimicGripper",
+    "KinovaJ2s6s200",
 ];
 
 /// Calls `f::<M>()` for every model `M` (a generic `fn f<M: Model>()` in scope), in [`NAMES`]
@@ -221,7 +233,7 @@ pub const NAMES: &[&str] = &[
 /// }
 /// let mut total = 0;
 /// for_each_model!(dof, &mut total);
-/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6 + 7);
+/// assert_eq!(total, 6 * 10 + 6 + 4 + 7 + 6 + 7 + 6 + 6 + 7);
 /// ```
 #[macro_export]
 macro_rules! for_each_model {
@@ -243,5 +255,6 @@ macro_rules! for_each_model {
         $f::<$crate::models::Continuous6>($($arg),*);
         $f::<$crate::models::PiRounded>($($arg),*);
         $f::<$crate::models::MimicGripper>($($arg),*);
+        $f::<$crate::models::KinovaJ2s6s200>($($arg),*);
     }};
 }

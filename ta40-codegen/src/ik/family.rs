@@ -5,7 +5,7 @@
 //! consecutive axes are compared: the relation of any other pair changes with the joints between.
 //!
 //! Tolerances are scale-aware: a length counts as zero below [`REL_LENGTH_TOL`] times the arm's
-//! characteristic length `L` (the largest |a_i|, |d_i| of the table), an angle's sine below
+//! reach ([`reach`]: the size of the arm itself, however its table is parametrised), an angle's sine below
 //! [`SIN_TOL`] (dimensionless). The URDF conversion has already snapped axes parallel or meeting
 //! within 1e-12 (sine, m) to exact DH values, so these only decide what a DH table leaves near.
 
@@ -41,6 +41,25 @@ pub fn characteristic_length(m: &DhModel) -> f64 {
     }
 }
 
+/// The arm's reach (m), the length every IK tolerance is relative to: the largest distance of
+/// the tool point from the origin of DH frame 0 over the 64 configurations
+/// [`DhModel::sample_q`] draws (those of the FK check), never below 1e-9·L. It measures the
+/// arm, not its table: a nearly parallel pair with kilometre DH offsets `d_i` (that cancel in
+/// the chain) has the reach of the arm it describes. `ta40_model::ik::reach` computes the same
+/// at run time.
+pub fn reach(m: &DhModel) -> f64 {
+    let o0 = m.base.translation.vector;
+    let r = (0..64)
+        .map(|k| (m.fk(&m.sample_q(k)).translation.vector - o0).norm())
+        .fold(0.0f64, f64::max);
+    let floor = 1e-9 * characteristic_length(m);
+    if r.is_finite() && r > floor {
+        r
+    } else {
+        floor.max(f64::MIN_POSITIVE)
+    }
+}
+
 /// The special relations of consecutive axes of a 6R table (axes numbered 1–6).
 pub struct AxisRelations {
     /// `parallel[k]`: axes k+1 and k+2 parallel (row k+1: `sin α = 0`), k = 0…4.
@@ -53,7 +72,7 @@ pub struct AxisRelations {
 
 /// The relations under the scale-aware tolerances.
 pub fn relations(m: &DhModel) -> AxisRelations {
-    let tol = REL_LENGTH_TOL * characteristic_length(m);
+    let tol = REL_LENGTH_TOL * reach(m);
     let mut r = AxisRelations {
         parallel: [false; 5],
         meet: [false; 5],
@@ -98,9 +117,9 @@ pub fn classify(m: &DhModel) -> Classification {
         ));
     }
     let r = relations(m);
-    let l = characteristic_length(m);
+    let l = reach(m);
     let scale = format!(
-        "lengths below {:.1e} m = {REL_LENGTH_TOL:.0e}·L (L = {l} m) and |sin α| below {SIN_TOL:.0e} count as zero",
+        "lengths below {:.1e} m = {REL_LENGTH_TOL:.0e}·reach (reach = {l:.4} m) and |sin α| below {SIN_TOL:.0e} count as zero",
         REL_LENGTH_TOL * l
     );
     let found = |family: IkFamily, why: String| Classification {

@@ -29,6 +29,7 @@ use ta40_core::ThreeParallelParams;
 
 pub mod family;
 pub mod general6r;
+pub mod nearly;
 pub mod reversed;
 pub mod search1d;
 pub use family::{classify, Classification, IkFamily};
@@ -69,7 +70,8 @@ pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
     }
     let j = &m.joints;
     // Scale-aware, as the classification (`family`).
-    let tol = family::REL_LENGTH_TOL * family::characteristic_length(m);
+    let reach = family::reach(m);
+    let tol = family::REL_LENGTH_TOL * reach;
     let mut why = Vec::new();
     if j[3].a.abs() > tol {
         why.push(format!("a4 = {} m ≠ 0", j[3].a));
@@ -102,11 +104,6 @@ pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
         (false, true) => PieperCase::SinAlpha1Zero,
         (false, false) => PieperCase::General,
     };
-    let scale_sum = j
-        .iter()
-        .map(|j| j.a.abs() + j.d.abs())
-        .sum::<f64>()
-        .max(1.0);
     let mut p = PieperParams {
         case,
         theta0: [0.0; 6],
@@ -120,7 +117,8 @@ pub fn pieper(m: &DhModel) -> Result<PieperParams, String> {
         tool_inv: snapped_rigid(&m.tool.inverse()),
         tool_identity: is_identity(&m.tool),
         wrist_in_6: [0.0; 3],
-        tolerance: 1e-10 * scale_sum,
+        // The arm's size, not its table's lengths: a solution is exact to 1e-10 per metre of reach.
+        tolerance: 1e-10 * reach,
     };
     for i in 0..6 {
         p.theta0[i] = j[i].theta;
@@ -228,9 +226,8 @@ pub fn three_parallel(m: &DhModel) -> Result<ThreeParallelParams, String> {
     (p.cb, p.sb) = (cb, sb);
     p.h = p.d[1] + p.ca[1] * p.d[2] + p.ca[1] * p.ca[2] * p.d[3] + cb * p.d[4];
     p.wrist_in_6 = [-p.a[5], -p.sa[5] * p.d[5], -p.ca[5] * p.d[5]];
-    let scale_sum = j.iter().map(|j| j.a.abs() + j.d.abs()).sum::<f64>();
-    // FK(IK) is checked against this: rounding leaves ~1e-15·L.
-    p.tolerance = 1e-11 * scale_sum.max(l);
+    // FK(IK) is checked against this: rounding leaves ~1e-15·reach.
+    p.tolerance = 1e-11 * family::reach(m);
     Ok(p)
 }
 
@@ -288,29 +285,19 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
         /// Why the arm is in [`Self::IK_FAMILY`] (the axes and DH values that decided it).
         pub const IK_FAMILY_REASON: &'static str = #reason;
     };
-    // A closed form assumes the table's exact parallels; a row with a residual K_i (a nearly
-    // parallel pair, crate::convert) would make its solutions off by about β·reach.
-    let nearly = m.joints.iter().position(|j| j.post.is_some());
+    // A closed form assumes the table's exact parallels: rows with a residual K_i (a nearly
+    // parallel pair, crate::convert) are solved on the table without it (`snapped`), and each
+    // solution is polished on the exact chain (`nearly::wrap`).
+    let snapped = nearly::snapped(m);
+    let sm = snapped.as_ref().unwrap_or(m);
     let solver = match c.family {
-        _ if nearly.is_some() => {
-            let i = nearly.unwrap_or_default();
-            Err(format!(
-                "the axes of joints `{}` and `{}` are parallel only to within {:.1e} rad (a \
-                 constant K_{} follows A_{}); the closed form would assume them exactly parallel",
-                m.joints[i].name,
-                m.joints.get(i + 1).map_or("", |j| j.name.as_str()),
-                m.joints[i].post.map_or(0.0, |k| k.rotation.angle()),
-                i + 1,
-                i + 1
-            ))
-        }
-        IkFamily::SphericalWristEnd => pieper(m).map(|p| pieper_solver(&p)),
-        IkFamily::SphericalWristStart => reversed::wrist_start(m),
-        IkFamily::ThreeParallelUr => three_parallel(m).map(|p| three_parallel_solver(&p)),
+        IkFamily::SphericalWristEnd => pieper(sm).map(|p| pieper_solver(&p)),
+        IkFamily::SphericalWristStart => reversed::wrist_start(sm),
+        IkFamily::ThreeParallelUr => three_parallel(sm).map(|p| three_parallel_solver(&p)),
         IkFamily::NotSixR => Err(c.reason.clone()),
-        IkFamily::General => general6r::solver(m),
-        f => search1d::solver(m).or_else(|e| {
-            general6r::special(m).map_err(|g| {
+        IkFamily::General => general6r::solver(sm),
+        f => search1d::solver(sm).or_else(|e| {
+            general6r::special(sm).map_err(|g| {
                 format!(
                     "its IK family is {} ({}); no closed form is generated for it, {e}, and {g}",
                     f.name(),
@@ -319,6 +306,18 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
             })
         }),
     };
+    let solver = match &snapped {
+        Some(_) => solver.map(|(doc, items)| nearly::wrap(m, doc, items)),
+        None => solver,
+    };
+    let reach = lit(family::reach(m));
+    let family_items = quote! {
+        #family_items
+        /// The arm's reach (m): the largest distance of the tool point from DH frame 0's
+        /// origin over 64 sample configurations; the IK tolerances are relative to it.
+        pub const IK_REACH: f64 = #reach;
+    };
+    let relaxed = relaxed_starts(c.family);
     match solver {
         Ok((doc, params)) => quote! {
             #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
@@ -340,6 +339,14 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
                     seed: ::core::option::Option<&[f64; 6]>,
                 ) -> ::core::option::Option<::ta40_model::ik::Solutions<[f64; 6]>> {
                     ::core::option::Option::Some(#ident::ik_all(target, seed))
+                }
+                #[inline]
+                fn ik_starts(
+                    target: &::ta40_model::nalgebra::Isometry3<f64>,
+                    slack: f64,
+                ) -> ::core::option::Option<::ta40_model::ik::Solutions<[f64; 6]>> {
+                    let _ = slack;
+                    ::core::option::Option::Some(#relaxed)
                 }
             }
         },
@@ -370,6 +377,34 @@ pub fn ik_items(ident: &syn::Ident, m: &DhModel) -> TokenStream {
                 }
             }
         }
+    }
+}
+
+/// The body of `AnalyticIk::ik_starts` (`target`, `slack` in scope): the family's solver
+/// without joint limits (a calibrated solution inside the limits may continue a nominal one
+/// just outside), with its residual tolerance raised to `slack` (m) so that a pair of branches
+/// just out of the nominal arm's reach is returned clamped where the solver clamps (the UR
+/// type's elbow; a near miss, not a solution); the families
+/// whose solver takes its joints at run time get `ik_all` without a seed.
+fn relaxed_starts(f: IkFamily) -> TokenStream {
+    let free = quote!(&::ta40_model::ik::FREE_JOINTS_6);
+    match f {
+        IkFamily::SphericalWristEnd => quote! {{
+            let mut p = Self::IK_PARAMS;
+            p.tolerance = p.tolerance.max(slack);
+            ::ta40_model::__private::pieper_solve(&p, #free, target, None)
+        }},
+        IkFamily::SphericalWristStart => quote! {{
+            let mut p = Self::IK_PARAMS;
+            p.tolerance = p.tolerance.max(slack);
+            ::ta40_model::__private::reversed_pieper_solve(&p, #free, target, None)
+        }},
+        IkFamily::ThreeParallelUr => quote! {{
+            let mut p = Self::IK_PARAMS;
+            p.tolerance = p.tolerance.max(slack);
+            ::ta40_model::__private::three_parallel_solve(&p, #free, target, None)
+        }},
+        _ => quote!(Self::ik_all(target, None)),
     }
 }
 
@@ -623,6 +658,12 @@ mod tests {
                 "mimic_gripper.urdf",
                 urdf("mimic_gripper.urdf", Some("left_inner_finger_pad")),
                 NotSixR,
+            ),
+            // Axes 2, 3 anti-parallel to 2.07e-13 rad: snapped with a residual K_2.
+            (
+                "kinova_j2s6s200.urdf",
+                urdf("kinova_j2s6s200.urdf", Some("j2s6s200_end_effector")),
+                SphericalWristEnd,
             ),
         ];
         for (file, m, want) in &cases {

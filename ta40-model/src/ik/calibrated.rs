@@ -21,7 +21,9 @@ use super::numerical::{
 };
 use super::pieper::Rigid;
 use super::AnalyticIk;
-use crate::{error_transform, ErrorComponent, ErrorId, ErrorModel, FixedMatrix, JointKind};
+use crate::{
+    error_transform, ErrorComponent, ErrorId, ErrorModel, FixedMatrix, FixedVector, JointKind,
+};
 use core::marker::PhantomData;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
@@ -64,7 +66,7 @@ fn to_isometry(t: &Rigid) -> Isometry3<f64> {
 
 /// `J x = e` for a 6×6 Jacobian by Gaussian elimination with partial pivoting; `None` when a
 /// pivot is below 1e-9 of the largest column entry (near-singular: use damped least squares).
-fn solve6(j: &Jacobian, e: &[f64; 6]) -> Option<[f64; 6]> {
+pub(super) fn solve6(j: &Jacobian, e: &[f64; 6]) -> Option<[f64; 6]> {
     // Row-major augmented matrix.
     let mut a = [[0.0f64; 7]; 6];
     let mut scale = 0.0f64;
@@ -109,7 +111,7 @@ fn solve6(j: &Jacobian, e: &[f64; 6]) -> Option<[f64; 6]> {
 
 /// `[Δp; δφ]` from `actual` to `target` on rotation matrices: `δφ = log(R_t·R_aᵀ)`.
 #[inline]
-fn rigid_residual(t: &Rigid, a: &Rigid) -> [f64; 6] {
+pub(super) fn rigid_residual(t: &Rigid, a: &Rigid) -> [f64; 6] {
     // E = R_t · R_aᵀ.
     let mut e = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -262,7 +264,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
     }
 
     /// Tool frame and geometric Jacobian of the errored chain, as a [`Rigid`].
-    fn tool_and_jacobian(&self, q: &[f64]) -> (Rigid, Jacobian) {
+    pub(super) fn tool_and_jacobian(&self, q: &[f64]) -> (Rigid, Jacobian) {
         self.tool_and_jacobian_cs(q, &self.angles(q))
     }
 
@@ -400,13 +402,35 @@ pub struct CalibratedIk<R: ErrorModel + AnalyticIk> {
     pub newton: IkOptions,
     /// Settings of the numerical fallback (no analytic start, or Newton did not converge).
     pub fallback: IkOptions,
+    /// The nominal chain (ε = 0): where the continuation of [`Self::solve_all`] starts.
+    pub(super) nominal: CalibratedChain<R>,
+    /// The errors (the continuation scales them by t ∈ [0, 1]).
+    pub(super) eps: R::Errors,
+    /// The arm's reach ([`super::reach`]), the tolerances' length.
+    pub(super) reach: f64,
+    /// The tolerance of the nominal solver's near misses ([`AnalyticIk::ik_starts`]): twice
+    /// the errors' largest effect on the tool, `Σ_k (|t_k| + reach·|r_k|)` over the frames'
+    /// translations and rotations, at most 5 % of the reach.
+    pub(super) slack: f64,
 }
 
 impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
     /// Errors with [`IkError::TooManyJoints`] for an arm with more than [`MAX_DOF`] joints.
     pub fn new(eps: &R::Errors) -> Result<Self, IkError<R::Joints>> {
+        let reach = super::reach::<R>();
+        let e = eps.as_ref();
+        let mut effect = 0.0;
+        for k in 0..e.len() / 6 {
+            let f = &e[6 * k..6 * k + 6];
+            effect += f[..3].iter().map(|v| v * v).sum::<f64>().sqrt()
+                + reach * f[3..].iter().map(|v| v * v).sum::<f64>().sqrt();
+        }
         Ok(CalibratedIk {
             chain: CalibratedChain::new(eps)?,
+            nominal: CalibratedChain::new(&R::Errors::zeros())?,
+            eps: *eps,
+            reach,
+            slack: (2.0 * effect).min(0.05 * reach),
             newton: IkOptions {
                 position_tolerance: 1e-11,
                 orientation_tolerance: 1e-11,

@@ -33,7 +33,9 @@
 //! ```
 
 mod calibrated;
+mod calibrated_all;
 mod continuum;
+mod exact;
 pub mod general6r;
 mod jacobian;
 mod kernels;
@@ -41,16 +43,22 @@ mod multistart;
 mod numerical;
 pub(crate) mod pieper;
 pub mod poly;
+mod reach;
 pub(crate) mod reversed;
 pub(crate) mod search1d;
 mod solutions;
 pub(crate) mod three_parallel;
 
 pub use calibrated::{calibrated_ik, first_order_command, CalibratedChain, CalibratedIk};
+pub use calibrated_all::{
+    branch_of, Branch, CalibratedSolution, CalibratedSolutions, Certificate, Fallback, HALVINGS,
+};
 pub use continuum::{continuum_tangent, NULL_RELATIVE};
+pub use exact::polish_exact;
 pub use jacobian::{geometric_jacobian, pose_residual, Jacobian, MAX_DOF};
 pub use multistart::solve_all;
 pub use numerical::{solve, solve_with, IkError, IkOptions, IkSolution, IkTarget};
+pub use reach::reach;
 pub use solutions::{wrap_into_limits, Solutions, MAX_SOLUTIONS};
 pub use ta40_core::ik_family::{IkFamily, Search1dParams, ThreeParallelParams};
 pub use ta40_core::pieper::{PieperCase, PieperParams};
@@ -84,4 +92,23 @@ pub trait AnalyticIk: Robot {
         target: &Isometry3<f64>,
         seed: Option<&Self::Joints>,
     ) -> Option<Solutions<Self::Joints>>;
+
+    /// Starting points for the calibrated arm's IK ([`CalibratedIk::solve_all`]): the
+    /// family's solutions without joint limits, the solver's residual tolerance raised to
+    /// `slack` (m) so that near misses (a pair of branches just out of the nominal arm's
+    /// reach, clamped) are returned too; they are starts, not solutions. `None` without an
+    /// analytic solver. The default is [`Self::ik_analytic`] without a seed.
+    fn ik_starts(target: &Isometry3<f64>, slack: f64) -> Option<Solutions<Self::Joints>> {
+        let _ = slack;
+        Self::ik_analytic(target, None)
+    }
 }
+
+/// Six revolute joints without limits: the joints the starts of [`AnalyticIk::ik_starts`]
+/// are solved for (a calibrated solution inside the limits may continue a nominal one just
+/// outside them).
+pub const FREE_JOINTS_6: [crate::JointSpec; 6] = [crate::JointSpec {
+    name: "",
+    kind: crate::JointKind::Revolute,
+    limits: None,
+}; 6];

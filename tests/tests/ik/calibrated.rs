@@ -2,7 +2,7 @@
 
 use super::*;
 
-fn random_eps<R: ErrorModel>(rng: &mut Rng, sigma_m: f64, sigma_rad: f64) -> R::Errors {
+pub(super) fn random_eps<R: ErrorModel>(rng: &mut Rng, sigma_m: f64, sigma_rad: f64) -> R::Errors {
     let mut e = R::Errors::zeros();
     for (v, id) in e.as_mut().iter_mut().zip(R::error_ids()) {
         let s = if id.component.is_rotation() {

@@ -112,6 +112,11 @@ struct FamMeet34;
 #[robot(dh = "tests/ik_fam_par345.dh.yaml")]
 struct FamPar345;
 
+/// KUKA KR 16 from its published geometry (tests/ik_kr16.dh.yaml; spherical wrist).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_kr16.dh.yaml")]
+struct Kr16;
+
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
 
@@ -200,12 +205,14 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 
 mod analytic;
 mod calibrated;
+mod calibrated_all;
 mod completeness;
 mod continuum;
 mod fam_general6r;
 mod families;
 mod general;
 mod general6r;
+mod nearly;
 mod numerical;
 mod puma_misses;
 mod search;

@@ -49,7 +49,7 @@ pub const DELTA: [f64; 3] = [0.731, -1.137, 1.913];
 const DUPLICATE: f64 = 1e-6;
 /// Accepted orientation residual of a solution (rad).
 const ROT_TOL: f64 = 1e-10;
-/// Accepted position residual per metre of the arm's length scale (at least 1e-10 m).
+/// Accepted position residual per metre of the arm's reach ([`crate::ik::reach`]).
 const POS_TOL: f64 = 1e-10;
 
 /// Why [`General6r::new`] refuses an arm.
@@ -99,6 +99,9 @@ pub struct General6r {
     tool_inv: Isometry3<f64>,
     /// The arm's length scale (m): the largest |a_i|, |d_i| (at least 1e-3).
     scale: f64,
+    /// The arm's reach (m, [`crate::ik::reach`]): the FK tolerance is relative to it, not to
+    /// the DH lengths (which nearly parallel axes make kilometres).
+    reach: f64,
     /// The left side's trilinear coefficients in ψ3, ψ4, ψ5 ([`fit::fit3`]).
     lhs: [[f64; 27]; fit::EQ],
     joints: &'static [JointSpec],
@@ -212,6 +215,7 @@ impl General6r {
             base_inv,
             tool_inv,
             scale,
+            reach: crate::ik::reach::<R>(),
             lhs: [[0.0; 27]; fit::EQ],
             joints: R::joints(),
             reversed,
@@ -272,7 +276,7 @@ impl General6r {
 
     /// All solutions for the world tool pose `target` (at most 16), within the joint limits
     /// (revolute angles shifted by 2π when that fits, the shift nearest to the seed), each with
-    /// FK residual ≤ 1e-10 (rad; m per metre of the arm's length scale), nearest to `seed`
+    /// FK residual ≤ 1e-10 (rad; m per metre of the arm's reach), nearest to `seed`
     /// first when one is given. An unreachable or non-finite target gives an empty list.
     pub fn solve(&self, target: &Isometry3<f64>, seed: Option<&[f64; 6]>) -> Solutions<[f64; 6]> {
         let mut out = Solutions::new();
@@ -285,7 +289,7 @@ impl General6r {
         let e = eliminate::eliminate(self, &m);
         let mut roots = Vec::with_capacity(24);
         eliminate::psi3_roots(&e, &mut roots);
-        let tol = POS_TOL * self.scale.max(1.0);
+        let tol = POS_TOL * self.reach;
         let mut found: Vec<[f64; 6]> = Vec::with_capacity(16);
         for psi3 in roots {
             let Some(th) = back::angles(self, &e, psi3) else {
