@@ -33,7 +33,11 @@
 //!   base by `±s` (s = slack / reach, a few per cent: the wrist centre comes back inside the
 //!   elbow's outer or inner boundary, where the pair exists), each finished by damped Newton
 //!   on the calibrated chain at the true target ([`Fallback::NearMiss`]) unless it lies within
-//!   `2s` of a solution already found.
+//!   `2s` of a solution already found;
+//! * near an aligned wrist (or any singularity of the calibrated arm: `σ_min/σ_max` of its
+//!   reach-scaled Jacobian below 1e-2) the errors turn the wrist's joints far (≈ ε / sin θ5),
+//!   so from such a solution steps along the Jacobian's null direction are finished too
+//!   ([`Fallback::Singular`]).
 //!
 //! Uncertified solutions are still exact (the same FK(IK) check); what is not certified is
 //! the one-to-one map to the nominal branches. Duplicates are removed (1e-6 rad), certified
@@ -56,7 +60,7 @@ use super::solutions::{wrap_into_limits, MAX_SOLUTIONS};
 use super::AnalyticIk;
 use crate::{ErrorModel, FixedVector, JointKind, Robot};
 use core::f64::consts::{PI, TAU};
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix6, Vector3};
 
 /// Most step halvings of a path (smallest step 2⁻⁶).
 pub const HALVINGS: u32 = 6;
@@ -64,6 +68,9 @@ pub const HALVINGS: u32 = 6;
 const CORRECTOR_ITERATIONS: usize = 8;
 /// Solutions closer than this (max-abs, rad, modulo 2π) are one.
 const DUPLICATE: f64 = 1e-6;
+/// `σ_min / σ_max` of the reach-scaled Jacobian below which a solution gets
+/// [`CalibratedIk::singular_starts`].
+const SINGULAR: f64 = 1e-2;
 /// Steps below this (rad) are rounding: the contraction test ignores them.
 const ROUNDING_STEP: f64 = 1e-11;
 
@@ -124,6 +131,9 @@ pub enum Fallback {
     NearMiss,
     /// The mirror image, through a near miss, of a solution found from it.
     Mirror,
+    /// Found from a solution near a singularity of the calibrated arm, moved along the
+    /// Jacobian's null direction.
+    Singular,
 }
 
 /// How a solution was found.
@@ -330,6 +340,7 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             }
         }
         nf = self.fold_starts(target, &mut found, nf);
+        nf = self.singular_starts(target, &mut found, nf);
         for (q, cert) in &found[..nf] {
             self.push(&mut out, q, *cert, target, seed);
         }
@@ -385,6 +396,62 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                         found[nf] = (q, Certificate::Uncertified(Fallback::NearMiss));
                         nf += 1;
                     }
+                }
+            }
+        }
+        nf
+    }
+
+    /// Starts near a singularity of the calibrated arm: from each solution found whose
+    /// Jacobian (lengths divided by the reach) has `σ_min < SINGULAR·σ_max`, steps of 0.5, 1, 2
+    /// and π rad (max-abs) both ways along its right singular vector of `σ_min`, each finished
+    /// on the calibrated chain ([`Fallback::Singular`]). Near an aligned wrist the errors turn
+    /// the wrist's joints far from the nominal solution (by about ε / sin θ5), so the other
+    /// member of the pair lies along that direction.
+    fn singular_starts(
+        &self,
+        target: &Isometry3<f64>,
+        found: &mut [([f64; 12], Certificate); 2 * MAX_SOLUTIONS],
+        mut nf: usize,
+    ) -> usize {
+        let n = R::DOF;
+        let joints = R::joints();
+        for i in 0..nf {
+            let q = found[i].0;
+            let (_, jac) = self.chain.tool_and_jacobian(&q[..n]);
+            let m = Matrix6::from_fn(|r, c| {
+                let v = jac.cols[c][r];
+                if r < 3 {
+                    v / self.reach
+                } else {
+                    v
+                }
+            });
+            let svd = m.svd(false, true);
+            let Some(vt) = svd.v_t else { continue };
+            let (imin, smin) = svd.singular_values.argmin();
+            if smin > SINGULAR * svd.singular_values.max() {
+                continue;
+            }
+            let v = vt.row(imin);
+            let vmax = v.amax();
+            for a in [0.5, 1.0, 2.0, PI, -0.5, -1.0, -2.0] {
+                if nf == found.len() {
+                    return nf;
+                }
+                let mut q0 = q;
+                for k in 0..n {
+                    q0[k] += a * v[k] / vmax;
+                }
+                let Some(qn) = self.finish(&q0, target) else {
+                    continue;
+                };
+                let dup = found[..nf]
+                    .iter()
+                    .any(|(p, _)| distance(&p[..n], &qn[..n], joints) <= DUPLICATE);
+                if !dup {
+                    found[nf] = (qn, Certificate::Uncertified(Fallback::Singular));
+                    nf += 1;
                 }
             }
         }

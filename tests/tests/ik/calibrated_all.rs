@@ -183,7 +183,7 @@ fn calibrated_all_solutions_are_exact_and_complete() {
             completeness::<Kr16>(150, sigma, s + 1),
             completeness::<Ta40>(150, sigma, s + 2),
         ] {
-            assert!(f.share >= 0.98, "found {:.2} %", 100.0 * f.share);
+            assert!(f.share >= 0.99, "found {:.2} %", 100.0 * f.share);
             assert!(f.worst <= 1e-10 && f.mean >= 1.0 && f.certified > 0.5);
         }
     }
