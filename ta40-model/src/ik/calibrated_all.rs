@@ -331,8 +331,8 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             found[nf] = (qa, Certificate::Uncertified(Fallback::NearMiss));
             nf += 1;
             let mut qm = [0.0; 12];
-            for k in 0..n {
-                qm[k] = 2.0 * qc[k] - qa[k];
+            for ((m, c), a) in qm.iter_mut().zip(&qc).zip(&qa).take(n) {
+                *m = 2.0 * c - a;
             }
             if let Some(qb) = self.finish(&qm, target) {
                 found[nf] = (qb, Certificate::Uncertified(Fallback::Mirror));
@@ -440,8 +440,8 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                     return nf;
                 }
                 let mut q0 = q;
-                for k in 0..n {
-                    q0[k] += a * v[k] / vmax;
+                for (x, vk) in q0.iter_mut().zip(v.iter()).take(n) {
+                    *x += a * vk / vmax;
                 }
                 let Some(qn) = self.finish(&q0, target) else {
                     continue;

@@ -12,6 +12,8 @@
 //! | singular continua: which joints a representative took freely, the continuum's direction | [`Solutions::free_joints`], [`continuum_tangent`] |
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
+//! | every solution of the calibrated arm (continuation from the nominal family, certificates, branch flags) | [`CalibratedIk::solve_all`], [`Branch`], [`branch_of`], [`Certificate`] |
+//! | the arm's reach (the IK tolerances' length); snapped nearly parallel pairs made exact | [`reach`], [`polish_exact`] |
 //!
 //! Conventions (DESIGN.md §3): metres and radians; a pose residual is `[Δp; δφ]` with
 //! `Δp = p_target − p` and `R_target = exp([δφ]×)·R` (world frame).
