@@ -1,6 +1,9 @@
 //! `compensate`: joint commands with which the calibrated arm reaches target poses (source
-//! Fig. 6). Nominal analytic IK gives the starts, Newton steps on the calibrated chain
-//! (`fk_with_errors`) finish them; each target seeds the next.
+//! Fig. 6). Every solution of the calibrated arm comes from continuing the nominal analytic
+//! IK's solutions to the calibrated chain (`fk_with_errors`; `ta40_model::ik::CalibratedIk::
+//! solve_all`); the command is the one on `--branch` (shoulder, elbow, wrist signs), else the
+//! one nearest the previous target's command (the first target: the first solution). An arm
+//! without analytic IK is solved numerically on the calibrated chain from the previous command.
 //!
 //! Targets are in the world frame, or in the tracker's with `--frame tracker` (the model's
 //! registration brings them to the world frame). A target with a position only (`x,y,z`
@@ -19,8 +22,8 @@ use crate::output::{self, Overwrite};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use ta40_model::ik::{AnalyticIk, CalibratedIk, IkError};
-use ta40_model::ErrorModel;
+use ta40_model::ik::{AnalyticIk, Branch, CalibratedIk, IkError, IkSolution};
+use ta40_model::{ErrorModel, FixedVector};
 
 /// Target poses file: a header `x,y,z,qw,qx,qy,qz` or `x,y,z` (any order), then one target
 /// per line (metres; unit quaternion).
@@ -50,6 +53,56 @@ pub struct CompensateArgs {
     /// (load-dependent) terms under it
     #[arg(long, value_name = "KG")]
     pub payload: Option<f64>,
+    /// Keep every command on this branch: three signs for shoulder, elbow and wrist, e.g.
+    /// `+-+` (a target without a solution on it is `unreachable`); default: the solution
+    /// nearest the previous command
+    #[arg(long, value_name = "SEW", value_parser = parse_branch)]
+    pub branch: Option<Branch>,
+}
+
+fn parse_branch(s: &str) -> Result<Branch, String> {
+    Branch::parse(s).ok_or_else(|| {
+        format!(
+            "`{}` is not a branch: expected three signs for shoulder, elbow and wrist, each \
+             `+`, `-` or `0` (e.g. `+-+`)",
+            echo(s)
+        )
+    })
+}
+
+/// The calibrated arm's command for `t`: the solution on `branch`, else the one nearest
+/// `seed` (the first without one); without analytic IK, Newton on the calibrated chain.
+fn command<R: ErrorModel + AnalyticIk>(
+    ik: &CalibratedIk<R>,
+    t: &Isometry3<f64>,
+    seed: Option<&R::Joints>,
+    branch: Option<Branch>,
+) -> Result<IkSolution<R::Joints>, IkError<R::Joints>> {
+    let all = ik.solve_all(t, seed);
+    let pick = match branch {
+        Some(b) => all.on_branch(b).next(),
+        None => all.first(),
+    };
+    let as_solution = |s: &ta40_model::ik::CalibratedSolution<R::Joints>| IkSolution {
+        q: s.q,
+        position_residual: s.position_residual,
+        orientation_residual: s.orientation_residual,
+        iterations: 0,
+        start: 0,
+    };
+    match (pick, branch) {
+        (Some(s), _) => Ok(as_solution(s)),
+        (None, None) => ik.solve(t, seed),
+        (None, Some(_)) => {
+            let best = seed.copied().unwrap_or_else(R::Joints::zeros);
+            let x = ik.chain.fk(&best);
+            Err(IkError::Unreachable {
+                best,
+                position_residual: (x.translation.vector - t.translation.vector).norm(),
+                orientation_residual: x.rotation.angle_to(&t.rotation),
+            })
+        }
+    }
 }
 
 /// The frame targets are given in.
@@ -205,7 +258,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
         .transpose()?;
     let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
         Some(ev) => crate::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed),
-        None => ik.solve(t, seed),
+        None => command::<R>(&ik, t, seed, a.branch),
     };
     // The whole table first, then one atomic write: never a file cut mid-row.
     let mut table = String::new();
