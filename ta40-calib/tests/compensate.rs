@@ -139,4 +139,72 @@ fn compensated_commands_reach_the_targets_on_the_calibrated_arm() {
         !ok && err.contains("bad.csv:3") && err.contains("three"),
         "{err}"
     );
+    branches(cwd, &qs, &eps);
+}
+
+/// `--branch SEW`: every command on the branch asked for reaches its target on the calibrated
+/// arm (≤ 1e-9 m / rad), for all eight sign patterns; each target is reached on several
+/// branches; a malformed branch is refused with the expected form.
+fn branches(cwd: &Path, qs: &[[f64; 6]], eps: &<Ta40 as ta40_model::ErrorModel>::Errors) {
+    let reach = ta40_model::ik::reach::<Ta40>();
+    let mut reached = vec![0usize; qs.len()];
+    for (k, b) in ["+++", "++-", "+-+", "+--", "-++", "-+-", "--+", "---"]
+        .iter()
+        .enumerate()
+    {
+        let out = format!("branch{k}.csv");
+        // A value starting with `-` is given as `--branch=-++`.
+        let arg = format!("--branch={b}");
+        let (ok, _, err) = bin(
+            &[
+                "compensate",
+                "--model",
+                "d/calibrated.yaml",
+                "--targets",
+                "targets.csv",
+                &arg,
+                "--out",
+                &out,
+            ],
+            cwd,
+        );
+        assert!(ok, "{err}");
+        let want = ta40_model::ik::Branch::parse(b).unwrap();
+        let text = std::fs::read_to_string(cwd.join(&out)).unwrap();
+        for (i, (line, q_nominal)) in text.lines().skip(1).zip(qs).enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.last() != Some(&"ok") {
+                continue;
+            }
+            let q: [f64; 6] = std::array::from_fn(|i| cells[1 + i].parse().unwrap());
+            let target = Ta40::fk(q_nominal);
+            let x = Ta40::fk_with_errors(&q, eps);
+            let miss = (x.translation.vector - target.translation.vector).norm();
+            assert!(
+                miss < 1e-9 && x.rotation.angle_to(&target.rotation) < 1e-9,
+                "{b}: {miss:e}"
+            );
+            assert_eq!(ta40_model::ik::branch_of::<Ta40>(&q, reach), want, "{b}");
+            reached[i] += 1;
+        }
+    }
+    assert!(
+        reached.iter().all(|&n| n >= 2),
+        "branches per target: {reached:?}"
+    );
+    let (ok, _, err) = bin(
+        &[
+            "compensate",
+            "--model",
+            "d/calibrated.yaml",
+            "--targets",
+            "targets.csv",
+            "--branch",
+            "up",
+            "--out",
+            "bad_branch.csv",
+        ],
+        cwd,
+    );
+    assert!(!ok && err.contains("three signs"), "{err}");
 }
