@@ -17,6 +17,8 @@ pub struct Report {
     pub model: DhModel,
     /// The chain's links and the joints between them, base to tip (URDF only).
     pub links: Vec<String>,
+    /// The joints the chain traverses up the URDF tree (inverted), base side first.
+    pub up_joints: Vec<String>,
     /// Pairs of axes taken as parallel ([`crate::convert`]).
     pub snapped: Vec<SnappedPair>,
     /// Independent errors for full-pose measurements (proven).
@@ -41,6 +43,11 @@ pub fn check(
             .chain
             .as_ref()
             .map(|ch| ch.links.iter().map(|(l, _)| l.clone()).collect())
+            .unwrap_or_default(),
+        up_joints: loaded
+            .chain
+            .as_ref()
+            .map(|ch| ch.up_joints.clone())
             .unwrap_or_default(),
         snapped: loaded.snapped,
         pose: proven.pose.count(),
@@ -71,6 +78,14 @@ impl fmt::Display for Report {
                 chain += &format!(" —{}→ {}", show(&j.name), show(l));
             }
             writeln!(f, "chain: {chain}")?;
+        }
+        if !self.up_joints.is_empty() {
+            let names: Vec<String> = self.up_joints.iter().map(|j| show(j)).collect();
+            writeln!(
+                f,
+                "runs up the tree through {} (each inverted; q keeps the URDF joint's sign)",
+                names.join(", ")
+            )?;
         }
         writeln!(
             f,

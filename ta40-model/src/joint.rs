@@ -103,10 +103,14 @@ impl DhRow {
 /// what an exporter needs to write a calibrated URDF.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UrdfFrame {
-    /// The link that carries DH frame k: the base link for k = 0, else moving joint k's child.
+    /// The link that carries DH frame k: the base link for k = 0, else the link moving joint k
+    /// moves (its URDF child, or its URDF parent where the chain runs up the tree).
     pub link: &'static str,
     /// The chain joint (moving or fixed) that leaves this link towards the tip; `None` at the tip.
     pub outgoing_joint: Option<&'static str>,
+    /// Whether [`UrdfFrame::outgoing_joint`] is traversed up the URDF tree (from its child link
+    /// to its parent link: the chain runs from a base below it, e.g. a humanoid's sole).
+    pub outgoing_up: bool,
     /// The link's frame expressed in DH frame k (`G_k`, constant).
     pub link_in_dh: nalgebra::Isometry3<f64>,
 }

@@ -189,6 +189,22 @@ describe!(
     tip = "left_inner_finger_pad"
 );
 
+/// The TALOS humanoid from its left sole to its left gripper: the six leg joints traversed up
+/// the URDF tree (inverted), then the torso and the left arm down (15 joints).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(
+    urdf = "../urdf/talos_reduced.urdf",
+    base = "left_sole_link",
+    tip = "gripper_left_base_link"
+)]
+pub struct TalosSoleGripper;
+describe!(
+    TalosSoleGripper,
+    urdf = "../urdf/talos_reduced.urdf",
+    base = "left_sole_link",
+    tip = "gripper_left_base_link"
+);
+
 /// The Rust names of all models, in the order [`for_each_model!`](crate::for_each_model) visits them.
 pub const NAMES: &[&str] = &[
     "Ta40Urdf",
@@ -208,6 +224,7 @@ pub const NAMES: &[&str] = &[
     "Continuous6",
     "PiRounded",
     "MimicGripper",
+    "TalosSoleGripper",
 ];
 
 /// Calls `f::<M>()` for every model `M` (a generic `fn f<M: Model>()` in scope), in [`NAMES`]
@@ -221,7 +238,7 @@ pub const NAMES: &[&str] = &[
 /// }
 /// let mut total = 0;
 /// for_each_model!(dof, &mut total);
-/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6 + 7);
+/// assert_eq!(total, 6 * 9 + 6 + 4 + 7 + 6 + 7 + 6 + 6 + 7 + 15);
 /// ```
 #[macro_export]
 macro_rules! for_each_model {
@@ -243,5 +260,6 @@ macro_rules! for_each_model {
         $f::<$crate::models::Continuous6>($($arg),*);
         $f::<$crate::models::PiRounded>($($arg),*);
         $f::<$crate::models::MimicGripper>($($arg),*);
+        $f::<$crate::models::TalosSoleGripper>($($arg),*);
     }};
 }

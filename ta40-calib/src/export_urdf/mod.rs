@@ -181,6 +181,15 @@ pub fn calibrated_urdf<R: ErrorModel>(
     if !eps.as_ref().iter().all(|v| v.is_finite()) {
         return Err(Error::Urdf("the errors are not finite".into()));
     }
+    // A chain that runs up the tree (base below a joint, e.g. a humanoid's sole) would need the
+    // correction after a joint's motion, on its child link: editing `<origin>`s cannot say that.
+    if let Some(up) = R::urdf_frames().iter().find(|f| f.outgoing_up) {
+        return Err(Error::Urdf(format!(
+            "cannot export a calibrated URDF of a chain that runs up the URDF tree (joint `{}` leaves link `{}` towards its parent): only chains from a link down to a descendant can be exported; store the calibrated model instead",
+            up.outgoing_joint.unwrap_or("?"),
+            up.link
+        )));
+    }
     match R::DESCRIPTION_KIND {
         DescriptionKind::Urdf => edit_urdf::<R>(eps, note),
         DescriptionKind::DhYaml => Ok(dh_urdf::<R>(eps, note)),

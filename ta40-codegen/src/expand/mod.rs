@@ -298,11 +298,17 @@ fn urdf_frames_tokens(loaded: &Loaded) -> Vec<TokenStream> {
         .zip(dh)
         .map(|(((link, out), l), f)| {
             let g = iso_tokens(&(f.inverse() * l));
+            let up = out.as_ref().is_some_and(|j| chain.up_joints.contains(j));
             let out = match out {
                 Some(j) => quote!(::core::option::Option::Some(#j)),
                 None => quote!(::core::option::Option::None),
             };
-            quote!(::ta40_model::UrdfFrame { link: #link, outgoing_joint: #out, link_in_dh: #g })
+            quote!(::ta40_model::UrdfFrame {
+                link: #link,
+                outgoing_joint: #out,
+                outgoing_up: #up,
+                link_in_dh: #g,
+            })
         })
         .collect()
 }

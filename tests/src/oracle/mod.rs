@@ -1,43 +1,19 @@
-//! Independent oracles for the generated code (DESIGN.md §7).
+//! Independent oracles for the generated code.
 //!
-//! - [`urdf::UrdfOracle`]: the URDF's own joints (origins and axis motions), read with urdf-rs.
+//! - [`urdf::UrdfOracle`]: the URDF's own joints (origins and axis motions), read with urdf-rs
+//!   (the `ta40-oracle` crate, shared with the model compiler's tests).
 //! - [`yaml::YamlDh`]: a DH-YAML file read with serde_yaml, as a plain DH product.
 //! - [`dh::dh_product`]: a plain runtime DH product over any table (e.g. the emitted one).
 //!
 //! None of them uses ta40-codegen; the elementary matrices are in [`mat`].
 
 pub mod dh;
-pub mod mat;
-pub mod urdf;
 pub mod yaml;
+
+pub use ta40_oracle::{mat, urdf, OracleJoint, OracleKind};
 
 use crate::models::{Description, Model};
 use nalgebra::Matrix4;
-
-/// Joint kind as an oracle reads it from the file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OracleKind {
-    Revolute,
-    Prismatic,
-}
-
-impl OracleKind {
-    pub fn matches(self, k: ta40_model::JointKind) -> bool {
-        matches!(
-            (self, k),
-            (OracleKind::Revolute, ta40_model::JointKind::Revolute)
-                | (OracleKind::Prismatic, ta40_model::JointKind::Prismatic)
-        )
-    }
-}
-
-/// A moving joint as the file describes it: name, kind, limits (rad or m; `None` = none given).
-#[derive(Debug, Clone, PartialEq)]
-pub struct OracleJoint {
-    pub name: String,
-    pub kind: OracleKind,
-    pub limits: Option<(f64, f64)>,
-}
 
 /// The oracle that fits a model's description.
 #[derive(Debug, Clone)]

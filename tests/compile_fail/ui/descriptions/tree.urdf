@@ -1,6 +1,5 @@
 <?xml version="1.0"?>
-<!-- compile-fail cases: a tree with two leaves (tool0, camera); used without `tip`, and with a
-     tip that is not below the base. -->
+<!-- compile-fail case: a tree with two leaves (tool0, camera), used without `tip`. -->
 <robot name="tree">
   <link name="base_link"/>
   <link name="link_1"/>

@@ -80,3 +80,13 @@ pub fn rodrigues(k: &Vector3<f64>, phi: f64) -> Matrix4<f64> {
 pub fn dh_link(theta: f64, d: f64, a: f64, alpha: f64) -> Matrix4<f64> {
     rz(theta) * translation(0.0, 0.0, d) * translation(a, 0.0, 0.0) * rx(alpha)
 }
+
+/// The inverse of a rigid transform `[R p; 0 1]`: `[Rᵀ −Rᵀp; 0 1]`.
+pub fn rigid_inverse(m: &Matrix4<f64>) -> Matrix4<f64> {
+    let r = m.fixed_view::<3, 3>(0, 0).transpose();
+    let p = -(r * m.fixed_view::<3, 1>(0, 3));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    out
+}
