@@ -20,6 +20,16 @@ struct Stanford;
 #[robot(dh = "../urdf/ta40.dh.yaml", relative_to_base)]
 struct Ta40Relative;
 
+/// TALOS from its left sole to its left gripper: the six leg joints traversed up the URDF tree
+/// (inverted), then the torso and the left arm down; 15 joints.
+#[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(
+    urdf = "../urdf/talos_reduced.urdf",
+    base = "left_sole_link",
+    tip = "gripper_left_base_link"
+)]
+struct TalosSoleGripper;
+
 const NOISE: f64 = 10e-6;
 
 fn calibrates<R: ErrorModel>(seed: u64, kind: Measurement, count: usize) {
@@ -82,5 +92,24 @@ fn ta40_relative_to_base() {
         75,
         Measurement::Pose,
         Ta40Relative::independent_count(Measurement::Pose),
+    );
+}
+
+#[test]
+fn a_chain_up_and_down_the_tree_calibrates_to_the_noise_floor() {
+    // 4 per revolute joint + 6 (full pose); the codegen tests check both counts against the
+    // URDF chain's own numerical rank.
+    assert_eq!(TalosSoleGripper::independent_count(Measurement::Pose), 66);
+    for (seed, kind) in [(76, Measurement::Pose), (77, Measurement::Position)] {
+        calibrates::<TalosSoleGripper>(seed, kind, TalosSoleGripper::independent_count(kind));
+    }
+    // Its URDF export would need corrections after the leg joints' motions: refused, not wrong.
+    let eps = <<TalosSoleGripper as ErrorModel>::Errors as ta40_model::FixedVector>::zeros();
+    let e = ta40_calib::export_urdf::calibrated_urdf::<TalosSoleGripper>(&eps, "x").unwrap_err();
+    assert!(
+        e.to_string().contains(
+            "runs up the URDF tree (joint `leg_left_sole_fix_joint` leaves link `left_sole_link`"
+        ),
+        "{e}"
     );
 }

@@ -98,3 +98,40 @@ fn links_in_different_trees_are_not_a_chain() {
         "tip link `c` is not connected to base link `b`: they are in different trees of this URDF (roots `c` and `a`)"
     );
 }
+
+#[test]
+fn the_ik_family_of_a_leg_traversed_up_is_that_of_the_reversed_arm() {
+    let text = talos();
+    // Sole → pelvis: the ankle first, the hip's three intersecting axes last.
+    let up = load_urdf(
+        "talos_reduced.urdf",
+        &text,
+        Some("left_sole_link"),
+        Some("base_link"),
+    )
+    .unwrap();
+    let c = ta40_codegen::ik::classify(&up.model);
+    println!("sole → pelvis: {} — {}", c.family.name(), c.reason);
+    // Pelvis → sole: the same leg down the tree, the hip first.
+    let down = load_urdf(
+        "talos_reduced.urdf",
+        &text,
+        Some("base_link"),
+        Some("left_sole_link"),
+    )
+    .unwrap();
+    let d = ta40_codegen::ik::classify(&down.model);
+    println!("pelvis → sole: {} — {}", d.family.name(), d.reason);
+    assert_eq!(
+        c.family,
+        ta40_core::IkFamily::SphericalWristEnd,
+        "{}",
+        c.reason
+    );
+    assert_eq!(
+        d.family,
+        ta40_core::IkFamily::SphericalWristStart,
+        "{}",
+        d.reason
+    );
+}

@@ -95,6 +95,17 @@ impl ErrorComponent {
     pub const fn at(self, frame: usize) -> usize {
         6 * frame + self.index()
     }
+
+    /// Inverse of [`ErrorComponent::at`]: the component of entry `full` of the frame-major
+    /// vector (its frame is [`ErrorComponent::frame_of`]).
+    pub const fn of(full: usize) -> Self {
+        Self::ALL[full % 6]
+    }
+
+    /// The frame of entry `full` of the frame-major vector.
+    pub const fn frame_of(full: usize) -> usize {
+        full / 6
+    }
 }
 
 /// One generalized error `ε_{c,i}`: component `c` of frame `i`'s error transform `E_i`.

@@ -18,6 +18,7 @@
 use super::{characteristic_length, rank::stacked_from, Measurement, Reduction, COEF_EPS};
 use crate::dh::DhModel;
 use nalgebra::DMatrix;
+use ta40_core::ErrorComponent;
 
 /// A kept column whose least-squares residual, relative to its own norm, is below this is in
 /// the span of the others (exact identities leave ~1e-14; [`super::RANK_RTOL`] is 1e-9).
@@ -37,7 +38,7 @@ pub fn fold_coupled(model: &DhModel, red: Reduction, params: usize) -> Reduction
     let mut g = red.select_columns(&raw);
     let mut norms = vec![0.0; k];
     for (c, &i) in red.kept.iter().enumerate() {
-        if i % 6 >= 3 {
+        if ErrorComponent::of(i).is_rotation() {
             g.column_mut(c).scale_mut(1.0 / len);
         }
         let nrm = g.column(c).norm();
@@ -69,7 +70,13 @@ pub fn fold_coupled(model: &DhModel, red: Reduction, params: usize) -> Reduction
         let residual = (&b * &x - &col).norm();
         if residual <= SPAN_RTOL {
             // Back to the unscaled columns: G_c = Σ x_j·(n_c / n_j)·G_j (rotations ÷ L undone).
-            let unit = |p: usize| if red.kept[p] % 6 >= 3 { 1.0 / len } else { 1.0 };
+            let unit = |p: usize| {
+                if ErrorComponent::of(red.kept[p]).is_rotation() {
+                    1.0 / len
+                } else {
+                    1.0
+                }
+            };
             let coefs = basis
                 .iter()
                 .zip(x.iter())

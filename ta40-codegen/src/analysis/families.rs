@@ -14,7 +14,7 @@ use super::rank::{normalise_columns, rank_of};
 use super::{characteristic_length, error_jacobian, proof_configs, ErrorSpace};
 use crate::dh::DhModel;
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use ta40_core::TargetFamilies;
+use ta40_core::{ErrorComponent, TargetFamilies};
 
 /// The three families' counts for `model`.
 pub fn target_families(model: &DhModel, relative_to_base: bool) -> TargetFamilies {
@@ -72,7 +72,11 @@ fn rank(model: &DhModel, relative_to_base: bool, offsets: &[Vector3<f64>], len: 
             let rows = j.rows(0, 3) - skew * j.rows(3, 3);
             let at = rows_per * k + 3 * t;
             for (c, &i) in existing.iter().enumerate() {
-                let scale = if i % 6 >= 3 { 1.0 / len } else { 1.0 };
+                let scale = if ErrorComponent::of(i).is_rotation() {
+                    1.0 / len
+                } else {
+                    1.0
+                };
                 for d in 0..3 {
                     a[(at + d, c)] = rows[(d, i)] * scale;
                 }

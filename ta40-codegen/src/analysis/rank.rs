@@ -25,6 +25,7 @@
 use super::{error_jacobian, error_name, ErrorSpace, Measurement, Reduction};
 use crate::dh::{DhModel, JointKind};
 use nalgebra::DMatrix;
+use ta40_core::ErrorComponent;
 
 /// Relative tolerance of the numerical rank: σ counts when `σ > RANK_RTOL · σ_max` (columns unit
 /// norm). Exact redundancies give σ/σ_max ≲ 1e-15; over 3000 random and special-value DH tables
@@ -237,7 +238,7 @@ pub fn check_identifiability(
     // before the relative zero and floor thresholds: a rotation's position rows scale with the
     // arm, and an arm of 1e-9 m must not look like one whose rotations do nothing.
     for (mut c, &i) in a.column_iter_mut().zip(&order) {
-        if i % 6 >= 3 {
+        if ErrorComponent::of(i).is_rotation() {
             c /= len;
         }
     }

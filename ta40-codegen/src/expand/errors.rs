@@ -6,6 +6,7 @@ use crate::analysis::{Measurement, Reduction};
 use crate::dh::DhModel;
 use proc_macro2::TokenStream;
 use quote::quote;
+use ta40_core::ErrorComponent;
 
 /// The errors that exist: frames `first..=n` (first = 0 with `E_0`, 1 without).
 #[derive(Debug, Clone, Copy)]
@@ -119,8 +120,8 @@ fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> JacFrames {
 
 /// A translation column of `J_e`: `[R_pre e_j; 0]` (DESIGN.md §3).
 fn translation_column(jf: &JacFrames, lay: &ErrorLayout, full: usize) -> [Lin; 6] {
-    let pre = &jf.frames[full / 6 - lay.first_frame()].0;
-    let d = &pre.cols[full % 6];
+    let pre = &jf.frames[ErrorComponent::frame_of(full) - lay.first_frame()].0;
+    let d = &pre.cols[ErrorComponent::of(full).index()];
     let zero = Lin::constant(0.0);
     [
         d[0].clone(),
@@ -168,14 +169,15 @@ fn jacobian_entries(
     let mut cache: std::collections::BTreeMap<usize, [Lin; 3]> = Default::default();
     let mut entries = Vec::with_capacity(cols.len() * rows);
     for &full in cols {
-        let frame = full / 6;
-        if full % 6 >= 3 && !cache.contains_key(&frame) {
+        let frame = ErrorComponent::frame_of(full);
+        let rotation = ErrorComponent::of(full).is_rotation();
+        if rotation && !cache.contains_key(&frame) {
             let o = &jf.frames[frame - lay.first_frame()].2;
             let w = [0, 1, 2].map(|i| e.bind(jf.tool_p[i].sub(&o[i]), "w"));
             cache.insert(frame, w);
         }
         let c = match cache.get(&frame) {
-            Some(w) if full % 6 >= 3 => rotation_column(&jf, lay, full, w),
+            Some(w) if rotation => rotation_column(&jf, lay, full, w),
             _ => translation_column(&jf, lay, full),
         };
         entries.extend(c.into_iter().take(rows));
@@ -185,13 +187,8 @@ fn jacobian_entries(
 
 /// A rotation column: `[a × (p_t − o_k); a]` with world axis `a` and `w = p_t − o_k`.
 fn rotation_column(jf: &JacFrames, lay: &ErrorLayout, full: usize, w: &[Lin; 3]) -> [Lin; 6] {
-    let (frame, comp) = (full / 6, full % 6);
-    let axes = &jf.frames[frame - lay.first_frame()].1;
-    let a = &axes[match comp {
-        3 => 1,
-        4 => 2,
-        _ => 0,
-    }];
+    let axes = &jf.frames[ErrorComponent::frame_of(full) - lay.first_frame()].1;
+    let a = &axes[ErrorComponent::of(full).axis()];
     [
         a[1].mul(&w[2]).sub(&a[2].mul(&w[1])),
         a[2].mul(&w[0]).sub(&a[0].mul(&w[2])),
@@ -405,15 +402,8 @@ pub fn error_items(
 }
 
 fn id_tokens(full: usize) -> TokenStream {
-    let frame = (full / 6) as u16;
-    let c = match full % 6 {
-        0 => quote!(X),
-        1 => quote!(Y),
-        2 => quote!(Z),
-        3 => quote!(S),
-        4 => quote!(R),
-        _ => quote!(P),
-    };
+    let frame = ErrorComponent::frame_of(full) as u16;
+    let c = quote::format_ident!("{}", format!("{:?}", ErrorComponent::of(full)));
     quote!(::ta40_model::ErrorId::new(#frame, ::ta40_model::ErrorComponent::#c))
 }
 

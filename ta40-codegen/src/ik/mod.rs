@@ -624,6 +624,16 @@ mod tests {
                 urdf("mimic_gripper.urdf", Some("left_inner_finger_pad")),
                 NotSixR,
             ),
+            // A humanoid's sole to its gripper (up the leg, down the arm): 15 joints.
+            (
+                "talos_reduced.urdf",
+                model(Source::Urdf {
+                    path: "talos_reduced.urdf".into(),
+                    base: Some("left_sole_link".into()),
+                    tip: Some("gripper_left_base_link".into()),
+                }),
+                NotSixR,
+            ),
         ];
         for (file, m, want) in &cases {
             let c = classify(m);
