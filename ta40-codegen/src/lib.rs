@@ -18,6 +18,7 @@ pub mod error;
 pub mod expand;
 pub mod fallback;
 pub mod ik;
+pub mod literal;
 pub mod load;
 pub mod parse;
 pub mod prove;

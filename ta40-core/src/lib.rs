@@ -3,6 +3,26 @@
 //! `sqlx-macros-core` and `sqlx`: the macro runs at compile time the same code the runtime uses,
 //! and nothing here is defined twice.
 //!
+//! # Glossary
+//!
+//! The words the code and the messages use, in one sense each:
+//!
+//! - **observation**: what one row of data says about the arm — a tool pose, a point, a
+//!   distance or a contact — at one joint configuration.
+//! - **kind**: the kind of observation a data set holds. [`Measurement`] is the compiled kind
+//!   (pose or position of the tool, what the generated error model differentiates); the
+//!   calibration runtime's `MeasurementKind` trait is a run-time kind built from a setup (it
+//!   maps observations to residual rows through the compiled kind).
+//! - **reading**: the numbers an instrument gives for one observation (six for a pose, three for
+//!   a point, one for a distance), the columns of a data file.
+//! - **station**: one placement of the instrument's fixed part (a ball-bar pivot, a plane, a
+//!   tracker position); an observation names the station it was taken from.
+//! - **setup**: the measurement arrangement of a campaign — the kind, the targets on the tool,
+//!   the stations — from which the runtime builds its `MeasurementKind`.
+//! - **family**: a class the compiler proves something for. An *IK family* ([`IkFamily`]) is the
+//!   closed-form solver an arm's geometry admits; a *target family* ([`TargetFamily`]) is where
+//!   run-time targets sit on the tool, with the counts of unknowns they determine.
+//!
 //! | module | what |
 //! |---|---|
 //! | [`joint`] | [`JointKind`] with its behaviour (θ/d split, motion, units, sampling range) |

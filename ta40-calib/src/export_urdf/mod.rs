@@ -27,6 +27,11 @@
 //! calibrated it and lists the parameters and the corrected joints. Joints of other branches of
 //! the tree (fingers, sensors) are left as they are: the calibration saw only the chain.
 //!
+//! A chain that runs up the URDF tree (a base below some of its joints, e.g. a humanoid's sole:
+//! [`ta40_model::UrdfFrame::outgoing_up`]) is refused with an error: the correction of such a
+//! frame acts after the joint's motion, on its URDF child link, which no `<origin>` edit
+//! expresses.
+//!
 //! # DH-table robots
 //!
 //! A model compiled from a DH table has no URDF to edit: the export writes a new URDF of its DH

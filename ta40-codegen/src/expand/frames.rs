@@ -16,21 +16,7 @@ pub struct SymFrame {
     pub p: [Lin; 3],
 }
 
-/// Cosine and sine with exact 0/±1 at multiples of 90°, so dead terms fold away.
-pub fn exact_cos_sin(angle: f64) -> (f64, f64) {
-    let snap = |v: f64| {
-        if v.abs() < 1e-15 {
-            0.0
-        } else if (v - 1.0).abs() < 1e-15 {
-            1.0
-        } else if (v + 1.0).abs() < 1e-15 {
-            -1.0
-        } else {
-            v
-        }
-    };
-    (snap(angle.cos()), snap(angle.sin()))
-}
+pub use crate::literal::exact_cos_sin;
 
 impl SymFrame {
     /// A constant frame.

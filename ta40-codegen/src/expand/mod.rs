@@ -37,7 +37,7 @@ pub fn expand_robot(
     // (crate::fallback) may have no file to embed.
     let description = if loaded.abs_path.is_file() {
         let path = loaded.abs_path.to_string_lossy().into_owned();
-        quote!(include_str!(#path))
+        quote!(::core::include_str!(#path))
     } else {
         quote!("")
     };
@@ -271,9 +271,13 @@ fn fast_copy(ret: TokenStream, n: usize, stmts: &[TokenStream], out: &TokenStrea
         {
             #[target_feature(enable = "avx2,fma")]
             #[allow(unused_variables, clippy::all)]
+            #[allow(unused_unsafe)]
             unsafe fn fast(q: &[f64; #n]) -> #ret {
-                #(#stmts)*
-                #out
+                // An explicit block: a user crate may deny `unsafe_op_in_unsafe_fn`.
+                unsafe {
+                    #(#stmts)*
+                    #out
+                }
             }
             if ::ta40_model::__private::has_avx2_fma() {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).

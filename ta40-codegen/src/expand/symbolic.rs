@@ -142,10 +142,7 @@ impl Lin {
     }
 }
 
-/// An `f64` literal that round-trips exactly.
-pub fn lit(v: f64) -> proc_macro2::Literal {
-    proc_macro2::Literal::f64_suffixed(v)
-}
+pub use crate::literal::lit;
 
 /// Collects `let` statements and names the locals.
 #[derive(Debug, Default)]

@@ -10,13 +10,14 @@
 //! within 1e-12 (sine, m) to exact DH values, so these only decide what a DH table leaves near.
 
 use crate::dh::{DhModel, JointKind};
-use crate::expand::frames::exact_cos_sin;
+use crate::literal::exact_cos_sin;
 pub use ta40_core::IkFamily;
 
 /// A length below this fraction of the arm's characteristic length counts as zero.
 pub const REL_LENGTH_TOL: f64 = 1e-9;
-/// `|sin α|` below this counts as zero (parallel consecutive axes).
-pub const SIN_TOL: f64 = 1e-9;
+/// `|sin α|` below this counts as zero (parallel consecutive axes): one tolerance for Pieper's
+/// test and the family classification.
+pub use super::SIN_TOL;
 
 /// The family and, in words, why (the generated docs and `IK_FAMILY_REASON`).
 #[derive(Debug, Clone, PartialEq)]

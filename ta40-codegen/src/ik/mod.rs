@@ -19,8 +19,8 @@
 //! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
-use crate::expand::frames::exact_cos_sin;
-use crate::expand::symbolic::lit;
+use crate::literal::exact_cos_sin;
+use crate::literal::lit;
 use nalgebra::Isometry3;
 use proc_macro2::TokenStream;
 use quote::quote;

@@ -12,7 +12,7 @@
 //! * `B′ = T_tool⁻¹·Tx(−a_6)·Rx(−α_6)` and `T′_tool = B⁻¹`.
 
 use crate::dh::{dh_transform, DhJoint, DhModel, JointKind};
-use crate::expand::symbolic::lit;
+use crate::literal::lit;
 use proc_macro2::TokenStream;
 use quote::quote;
 

@@ -7,7 +7,7 @@
 use super::family::{relations, REL_LENGTH_TOL};
 use super::reversed::reverse;
 use crate::dh::DhModel;
-use crate::expand::frames::exact_cos_sin;
+use crate::literal::exact_cos_sin;
 use proc_macro2::TokenStream;
 use quote::quote;
 use ta40_core::pieper::PieperParams;
