@@ -19,8 +19,8 @@
 //! `HAS_ANALYTIC_IK = false` and docs that say why, and every description its `IK_FAMILY`.
 
 use crate::dh::{DhModel, JointKind};
-use crate::expand::frames::exact_cos_sin;
-use crate::expand::symbolic::lit;
+use crate::literal::exact_cos_sin;
+use crate::literal::lit;
 use nalgebra::Isometry3;
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -664,6 +664,16 @@ mod tests {
                 "kinova_j2s6s200.urdf",
                 urdf("kinova_j2s6s200.urdf", Some("j2s6s200_end_effector")),
                 SphericalWristEnd,
+            ),
+            // A humanoid's sole to its gripper (up the leg, down the arm): 15 joints.
+            (
+                "talos_reduced.urdf",
+                model(Source::Urdf {
+                    path: "talos_reduced.urdf".into(),
+                    base: Some("left_sole_link".into()),
+                    tip: Some("gripper_left_base_link".into()),
+                }),
+                NotSixR,
             ),
         ];
         for (file, m, want) in &cases {
