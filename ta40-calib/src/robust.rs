@@ -13,7 +13,8 @@ pub enum RobustLoss {
     /// Least squares, `ρ = u²/2`.
     #[default]
     None,
-    /// Huber: quadratic up to `k`, linear beyond (`k` in units of σ; 2 is a good default).
+    /// Huber: quadratic up to `k`, linear beyond (`k` in units of σ; the default,
+    /// [`DEFAULT_LOSS`], takes `k` = [`DEFAULT_THRESHOLD`] = 3, which no clean pose reaches).
     Huber {
         /// The threshold, in units of σ.
         k: f64,

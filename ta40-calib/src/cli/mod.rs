@@ -20,6 +20,8 @@
 //! | `calibrate` | identify from a CSV, diagnose, validate, write the report and the calibrated YAML and URDF |
 //! | `validate` | before/after statistics of a calibrated model on a CSV |
 //! | `export` | a calibrated model as URDF |
+//! | `compensate` | joint commands with which the calibrated arm reaches target poses or positions |
+//! | `plan` | choose the configurations to measure and predict the accuracy they will give |
 //! | `new` | a ready calibration crate for another arm's URDF or DH table ([`new`]) |
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
