@@ -58,6 +58,8 @@ pub mod campaign;
 pub mod cli;
 pub mod data;
 pub mod diagnostics;
+#[cfg(doctest)]
+mod doc_examples;
 pub mod eliminate;
 mod error;
 pub mod export_urdf;
