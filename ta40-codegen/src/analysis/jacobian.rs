@@ -17,7 +17,7 @@ use crate::dh::DhModel;
 use nalgebra::{DMatrix, Isometry3, Matrix3, Vector3};
 pub use ta40_core::error_transform::rotation_vector;
 
-/// The exact error transform of one frame (shared with the runtime: [`ta40_core::error_transform`]).
+/// The exact error transform of one frame (shared with the runtime: [`ta40_core::error_transform()`]).
 /// `e` holds the frame's six entries `(x, y, z, s, r, p)`.
 pub fn error_transform(e: &[f64]) -> Isometry3<f64> {
     ta40_core::error_transform(six(e))
