@@ -500,7 +500,7 @@ pub fn loss_name(loss: RobustLoss) -> String {
 const LISTED: usize = 10;
 
 impl OutlierReport {
-    /// The summary lines: how many poses were flagged, which (the first [`LISTED`]) and how far.
+    /// The summary lines: how many poses were flagged, which (the first `LISTED`) and how far.
     pub fn summary(&self) -> String {
         let mut t = String::new();
         let list = |flags: &[Flagged]| {

@@ -11,7 +11,7 @@
 //! | measurement kinds (the seam) | [`measure`] | [`measure::MeasurementKind`], [`measure::SampleRows`] |
 //! | unknowns and how they enter ε* (the seam) | [`param`] | [`param::Parametrisation`], [`param::Geometric`], [`param::Linear`] |
 //! | units, frame and joint values against the nominal model | [`plausibility`] | [`plausibility::check_joints`], [`plausibility::check_scale`], [`plausibility::check_misfit`] |
-//! | configuration- and load-dependent generalized errors (basis, rank test, selection, fit, compensation) | [`generalized`] | [`generalized::Generalized`], [`generalized::fit`], [`generalized::Evaluator`] |
+//! | configuration- and load-dependent generalized errors (basis, rank test, selection, fit, compensation) | [`generalized`] | [`generalized::Generalized`], [`generalized::fit()`], [`generalized::Evaluator`] |
 //! | identification (robust by default, outlier flags) | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |

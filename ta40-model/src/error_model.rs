@@ -38,7 +38,7 @@ pub trait ErrorModel: Robot {
     fn kept_indices(kind: Measurement) -> &'static [usize];
 
     /// Tool pose of the arm with errors `ε` (Eq. 2.4.3), exact rigid `E_i` (see
-    /// [`crate::error_transform`]).
+    /// [`crate::error_transform()`]).
     fn fk_with_errors(q: &Self::Joints, eps: &Self::Errors) -> Isometry3<f64>;
     /// `J_e(q)` at the nominal chain (Eq. 2.4.5): `ΔX ≈ J_e ε`, `ΔX = [Δp; δφ]` in the world frame.
     fn error_jacobian(q: &Self::Joints) -> Self::ErrorJacobian;

@@ -72,7 +72,7 @@ pub struct Target {
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 
-/// Reads the targets with the measurements' tokenizer ([`crate::data::tokenizer`]): 1-based
+/// Reads the targets with the measurements' tokenizer (`data::tokenizer`): 1-based
 /// lines counting every line, `#` comments and blank lines skipped; errors name the line.
 pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
     let bad = |line: u64, msg: String| CliError::Input(format!("{}:{line}: {msg}", path.display()));

@@ -318,7 +318,7 @@ impl From<MethodArg> for Method {
 /// `demo`.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
-    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
+    /// Output folder: must not exist or be empty (default: a new `ta40-demo-<UTC time>` folder)
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Poses of the identification set
@@ -368,7 +368,7 @@ pub struct SimulateArgs {
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header `q1..qn,x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r]`)
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)

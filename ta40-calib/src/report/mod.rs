@@ -37,7 +37,7 @@ use ta40_model::ErrorModel;
 /// What the report says besides the calibration itself.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReportContext {
-    /// The page title (default: "<robot> calibration").
+    /// The page title (default: `"<robot> calibration"`).
     pub title: Option<String>,
     /// Provenance lines shown at the top: ("data", "m.csv"), ("seed", "1"), …
     pub facts: Vec<(String, String)>,

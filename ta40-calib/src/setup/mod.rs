@@ -8,7 +8,7 @@
 //! | [`PlaneContacts`] | 1 | target offsets, each plane (`planeK.a, planeK.b, planeK.h`) | `plane` (+ `target`) |
 //!
 //! All are built on the full-pose `G_e` through the row map of a point at a run-time offset
-//! ([`point`]): the measured point need not be the one the model was compiled for. Which of the
+//! (`point`): the measured point need not be the one the model was compiled for. Which of the
 //! unknowns a data set determines (a target on the last joint's axis, one target or several,
 //! what a ballbar or a plane cannot see) is decided by the run-time elimination
 //! ([`crate::eliminate`]), with the same rank test as the diagnostics.

@@ -119,7 +119,7 @@ impl TargetSet {
 
 /// The positions of one or more targets on the tool (a laser tracker and reflectors): 3 rows
 /// per sample, the sample's `target` chooses the offset. Built on the full-pose `G_e` (every
-/// generated model has it) through the row map of [`super::point`]; the unknowns are the
+/// generated model has it) through the row map of `setup::point`; the unknowns are the
 /// pose's `ε*` and the targets' offsets, of which the run-time elimination
 /// ([`crate::eliminate`]) keeps an independent set.
 #[derive(Debug, Clone, PartialEq)]

@@ -38,7 +38,7 @@ pub fn solve(
     out
 }
 
-/// The 1D-search solver ([`super::search1d`]) on the reversed arm (axes 2 and 3 of the arm
+/// The 1D-search solver (`search1d`) on the reversed arm (axes 2 and 3 of the arm
 /// intersecting: axes 4′ and 5′ of the reversed one), mapped back as [`solve`].
 pub fn solve_search1d(
     p: &super::search1d::Search1dParams,

@@ -148,7 +148,7 @@ pub const LIMIT_SLACK: f64 = 1e-10;
 ///
 /// A revolute angle may be shifted by a multiple of 2π: the representative inside the limits
 /// nearest to `prefer` (the seed's value; without one, the angle in (−π, π] or the one nearest to
-/// it). A value within [`LIMIT_SLACK`] outside a limit is clamped onto it. A prismatic value
+/// it). A value within `LIMIT_SLACK` outside a limit is clamped onto it. A prismatic value
 /// is only checked.
 #[inline(always)]
 pub fn wrap_into_limits(j: &JointSpec, q: f64, prefer: Option<f64>) -> Option<f64> {

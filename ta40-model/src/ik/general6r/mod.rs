@@ -6,19 +6,19 @@
 //! eigenproblem instead of the expanded degree-16 polynomial.
 //!
 //! 1. `M = B⁻¹·X·T_tool⁻¹ = T_1⋯T_6`; `T_3 T_4 T_5 = T_2⁻¹ T_1⁻¹ M T_6⁻¹` on the origin and `ẑ`
-//!    gives the 14 equations of [`fit`], free of θ6.
+//!    gives the 14 equations of `fit`, free of θ6.
 //! 2. Their coefficients in `(1, sin, cos)` of θ3, θ4, θ5 (left) and θ1, θ2 (right) are
-//!    obtained exactly by interpolation on a 3-point grid per angle ([`fit`]); the left side's
+//!    obtained exactly by interpolation on a 3-point grid per angle (`fit`); the left side's
 //!    are target-free and computed once in [`General6r::new`]. The angles are shifted,
 //!    `θ_k = ψ_k + δ_k` (k = 3, 4, 5, [`DELTA`]), so that ψ = π — x = tan(ψ/2) = ∞ — is no
 //!    special configuration such as θ = 0 or π.
 //! 3. With the right side's constant moved left, `P'(θ3)·v45 = Q·v12`, `Q` 14×8; the 6 rows `N`
-//!    of its left null space give `N·P'(θ3)·v45 = 0` ([`eliminate`]).
+//!    of its left null space give `N·P'(θ3)·v45 = 0` (`eliminate`).
 //! 4. Half-angle substitution and the same 6 equations times x4: `Σ(x3)·[x4^i x5^j] = 0`, 12×12,
 //!    quadratic in x3; `det Σ(x3) = 0` (degree 24: up to 16 real solutions) as a companion
 //!    eigenproblem.
 //! 5. Per real root, x4, x5 from the null vector, θ1, θ2 by least squares, θ6 from the
-//!    orientation ([`back`]); Newton steps on the full FK and the FK check (spurious roots fail
+//!    orientation (`back`); Newton steps on the full FK and the FK check (spurious roots fail
 //!    it); duplicates removed, joint limits applied, nearest to the seed first.
 //!
 //! Special geometry: the equations keep their form, and the solver is also complete (measured,
