@@ -3,7 +3,7 @@
 //! outliers and an optional unknown tracker frame — with the ground truth to check against.
 //!
 //! The "real" arm is `fk_with_errors(q, ε_true)` with the full error vector (exact rigid error
-//! transforms, see [`ta40_model::error_transform`]). Everything is drawn from ChaCha8 streams of
+//! transforms, see [`ta40_model::error_transform()`]). Everything is drawn from ChaCha8 streams of
 //! one seed: stream 0 for the arm (errors, tracker), stream `s + 1` for the data set `s`, so a
 //! held-out set is another stream of the same arm.
 //!

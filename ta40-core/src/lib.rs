@@ -8,7 +8,7 @@
 //! | [`joint`] | [`JointKind`] with its behaviour (θ/d split, motion, units, sampling range) |
 //! | [`measurement`] | [`Measurement`]: what the generated error model observes (pose or point) |
 //! | [`error_id`] | [`ErrorComponent`] and [`ErrorId`]: the names of the generalized errors |
-//! | [`error_transform`] | the exact error transform `E_i` and its derivative (SO(3) left Jacobian) |
+//! | [`mod@error_transform`] | the exact error transform `E_i` and its derivative (SO(3) left Jacobian) |
 //! | [`rng`] | [`SplitMix64`]: the deterministic generator of the compile-time proof and the IK restarts |
 //! | [`pieper`] | [`PieperParams`]: the constants of the generated spherical-wrist IK |
 //! | [`target_family`] | [`TargetFamilies`]: the run-time target families' counts the compiler proves |

@@ -2,7 +2,7 @@
 //! *with* errors ε (the identified real arm) reaches a target.
 //!
 //! [`CalibratedChain`] evaluates `T(q, ε) = B·E_0·A_1·E_1⋯A_n·E_n·T_tool` (Eq. 2.4.3, the same
-//! exact `E_i` as the generated `fk_with_errors`, see [`crate::error_transform`]) together with
+//! exact `E_i` as the generated `fk_with_errors`, see [`crate::error_transform()`]) together with
 //! the *geometric Jacobian of the errored chain*: joint i turns or slides about the z axis of the
 //! errored frame i−1 (`B·E_0·A_1⋯A_{i−1}·E_{i−1}`), the same frames `error_jacobian_at` is built
 //! on. [`CalibratedIk`] starts from the nominal analytic IK (or numerical IK when the arm has no
