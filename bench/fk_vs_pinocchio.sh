@@ -4,7 +4,7 @@
 #   bench/fk_vs_pinocchio.sh [ROUNDS] [MEASUREMENT_SECONDS]      (defaults: 3 rounds, 3 s)
 #
 # Each round runs the criterion FK bench (tests/benches/fk.rs: generated fk and fk_matrix, runtime DH loop, the
-# `k` crate) and then Pinocchio (/work/shared/tools/pinocchio-fk/run.sh, or $PINOCCHIO_FK; it
+# `k` crate) and then Pinocchio (the script named by $PINOCCHIO_FK, which must be set; it
 # installs the `pin` wheel into a venv on first use) and prints the ratio Pinocchio / generated.
 # The machine is shared: the load average is printed with every round; compare rounds, not runs.
 # Not part of CI.
@@ -12,7 +12,7 @@ set -eu
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
 secs=${2:-3}
-pin=${PINOCCHIO_FK:-/work/shared/tools/pinocchio-fk/run.sh}
+pin=${PINOCCHIO_FK:?set PINOCCHIO_FK to the Pinocchio FK runner (runs forwardKinematics on a URDF)}
 urdf=$PWD/urdf/ta40.urdf
 export CARGO_INCREMENTAL=0
 cargo bench -q -p ta40-tests --bench fk --no-run 2>/dev/null

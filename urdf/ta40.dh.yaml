@@ -1,6 +1,6 @@
 # TA-40 6-DOF manipulator -- standard Denavit-Hartenberg table.
 #
-# Source: ta40 DESIGN.md section 6 ("The TA-40 description"), restating the kinematic model of
+# Source: ta40's docs/design.md ("The TA-40 description"), restating the kinematic model of
 # chapter 2 of the TA-40 calibration thesis (seed/000_2bf5686b8148ec02.txt).
 #
 # ASSUMED GEOMETRY: the manufacturer's drawing of the TA-40 (the source's Figure 2) is not

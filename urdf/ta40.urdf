@@ -4,7 +4,7 @@
   (ABB / KUKA / Fanuc support packages: un-rotated link frames, joint axes along +x/+y/+z,
   base_link ... link_6, flange frame tool0).
 
-  Source: ta40 DESIGN.md section 6 ("The TA-40 description"), restating the kinematic model of
+  Source: ta40's docs/design.md ("The TA-40 description"), restating the kinematic model of
   chapter 2 of the TA-40 calibration thesis (seed/000_2bf5686b8148ec02.txt).
 
   ASSUMED GEOMETRY: the manufacturer's drawing of the TA-40 (the source's Figure 2) is not

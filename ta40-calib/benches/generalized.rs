@@ -1,4 +1,4 @@
-//! Generalized identification time (issue 13): elastic TA-40, full pose, laser-tracker noise,
+//! Generalized identification time: elastic TA-40, full pose, laser-tracker noise,
 //! 1,000 poses under payloads of 0 / 50 / 100 % of the rated load. Measured: the identification
 //! of the selected generalized model (`identify_with` over the `Generalized` parametrisation,
 //! from the nominal model to convergence, covariance included; target ≤ 50 ms), and separately

@@ -1,4 +1,4 @@
-//! Planning time (issue 12): 50 position poses from 100,000 random TA-40 candidates — the whole
+//! Planning time: 50 position poses from 100,000 random TA-40 candidates — the whole
 //! `plan::plan` (candidate rows, the D-optimal search, criteria and predictions) with one start
 //! and with the default four — and the exchange alone against the naive exchange that
 //! recomputes every determinant from scratch (`plan::naive`), same start, same run.

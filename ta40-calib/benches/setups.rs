@@ -1,4 +1,4 @@
-//! Identification time of the run-time measurement setups (issue 10): 1,000 samples of each
+//! Identification time of the run-time measurement setups: 1,000 samples of each
 //! kind on the TA-40, from the perturbed-URDF truth of the tests (tests/common/truth.rs):
 //! one reflector 100 mm off the last axis, three reflectors (334 poses × 3), a ballbar
 //! (σ 1 µm) and plane contacts (joint offsets: contacts carry no length). Each run is the

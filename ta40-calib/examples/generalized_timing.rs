@@ -1,4 +1,4 @@
-//! Timing probe of the generalized identification (issue 13): prints iterations, evaluations
+//! Timing probe of the generalized identification: prints iterations, evaluations
 //! and wall times, and the default TA-40's deflection. `cargo run --release -p ta40-calib --example generalized_timing`
 use std::time::Instant;
 use ta40_calib::generalized::{fit, FitOptions};

@@ -1,4 +1,4 @@
-//! Issue 12's acceptance figures: planned against random poses on the TA-40 (true errors σ
+//! The planning acceptance figures: planned against random poses on the TA-40 (true errors σ
 //! 1 mm / 1 mrad, laser-tracker noise), accuracy = RMS tool-position error of the calibrated
 //! model against the simulated truth over 1,000 fresh noise-free poses, mean over seeds.
 //!

@@ -37,7 +37,7 @@
 //! The crate's [`Error`] is shared by all of them. Every module is also reachable at the crate
 //! root under its old path (`ta40_calib::identify`, `ta40_calib::data`, …).
 //!
-//! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
+//! Conventions (docs/design.md in the repository): metres and radians; the end-effector error is
 //! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
 //! `R_measured = exp([δφ]×)·R_model`; the identified vector is the reduced `ε*` of the
 //! measurement kind, `ε = expand(ε*)` is what `fk_with_errors` takes. Files are written to new

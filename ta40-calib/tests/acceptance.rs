@@ -1,4 +1,5 @@
-//! The acceptance tests of issue 4 that concern the calibration core, on the TA-40.
+//! The calibration core's acceptance tests on the TA-40: accuracy against the noise floor,
+//! both measurement kinds, large errors, and the source's linear step.
 //!
 //! Noise level: the data has σ = 10 µm per position coordinate (10 µrad per orientation
 //! component), so the noise vector's RMS length — the held-out RMS of `‖Δp‖` that a perfect model

@@ -1,4 +1,4 @@
-//! Issue 11 on the command line: bad campaign data never gives a silently wrong calibration.
+//! On the command line: bad campaign data never gives a silently wrong calibration.
 //! One corrupted row is flagged by its line and leaves the held-out result within 1.2× the
 //! clean one; data in millimetres or joints in degrees are errors naming the unit, and the unit
 //! flags convert them to the clean result. The binary is spawned as a user runs it.

@@ -1,4 +1,4 @@
-//! Issue 11: a campaign's bad data never produces a silently wrong calibration, and outputs are
+//! A campaign's bad data never produces a silently wrong calibration, and outputs are
 //! all or nothing. Every test spawns the binary, as a user would, and checks the exit status,
 //! the message and what is (not) left on disk.
 

@@ -280,7 +280,7 @@ fn tracker_frame_data_is_registered() {
         cwd,
     );
     // Without --register: the nominal model misses the data by metres, an error that names the
-    // fix (issue 11: plausibility before identification); nothing is written.
+    // fix (plausibility before identification); nothing is written.
     let err = fails(&["calibrate", "--data", "t.csv", "--out", "raw"], cwd, 1);
     assert!(err.contains("pass --register"), "{err}");
     assert!(!cwd.join("raw").exists());

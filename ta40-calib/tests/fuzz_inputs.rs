@@ -1,4 +1,4 @@
-//! Fuzz-style properties over byte-mutated inputs (issue 11): valid measurement CSV, calibrated
+//! Fuzz-style properties over byte-mutated inputs: valid measurement CSV, calibrated
 //! model YAML and ground-truth YAML, mutated by flipping, inserting, deleting and duplicating
 //! bytes and by splicing in hostile tokens (deep brackets, NUL/CR, `.nan`, 1e300, 1e-300, huge
 //! fields). Whatever the input: no panic, an answer within 1 s, and every error one line that

@@ -1,5 +1,5 @@
-//! Acceptance of issue 13 (generalized errors on an elastic TA-40; figures in
-//! ta40-calib/README.md): 200 identification poses under payloads of 0 / 50 / 100 % of the rated
+//! Acceptance of the generalized errors on an elastic TA-40 (figures in
+//! docs/generalized.md): 200 identification poses under payloads of 0 / 50 / 100 % of the rated
 //! load, laser-tracker noise, held-out poses under 0 / 50 / 75 / 100 % (75 % is not in the
 //! identification set).
 

@@ -1,4 +1,4 @@
-//! Issue 10, parameter subsets through the command line: `--params joint-offsets` on an arm
+//! Parameter subsets through the command line: `--params joint-offsets` on an arm
 //! whose only errors are joint zero offsets (a perturbed-URDF truth, tests/common/truth.rs),
 //! `--prior`, `--fix`, and their errors.
 

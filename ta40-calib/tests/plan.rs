@@ -1,4 +1,4 @@
-//! Issue 12 (measurement planning): the exchange's rank-k updates against recomputation, the
+//! Measurement planning: the exchange's rank-k updates against recomputation, the
 //! D-optimal search against 20 multi-starts and the greedy choice, the criteria's wiring,
 //! constraints checked independently on every chosen pose, infeasible constraints named, and
 //! the prediction checked by simulation (calibrated model against the simulated truth over

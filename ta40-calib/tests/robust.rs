@@ -1,4 +1,4 @@
-//! Issue 11, robust identification by default: gross outliers are flagged by line and do not
+//! Robust identification by default: gross outliers are flagged by line and do not
 //! spoil the calibration; clean data gives the least-squares result with nothing flagged.
 //! The truth is the simulator's: its outliers are added to the measurement after the noise,
 //! independent of any model.

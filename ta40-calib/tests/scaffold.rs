@@ -1,5 +1,5 @@
-//! `ta40-calib new` end to end (issue 9, "one command from a vendor file to a calibration
-//! tool"): for the real-style descriptions of `urdf/` and the reproductions of issue 9, scaffold
+//! `ta40-calib new` end to end (one command from a vendor file to a calibration tool): for the
+//! real-style descriptions of `urdf/` and the vendor-file reproductions, scaffold
 //! a crate into a temporary folder, check what `new` printed against the derived models of
 //! `ta40-tests`, build the crate with cargo and run its `demo`; a description that does not
 //! compile gets the build's own error and no folder.

@@ -1,4 +1,4 @@
-//! `simulate` for the run-time setups (issues 8 and 10): a campaign file or `--target` options
+//! `simulate` for the run-time setups: a campaign file or `--target` options
 //! describe the cell's nominal setup, the simulated truth is it moved by `--setup-sigma`, and
 //! `calibrate --campaign` on the data with the nominal file recovers it — checked on held-out
 //! data through `validate` and against the ground truth's true setup.

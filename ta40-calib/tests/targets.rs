@@ -1,4 +1,4 @@
-//! Issue 10: measured points known only at run time. The truth is the TA-40's URDF chain with
+//! Measured points known only at run time. The truth is the TA-40's URDF chain with
 //! rigidly perturbed joint origins, read by an independent oracle (tests/common/truth.rs), the
 //! targets at their true offsets, a laser tracker in its own frame.
 

@@ -1,4 +1,4 @@
-//! Issue 10 through the command line: a tracker campaign with one reflector 100 mm off the
+//! Run-time targets through the command line: a tracker campaign with one reflector 100 mm off the
 //! joint-6 axis, known only roughly (`--target`), calibrated with `--register`; `validate` on
 //! held-out rows; `compensate --frame tracker` with position-only targets brings the true
 //! arm (a perturbed-URDF truth, tests/common/truth.rs) onto them.

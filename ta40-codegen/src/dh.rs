@@ -87,7 +87,7 @@ impl DhJoint {
         self.kind.split(self.theta, self.d, q)
     }
 
-    /// The link transform `A_i(q)` (Eq. 2.3.3, corrected as in DESIGN.md §5), times `K_i`
+    /// The link transform `A_i(q)` (Eq. 2.3.3, corrected: see the errata in docs/design.md), times `K_i`
     /// when the row has one.
     pub fn transform(&self, q: f64) -> Isometry3<f64> {
         let (theta, d) = self.theta_d(q);

@@ -1,4 +1,4 @@
-//! The proof before anything is emitted: the analytic elimination (DESIGN.md §4) and its
+//! The proof before anything is emitted: the analytic elimination and its
 //! numerical proof (rank of the stacked identification Jacobian), for both measurement kinds.
 
 use crate::analysis::{

@@ -1,4 +1,4 @@
-//! `<mimic>` joints (issue 9, item 7). On the chain, with the leader on it too, a mimic joint is
+//! `<mimic>` joints. On the chain, with the leader on it too, a mimic joint is
 //! a coupled joint (`q_j = m·q_i + o`): FK and the error model take the independent joints, the
 //! elimination and the proof cover the coupling, and both agree with independent oracles (the
 //! URDF's own chain via urdf-rs applying the rule itself, 1e-12; the numerical rank of that

@@ -1,4 +1,4 @@
-//! The reproductions of `tests/fixtures/repro/` (copied from the shared set): what each
+//! The reproductions of `tests/fixtures/repro/` (vendor-style files that once broke the compiler): what each
 //! one does now.
 
 mod common;

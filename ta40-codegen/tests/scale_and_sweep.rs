@@ -1,4 +1,4 @@
-//! Defects 1–3 of issue 9: nearly parallel / anti-parallel consecutive axes from exactly parallel
+//! Nearly parallel / anti-parallel consecutive axes from exactly parallel
 //! to 1e-3 rad (tilted in and out of the plane of the two axes), nearly intersecting skew axes,
 //! arms scaled by 3e5 and 1e-9 or placed 1e6 m away, and chains with more joints than the fixed
 //! 30 configurations could prove.

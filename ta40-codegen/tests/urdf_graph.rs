@@ -1,4 +1,4 @@
-//! Defects 4–6 of issue 9: what a URDF may contain besides kinematics, link graphs that are not
+//! What a URDF may contain besides kinematics, link graphs that are not
 //! trees, exact lines, capped messages; and a property test over random link/joint graphs.
 
 mod common;

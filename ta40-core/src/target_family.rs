@@ -1,6 +1,6 @@
 //! The run-time target families the model compiler proves for every arm: how many unknowns
 //! (the arm's errors plus the targets' offsets) position measurements of targets on the tool
-//! determine, by where the targets are (issue 10). The runtime's elimination on the actual data
+//! determine, by where the targets are. The runtime's elimination on the actual data
 //! must reach the family's count; fewer means the data (not the geometry) falls short.
 
 /// Counts proven at compile time (numerical rank of the stacked rows over the proof's

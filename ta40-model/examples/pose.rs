@@ -25,7 +25,7 @@ fn main() {
         std::process::exit(2);
     }
     println!(
-        "{} — {} joints (assumed nominal geometry, DESIGN.md §6)",
+        "{} — {} joints (assumed nominal geometry)",
         Ta40::NAME,
         Ta40::DOF
     );

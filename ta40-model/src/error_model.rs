@@ -1,5 +1,5 @@
 //! The `ErrorModel` trait: the generated error model, identification Jacobian and redundancy
-//! elimination of a [`Robot`] (source §2.4–2.7, DESIGN.md §3–§4).
+//! elimination of a [`Robot`] (source §2.4–2.7, as docs/design.md states them).
 
 use crate::{ErrorId, FixedMatrix, FixedVector, Measurement, Robot};
 use nalgebra::{DMatrix, Isometry3};

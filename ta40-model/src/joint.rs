@@ -62,7 +62,7 @@ pub fn row_values(rows: &[RowJoint], q: &[f64]) -> Vec<f64> {
 /// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2).
 /// `theta` and `d` are the constant parts θ⁰ and d⁰; `K_i` ([`DhRow::post`]) is the identity
 /// except after the first joint of a nearly parallel pair of URDF axes, which the compiler takes
-/// as exactly parallel and keeps exact with the constant residual `K_i` (README, "Nearly
+/// as exactly parallel and keeps exact with the constant residual `K_i` (docs/descriptions.md, "Nearly
 /// parallel axes").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DhRow {
@@ -87,7 +87,7 @@ impl DhRow {
         self.kind.split(self.theta, self.d, q)
     }
 
-    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3, corrected rows of DESIGN.md §5), times
+    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3 with its rows corrected: see the errata in docs/design.md), times
     /// `K_i` when the row has one.
     pub fn matrix(&self, q: f64) -> nalgebra::Matrix4<f64> {
         let (theta, d) = self.theta_d(q);

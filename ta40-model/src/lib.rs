@@ -54,7 +54,7 @@ pub mod __private {
     pub use ta40_core::pieper::{PieperCase, PieperParams, Rigid};
 }
 
-/// The TA-40 with the **assumed** nominal geometry of DESIGN.md §6 (the manufacturer's table is
+/// The TA-40 with the **assumed** nominal geometry of docs/design.md (the manufacturer's table is
 /// not available), generated from `urdf/ta40.urdf`.
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(urdf = "../urdf/ta40.urdf", base = "base_link", tip = "tool0")]

@@ -8,7 +8,7 @@
 //! outputs go through `black_box`. Before timing, the three are checked to agree (1e-12).
 //!
 //! `generated_pinocchio_inputs` feeds the generated FK the configurations Pinocchio's benchmark
-//! loop uses (`/work/shared/tools/pinocchio-fk`: q_i = 0.1·i, only q_1 cycling through 100
+//! loop uses (the Pinocchio runner of `bench/fk_vs_pinocchio.sh`: q_i = 0.1·i, only q_1 cycling through 100
 //! values, so every branch in `sincos` and the quaternion conversion is predicted):
 //! `bench/fk_vs_pinocchio.sh` compares both with Pinocchio in the same run.
 

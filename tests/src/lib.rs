@@ -15,7 +15,7 @@ pub use models::{
     Puma560Tool, Scara, SkewTilted, Stanford, Ta40Dh, Ta40Urdf, Ur5, NAMES,
 };
 
-/// Tolerance of the FK identities (DESIGN.md §7): metres.
+/// Tolerance of the FK identities: metres.
 pub const TOL_M: f64 = 1e-12;
 /// Tolerance of the FK identities: radians.
 pub const TOL_RAD: f64 = 1e-12;

@@ -1,4 +1,4 @@
-//! The generated error model of every description (issue 3), against independent oracles:
+//! The generated error model of every description, against independent oracles:
 //! an errored DH product written here, central finite differences of `fk_with_errors`, the
 //! identity `J_e ε = G_e ε*` (Eq. 2.5.6) and the numerical rank of stacked Jacobians.
 
@@ -25,7 +25,7 @@ fn random_eps<M: ErrorModel>(r: &mut impl Rng, sigma_t: f64, sigma_r: f64) -> M:
     e
 }
 
-/// `ΔX = [Δp; δφ]` with `R_a = exp([δφ]×)·R_b` (DESIGN.md §3).
+/// `ΔX = [Δp; δφ]` with `R_a = exp([δφ]×)·R_b` (the error model's convention).
 fn delta(a: &Isometry3<f64>, b: &Isometry3<f64>) -> DVector<f64> {
     let dp = a.translation.vector - b.translation.vector;
     let w = (a.rotation * b.rotation.inverse()).scaled_axis();
@@ -282,7 +282,7 @@ fn relative_to_base_drops_e0() {
     rank_equals_generated_count::<R>();
 }
 
-/// DESIGN.md §4's table.
+/// The elimination's counts table (docs/design.md).
 #[test]
 fn counts_of_the_design_table() {
     use ta40_tests::*;

@@ -11,7 +11,7 @@ use std::f64::consts::{PI, TAU};
 use ta40_model::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use ta40_model::{Robot, Ta40};
 
-/// The TA-40 (DESIGN.md §6) in OPW form (Brandstötter et al.): joint 2 at height c1 = d1 and
+/// The TA-40 (assumed geometry) in OPW form (Brandstötter et al.): joint 2 at height c1 = d1 and
 /// a1 = a1 ahead of axis 1, upper arm c2 = a2(DH) = 0.700, forearm c3 = d4 = 0.650 with the
 /// elbow offset 0.085 (DH a3) *above* the forearm when it is horizontal, which OPW writes as
 /// a2 = −0.085 (its zero pose has the forearm vertical), flange c4 = d6 = 0.200, no lateral

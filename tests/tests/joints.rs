@@ -96,7 +96,7 @@ fn yaml_limits_are_converted_to_radians_but_prismatic_stay_in_metres() {
 
 #[test]
 fn ta40_urdf_limits_equal_the_design_table() {
-    // DESIGN.md §6, degrees; joint 6 continuous.
+    // The TA-40's assumed table, degrees; joint 6 continuous.
     let table = [
         (-120.0, 120.0),
         (-30.0, 120.0),

@@ -1,4 +1,4 @@
-//! Issue 9, defect 1: nearly parallel and anti-parallel consecutive axes, from exactly parallel
+//! Nearly parallel and anti-parallel consecutive axes, from exactly parallel
 //! through 1e-12 … 1e-3 rad (`tests/near_parallel/`: in the plane of the two axes, and both in
 //! and out of it),
 //! compiled by the derive and checked on the *generated* code against independent oracles:
@@ -56,7 +56,7 @@ sweep! {
     Anti1e3 = "near_parallel/antiparallel_1e-3.urdf", 1e-3, false;
 }
 
-/// `[Δp; δφ]` of `a` relative to `b` (DESIGN.md §3).
+/// `[Δp; δφ]` of `a` relative to `b` (the error model's convention).
 fn delta(a: &Isometry3<f64>, b: &Isometry3<f64>) -> [f64; 6] {
     let dp = a.translation.vector - b.translation.vector;
     let w = (a.rotation * b.rotation.inverse()).scaled_axis();

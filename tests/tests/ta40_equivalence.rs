@@ -1,4 +1,4 @@
-//! `urdf/ta40.urdf` and `urdf/ta40.dh.yaml` describe the same arm (DESIGN.md §6): the same DH
+//! `urdf/ta40.urdf` and `urdf/ta40.dh.yaml` describe the same arm (the assumed TA-40 geometry): the same DH
 //! table (rows to 1e-12), the same base, tool and limits, the same FK (1e-12) — and the model
 //! shipped in ta40-model is the URDF one.
 

@@ -1,4 +1,4 @@
-//! `ta40-calib`: the calibration command line for the TA-40 (assumed geometry, see README).
+//! `ta40-calib`: the calibration command line for the TA-40 (assumed geometry, see docs/design.md).
 //! `ta40-calib --help` lists the commands; `ta40-calib demo` runs the whole pipeline.
 
 fn main() -> std::process::ExitCode {

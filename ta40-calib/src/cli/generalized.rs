@@ -27,7 +27,7 @@ use ta40_model::{ErrorModel, FixedVector as _, Measurement};
 #[derive(Debug, Clone, Default, Args)]
 pub struct ElasticArgs {
     /// Simulate an elastic arm: link masses, joint torsional stiffness and link bending under
-    /// gravity and the payload (the TA-40 defaults of the README)
+    /// gravity and the payload (the TA-40 defaults: docs/generalized.md)
     #[arg(long)]
     pub elastic: bool,
     /// Payloads of the poses in percent of the rated load, taken in turn, e.g. 0,50,100 (writes
@@ -212,7 +212,7 @@ fn summary<R: ErrorModel>(
     }
     let _ = writeln!(
         t,
-        "calibrated.urdf holds the geometric part only (a URDF cannot hold configuration-dependent errors); calibrated.yaml holds the terms (formula: ta40-calib/README.md)"
+        "calibrated.urdf holds the geometric part only (a URDF cannot hold configuration-dependent errors); calibrated.yaml holds the terms (formula: docs/formats.md)"
     );
     Ok(t)
 }

@@ -422,7 +422,7 @@ pub struct SetupArgs {
     /// identified with the arm
     #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub targets: Vec<String>,
-    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
+    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (format: docs/formats.md)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
     /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors

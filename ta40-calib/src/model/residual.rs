@@ -1,4 +1,4 @@
-//! The end-effector error of one measurement against a model pose (DESIGN.md §3):
+//! The end-effector error of one measurement against a model pose (the error model of docs/design.md):
 //! `ΔX = [Δp; δφ]` with `Δp = p_measured − p_model` and `R_measured = exp([δφ]×)·R_model`, i.e.
 //! `δφ = log(R_measured·R_modelᵀ)` as a world-frame rotation vector.
 

@@ -223,6 +223,6 @@ pub fn render<R: ErrorModel>(
             ));
         }
     }
-    h.push_str("<p class=\"note\">calibrated.urdf holds the geometric part ε*₀ only; calibrated.yaml holds the terms (formula: ta40-calib/README.md).</p>\n</body>\n</html>\n");
+    h.push_str("<p class=\"note\">calibrated.urdf holds the geometric part ε*₀ only; calibrated.yaml holds the terms (formula: docs/formats.md).</p>\n</body>\n</html>\n");
     Ok(h)
 }

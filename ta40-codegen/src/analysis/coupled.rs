@@ -1,6 +1,6 @@
 //! The numerical fold after the analytic rules, for models with coupled (mimic) joints.
 //!
-//! The rules of DESIGN.md §4 are column identities that hold at every row configuration, so
+//! The elimination rules (docs/design.md) are column identities that hold at every row configuration, so
 //! they stay valid when some rows follow others; but a coupling restricts the configurations
 //! and can add identities the rules do not know. A parallel-link finger (`θ_b = −θ_a` about
 //! parallel axes) keeps frame b's orientation constant relative to frame a−1, so frame b's

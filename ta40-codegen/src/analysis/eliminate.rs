@@ -1,4 +1,5 @@
-//! The analytic redundancy elimination of DESIGN.md §4 (source §2.5–2.7, generalised).
+//! The analytic redundancy elimination (source §2.5–2.7, generalised; the rules and their
+//! proof are stated in docs/design.md, "Elimination rules").
 //!
 //! The reduction is kept as one linear row per full-vector index, `ε*_j = Σ c·ε_i`, starting from
 //! the identity. Removing an error whose column satisfies `J_j = Σ_k a_k J_k` (the kept columns
@@ -106,7 +107,7 @@ impl Rows {
     }
 }
 
-/// The analytic rules of DESIGN §4 for `kind`; with `relative_to_base`, frame 0 has no errors and
+/// The analytic elimination rules for `kind`; with `relative_to_base`, frame 0 has no errors and
 /// nothing is folded from it.
 pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> Reduction {
     let space = ErrorSpace::of(model, relative_to_base);
@@ -135,7 +136,7 @@ pub fn eliminate(model: &DhModel, kind: Measurement, relative_to_base: bool) -> 
         );
         match joint.kind {
             JointKind::Revolute => {}
-            // A slide also absorbs frame i−1's translations across its axis (DESIGN §4).
+            // A slide also absorbs frame i−1's translations across its axis (for a general θ_i).
             JointKind::Prismatic => {
                 let (st, ct) = sin_cos(joint.theta);
                 fold(&mut rows, X.at(prev), &[(X, ct), (Y, -st * c), (Z, st * s)]);

@@ -1,4 +1,4 @@
-//! The run-time target families (issue 10), proven like the compiled kinds: the numerical rank
+//! The run-time target families, proven like the compiled kinds: the numerical rank
 //! of the stacked position rows of targets at given offsets on the tool, with their offsets as
 //! unknowns, over the proof's configurations of the nominal chain.
 //!

@@ -1,4 +1,4 @@
-//! The error chain and its analytic identification Jacobian (DESIGN.md §3).
+//! The error chain and its analytic identification Jacobian (Eq. 2.4.5).
 //!
 //! Exact error transform (agrees with Eq. 2.4.2 to first order):
 //! `E_i = Trans(x, y, z) · Rot(exp([ω]×))`, `ω = (p, s, r)` — translate first, then rotate about the
@@ -6,7 +6,7 @@
 //!
 //! `J_e(q, ε)` is the exact derivative of the end-effector pose at `ε` with respect to `ε`, in the
 //! world frame: `Δp = p(ε + δ) − p(ε)`, `R(ε + δ) = exp([δφ]×)·R(ε)`, `[Δp; δφ] = J_e δ + O(δ²)`.
-//! At ε = 0 it is DESIGN §3's formula (translation column `[R_k e_j; 0]`, rotation column
+//! At ε = 0 it is the nominal formula (translation column `[R_k e_j; 0]`, rotation column
 //! `[(R_k e_j) × (p_t − o_k); R_k e_j]`). At ε ≠ 0, with `F_k = B·E_0·A_1⋯A_k` the frame *before* its
 //! error (rotation `R_k`, origin `o_k`) and `(t_k, ω_k)` its error: translation column `[R_k e_j; 0]`,
 //! rotation column `[u × (p_t − (o_k + R_k t_k)); u]` with `u = R_k·J_l(ω_k)·e_j`, where `J_l` is the
@@ -58,7 +58,7 @@ pub fn left_jacobian_so3(w: &Vector3<f64>) -> Matrix3<f64> {
     ta40_core::left_jacobian(w)
 }
 
-/// Analytic `J_e` (6 × 6(n+1), DESIGN §3 columns, rows `[Δp; δφ]` in the world frame), evaluated on
+/// Analytic `J_e` (6 × 6(n+1), the columns of docs/design.md, rows `[Δp; δφ]` in the world frame), evaluated on
 /// the chain `T(q, ε)` with `eps` (`None` = nominal). See the module documentation for the exact
 /// error transform and the columns at ε ≠ 0.
 pub fn error_jacobian(model: &DhModel, q: &[f64], eps: Option<&[f64]>) -> DMatrix<f64> {

@@ -1,11 +1,11 @@
 //! Error model, identification Jacobian and redundancy elimination (source §2.4–2.7, corrected and
-//! generalised as in DESIGN.md §3–§5), plus the numerical identifiability check the macro runs
+//! generalised and corrected as docs/design.md states), plus the numerical identifiability check the macro runs
 //! before it emits code.
 //!
 //! * [`fk_with_errors`] and [`error_jacobian`]: the chain `T(q, ε) = B·E_0·A_1·E_1⋯A_n·E_n·T_tool`
 //!   with the exact error transform `E_i = Trans(x, y, z)·Rot(exp([ω]×))`, `ω = (p, s, r)`, and its
 //!   analytic Jacobian `J_e` (6 × 6(n+1)).
-//! * [`eliminate`]: the analytic rules of DESIGN.md §4 giving the kept (independent) errors and the
+//! * [`eliminate`]: the analytic elimination rules giving the kept (independent) errors and the
 //!   map `ε* = M ε` with `J_e ε = G_e ε*` (Eq. 2.5.6).
 //! * for a model with coupled (mimic) joints, a numerical fold after the rules for the
 //!   redundancies the coupling adds (`coupled`, [`SPAN_RTOL`]);

@@ -29,7 +29,7 @@ use nalgebra::DMatrix;
 /// Relative tolerance of the numerical rank: σ counts when `σ > RANK_RTOL · σ_max` (columns unit
 /// norm). Exact redundancies give σ/σ_max ≲ 1e-15; over 3000 random and special-value DH tables
 /// (the property-test generators, n ≤ 8) the smallest σ/σ_max of a kept `G_e` was 3.5e-3, and the
-/// table models of DESIGN.md §4 are all above 1e-2 — six orders of margin on either side.
+/// models of the counts table in docs/design.md are all above 1e-2 — six orders of margin on either side.
 pub const RANK_RTOL: f64 = 1e-9;
 
 /// Columns with a norm below this fraction of the largest are treated as exactly zero: their

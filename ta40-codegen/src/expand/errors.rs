@@ -117,7 +117,7 @@ fn jac_frames(m: &DhModel, lay: &ErrorLayout, with_eps: bool) -> JacFrames {
     }
 }
 
-/// A translation column of `J_e`: `[R_pre e_j; 0]` (DESIGN.md §3).
+/// A translation column of `J_e`: `[R_pre e_j; 0]` (Eq. 2.4.5).
 fn translation_column(jf: &JacFrames, lay: &ErrorLayout, full: usize) -> [Lin; 6] {
     let pre = &jf.frames[full / 6 - lay.first_frame()].0;
     let d = &pre.cols[full % 6];
@@ -272,11 +272,11 @@ pub fn error_items(
         pub const N_ERRORS: usize = #ne;
         /// Every entry of the full error vector, frame-major (x, y, z, s, r, p per frame).
         pub const ERROR_IDS: [::ta40_model::ErrorId; #ne] = [#(#ids),*];
-        /// Independent errors for full-pose measurements (DESIGN.md §4).
+        /// Independent errors for full-pose measurements (source §2.5).
         pub const POSE_KEPT: [::ta40_model::ErrorId; #kp] = [#(#pose_ids),*];
         /// Their positions in the full vector.
         pub const POSE_KEPT_INDICES: [usize; #kp] = [#(#pose_idx),*];
-        /// Independent errors for position-only measurements (DESIGN.md §4, source §2.7).
+        /// Independent errors for position-only measurements (source §2.7).
         pub const POSITION_KEPT: [::ta40_model::ErrorId; #kq] = [#(#pos_ids),*];
         /// Their positions in the full vector.
         pub const POSITION_KEPT_INDICES: [usize; #kq] = [#(#pos_idx),*];
@@ -320,7 +320,7 @@ pub fn error_items(
         pub fn independent_jacobian_position_at(q: &[f64; #dof], eps: &[f64; #ne]) -> ::ta40_model::nalgebra::SMatrix<f64, 3, #kq> {
             #gq_at
         }
-        /// `ε* = M ε`, full pose (Eq. 2.5.7–2.5.8 generalised, DESIGN.md §4).
+        /// `ε* = M ε`, full pose (Eq. 2.5.7–2.5.8 generalised).
         #[allow(clippy::all)]
         pub fn reduce_pose(eps: &[f64; #ne]) -> [f64; #kp] {
             #red_p

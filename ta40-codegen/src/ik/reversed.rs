@@ -3,7 +3,7 @@
 //! Pieper's method (Pieper 1968); the generated solver inverts the target, solves the reversed
 //! arm and maps the joints back.
 //!
-//! With `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (DESIGN.md §3),
+//! With `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (standard DH),
 //! `A_i⁻¹ = Rx(−α_i)·Tx(−a_i)·Tz(−d_i)·Rz(−θ_i)`; regrouping (`Tz` commutes with `Rz`, `Tx`
 //! with `Rx`), `T⁻¹ = T_tool⁻¹·A_6⁻¹⋯A_1⁻¹·B⁻¹ = B′·A′_1⋯A′_6·T′_tool` with
 //!

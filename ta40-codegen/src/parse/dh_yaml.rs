@@ -1,4 +1,4 @@
-//! DH YAML → [`DhModel`]. The schema is documented in `urdf/SCHEMA.md` and the README.
+//! DH YAML → [`DhModel`]. The schema is documented in docs/descriptions.md.
 
 use crate::dh::{DhJoint, DhModel, JointKind};
 use crate::error::{line_of, show, yaml_name_line, DescError};

@@ -8,7 +8,7 @@ pub const MAX_DOF: usize = 12;
 
 /// Geometric Jacobian `∂[p; φ]/∂q` of the tool point, world frame, one 6-column per joint:
 /// revolute `[z_{i−1} × (p − o_{i−1}); z_{i−1}]`, prismatic `[z_{i−1}; 0]`, with `z_{i−1}` and
-/// `o_{i−1}` the axis and origin of DH frame i−1 (joint i's axis, DESIGN.md §3).
+/// `o_{i−1}` the axis and origin of DH frame i−1 (joint i's axis).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jacobian {
     /// Columns `[v; ω]` per joint (the first `n` are used).

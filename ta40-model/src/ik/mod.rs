@@ -1,4 +1,4 @@
-//! Inverse kinematics (source §2.8, DESIGN.md §5 last erratum): numerical IK for every
+//! Inverse kinematics (source §2.8; numerical IK is practical with compiled code, unlike §2.8.1 says): numerical IK for every
 //! description, the analytic solver the macro generates for arms with a spherical wrist, and
 //! calibrated IK / error compensation (source Fig. 6).
 //!
@@ -13,7 +13,7 @@
 //! | polynomial root finding | [`poly`] |
 //! | calibrated IK and compensation | [`CalibratedChain`], [`calibrated_ik`], [`first_order_command`] |
 //!
-//! Conventions (DESIGN.md §3): metres and radians; a pose residual is `[Δp; δφ]` with
+//! Conventions: metres and radians; a pose residual is `[Δp; δφ]` with
 //! `Δp = p_target − p` and `R_target = exp([δφ]×)·R` (world frame).
 //!
 //! ```

@@ -2,7 +2,7 @@
 //! generates: the generated code passes a `const` [`PieperParams`] (decided by the model compiler
 //! from its DH table, `ta40_core::pieper`), so the constants fold into the inlined [`solve`].
 //!
-//! Standard DH (DESIGN.md §3). With `a4 = a5 = 0` and `d5 = 0` the axes of joints 4, 5, 6 meet at
+//! Standard DH. With `a4 = a5 = 0` and `d5 = 0` the axes of joints 4, 5, 6 meet at
 //! the origin of DH frame 4 (= frame 5), the wrist centre `w`, which is constant in frame 6
 //! (`Rx(−α6)·(−a6, 0, −d6)`), so the position of `w` depends on θ1…θ3 alone:
 //!

@@ -1,7 +1,7 @@
 //! Analytic IK of a 6R arm whose axes 2, 3, 4 are parallel and whose axes 5 and 6 meet (the
 //! UR3/5/10/16 type), for the solver the macro generates: the generated code passes a `const`
 //! [`ThreeParallelParams`] decided by the model compiler, so the constants fold into the inlined
-//! [`solve`]. Standard DH (DESIGN.md §3), `θ_i = q_i + θ⁰_i`.
+//! [`solve`]. Standard DH, `θ_i = q_i + θ⁰_i`.
 //!
 //! With `sin α2 = sin α3 = 0` (`σ_k = cos α_k = ±1`) frame 4 relative to frame 1 is
 //! `Rz(φ)·Rx(β)` with `φ = θ2 + σ2 θ3 + σ2σ3 θ4` and `β = α2 + α3 + α4`, and joints 2–4 move

@@ -1,4 +1,4 @@
-//! Independent oracles for the generated code (DESIGN.md §7).
+//! Independent oracles for the generated code.
 //!
 //! - [`urdf::UrdfOracle`]: the URDF's own joints (origins and axis motions), read with urdf-rs.
 //! - [`yaml::YamlDh`]: a DH-YAML file read with serde_yaml, as a plain DH product.

@@ -130,7 +130,7 @@ fn families_are_decided_at_compile_time() {
 
 #[test]
 fn ur_type_fk_of_ik_and_completeness() {
-    // 10,000 poses per arm (issue 14's acceptance count): ~1.5 s in a debug build.
+    // 10,000 poses per arm (the acceptance count): ~1.5 s in a debug build.
     let n = 10_000;
     let s = round_trip::<Ur5>(n, 21);
     report::<Ur5>(&s);
@@ -253,7 +253,7 @@ fn calibrated_ik_of_the_ur5_starts_from_its_analytic_branches() {
             // Mostly the seed's branch (the errored arm's joints differ from q by a few mrad).
             // Seed 27 gives 95 of 100; the other 5 (σ_min 2e-3…3e-2, not at a singularity)
             // end on another branch: the calibrated IK's choice of start, not the analytic IK
-            // (which finds q itself for all 10,000 nominal poses) — open, see issue 14.
+            // (which finds q itself for all 10,000 nominal poses) — an open limitation.
             let d = joint_dist::<Ur5>(&s.q, &q);
             if d < 0.05 {
                 same_branch += 1;

@@ -91,7 +91,7 @@ fn multistart(count: usize, seed: u64) -> Figures {
 fn general_6r_is_solved_completely() {
     // 50 poses in the debug build (~20 ms per call unoptimised).
     let f = algebraic(50, 61);
-    // Measured at 10,000 (general_10k, release): see README § IK. All 50 here are found; a
+    // Measured at 10,000 (general_10k, release): see docs/ik.md. All 50 here are found; a
     // regression that loses branches or the original configuration fails.
     assert!(f.share >= 0.98 && f.mean > 2.0, "{} {}", f.share, f.mean);
 }

@@ -5,7 +5,7 @@
 //!
 //! Time: the workspace crates build at opt-level 0 in `cargo test`, so counts are scaled to keep
 //! the whole file under ~60 s on the loaded 2-core machine (50 s measured with the 1D search
-//! added; 78–87 s at load ≈ 4 with the general-6R tests of session 5, ~12 s of it theirs;
+//! added; 78–87 s at load ≈ 4 with the general-6R tests, ~12 s of it theirs;
 //! 10,000 poses per closed-form arm for FK(IK(x)) = x, 1,000 for the 1D search, 50 per
 //! general-6R arm; 200 poses × 50 seeds for "no solution missed").
 

@@ -1,7 +1,7 @@
 //! The generated 1D-search IK (IK-Geo's 1D search over θ6, Pieper's position sub-problem for
 //! joints 1–3) on the offset-wrist 6R of urdf/offset_wrist6.urdf (IRB 140 layout, axis 6 2 cm
 //! from the intersection of axes 4 and 5), checked against the URDF oracle (urdf-rs, the file's
-//! own joints). 1,000 configurations in CI (debug build); the 10,000 of issue 14's acceptance
+//! own joints). 1,000 configurations in CI (debug build); the 10,000 of the acceptance
 //! run with `cargo test --release -p ta40-tests --test ik search -- --ignored --nocapture`.
 
 use super::completeness::round_trip_oracle;

@@ -41,7 +41,7 @@ fn wrist_start_fk_of_ik_and_completeness() {
     wrist_start(2_000);
 }
 
-/// Issue 14's count: `cargo test --release -p ta40-tests --test ik wrist_start_10k -- --ignored
+/// The acceptance count: `cargo test --release -p ta40-tests --test ik wrist_start_10k -- --ignored
 /// --nocapture` (measured: 3.291 solutions, 100 % found, worst 2.5e-15).
 #[test]
 #[ignore = "10,000 configurations: run in release"]

@@ -3,30 +3,13 @@
 //!
 //! # CSV format
 //!
-//! One header line naming the columns, then one line per measured configuration. Columns may
-//! come in any order; names are case-insensitive:
-//!
-//! | column | meaning | unit |
-//! |---|---|---|
-//! | `q1` … `qn` | joint values, all n joints of the robot | rad (revolute), m (prismatic) |
-//! | `x`, `y`, `z` | measured tool position | m |
-//! | `qw`, `qx`, `qy`, `qz` | measured tool orientation as a unit quaternion (all four or none) | – |
-//! | `sigma_p` (optional) | standard deviation of each position coordinate of this row | m |
-//! | `sigma_r` (optional, needs the quaternion) | standard deviation of each orientation component | rad |
-//! | `target` (optional) | which target on the tool the row measured: 1 … T, in the campaign's order (see [`crate::model::setup`]); absent = target 1 | – |
-//! | `distance` (instead of `x, y, z`) | distance from a fixed pivot to the target (a ballbar reading); `sigma_p` is its σ | m |
-//! | `pivot` (optional, with `distance`) | which pivot: 1 … P; absent = pivot 1 | – |
-//! | `plane` (instead of `x, y, z`) | which plane the target touched: 1 … P (a contact: the row holds joints only) | – |
-//! | `payload_kg` (optional) | payload mass at the tool point under gravity (world −z); empty cell = none | kg |
-//! | `fx, fy, fz, tx, ty, tz` (optional, all six) | external wrench at the tool point, world frame ([`Load`]) | N, N·m |
-//!
-//! With the quaternion columns the set is a full-pose set ([`Measurement::Pose`]), without them a
-//! position-only set; with `distance` a distance set, with `plane` a plane-contact set
-//! ([`Reading`]). A sigma cell may be empty: that row then uses the identification's default
-//! weight. Lines starting with `#` are comments; blank lines are skipped; fields are trimmed and
-//! may be wrapped in double quotes (without commas inside). Values must be finite
-//! numbers; the quaternion's norm must be 1 within 1e-6 (it is stored as written and normalised
-//! where it is used, so that writing it back is exact).
+//! The measurement CSV is specified once, in the repository's `docs/formats.md` ("Measurement
+//! CSV"): one header line naming the columns (any order, case-insensitive) — the joints
+//! `q1` … `qn` (or the description's joint names), the measured position `x, y, z`, optionally
+//! the orientation `qw, qx, qy, qz`, per-row σ, the run-time target, ballbar distances or plane
+//! contacts, and the load — then one line per measured configuration, in metres and radians. With the quaternion columns the set
+//! is a full-pose set ([`Measurement::Pose`]), without them a position-only set; with
+//! `distance` a distance set, with `plane` a plane-contact set ([`Reading`]).
 //!
 //! ```text
 //! q1,q2,q3,q4,q5,q6,x,y,z,qw,qx,qy,qz

@@ -3,7 +3,7 @@
 //!
 //! The model tool pose `(p, R)` (= `fk_with_errors` at the estimate) carries the target at
 //! `r` in the tool frame: `x = p + R·r`. A tool pose error `ΔX = [Δp; δφ]` (world frame,
-//! DESIGN.md §3) moves it by `Δx = Δp + δφ × (R·r) = [I | −[R·r]×]·ΔX`, the row map `L`; an
+//! docs/design.md) moves it by `Δx = Δp + δφ × (R·r) = [I | −[R·r]×]·ΔX`, the row map `L`; an
 //! error `δr` of the offset moves it by `R·δr`.
 
 use nalgebra::{Isometry3, Matrix3, Vector3};

@@ -1,6 +1,6 @@
 //! The basis of the generalized errors: functions `φ(q, w)` of the configuration `q` and the
 //! load `w`, each placed on one error of the full vector `ε` (a frame's small rotation or
-//! translation, DESIGN.md §3).
+//! translation, as in the error model of docs/design.md).
 //!
 //! Families ([`Family`]), evaluated on the nominal chain (`R::frames(q)`, world z up, gravity
 //! along −z):

@@ -1,5 +1,5 @@
 //! Tests of the analysis module: finite differences, the identity J_e ε = G_e ε*, the counts of
-//! DESIGN.md §4 on hand-built models, property tests over random DH tables, and a release timing.
+//! the elimination's counts table on hand-built models, property tests over random DH tables, and a release timing.
 
 mod models;
 mod props;

@@ -1,4 +1,4 @@
-//! Hand-built DH models of DESIGN.md §4's table (independent of the description files).
+//! Hand-built DH models of the elimination's counts table (independent of the description files).
 
 use crate::dh::{DhJoint, DhModel, JointKind};
 use nalgebra::{Isometry3, Vector3};
@@ -46,7 +46,7 @@ pub fn model(name: &str, joints: Vec<DhJoint>, tool: Vector3<f64>) -> DhModel {
 
 use JointKind::{Prismatic as Pr, Revolute as Rv};
 
-/// DESIGN.md §6 (assumed nominal geometry).
+/// The TA-40's assumed nominal geometry (docs/design.md).
 pub fn ta40() -> DhModel {
     model(
         "ta40",

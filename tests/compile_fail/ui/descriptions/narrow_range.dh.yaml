@@ -1,4 +1,4 @@
-# The TA-40 table (assumed geometry, DESIGN.md §6) with joint 5 allowed to move only 1e-12 rad:
+# The TA-40 table (assumed geometry) with joint 5 allowed to move only 1e-12 rad:
 # the analytic elimination assumes every joint moves, so it keeps 30 / 25 errors, but data within
 # these limits cannot separate the errors around the wrist. The compile-time proof must refuse it.
 robot: ta40_narrow
