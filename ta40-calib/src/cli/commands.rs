@@ -370,11 +370,13 @@ pub(super) fn simulate<R: ErrorModel>(
     };
     let mut truth = ground_truth(&sim, &s, progress)?;
     truth.setup = setup;
-    // Both or neither: each file is written atomically, and the CSV is removed again when the
-    // ground truth cannot be written.
-    s.data.write_csv(&a.out, Overwrite::Never)?;
-    if let Err(e) = truth.write_yaml(&truth_path, Overwrite::Never) {
-        let _ = std::fs::remove_file(&a.out);
+    // Each file is written atomically and refuses an existing one; the ground truth first, so
+    // that the CSV never appears without it (a kill in between leaves only the truth file) and a
+    // concurrent run into the same names fails at the truth before it writes anything.
+    truth.write_yaml(&truth_path, Overwrite::Never)?;
+    crate::atomic::test_delay();
+    if let Err(e) = s.data.write_csv(&a.out, Overwrite::Never) {
+        let _ = std::fs::remove_file(&truth_path);
         return Err(e.into());
     }
     say!(
@@ -478,6 +480,9 @@ fn calibrate_streamed<R: ErrorModel>(
     let files = write_outputs(staging.path(), &c, &ctx).map_err(|e| relabel(&staging, e))?;
     let dir = staging.commit()?;
     super::console::out(format_args!("{}", c.summary_table()));
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     say!(
         "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
         a.data.display(),
@@ -581,6 +586,9 @@ pub(super) fn calibrate<R: ErrorModel>(
             s.floor(sigma) * 1e6
         );
     }
+    for w in c.warnings() {
+        tell!("warning: {w}");
+    }
     let s0 = c.identification.sigma0;
     if s0 > 3.0 && data.iter().any(|s| s.load.is_some()) {
         tell!(
@@ -603,6 +611,51 @@ pub(super) fn calibrate<R: ErrorModel>(
     Ok(())
 }
 
+/// `validate` of a geometric model without per-pose output: the file is streamed (one pass,
+/// memory independent of its length), the output is the in-memory path's.
+fn validate_streamed<R: ErrorModel>(
+    a: &ValidateArgs,
+    model: &crate::CalibratedModel,
+) -> Result<(), CliError> {
+    use crate::data::{Samples, Transformed};
+    let src = open_source::<R>(&a.data, &a.units)?;
+    let moved;
+    let set: &dyn Samples<R> = match (&model.registration, a.world_frame) {
+        (Some(reg), false) => {
+            moved = Transformed {
+                inner: &src,
+                transform: reg.to_isometry().inverse(),
+            };
+            &moved
+        }
+        _ => &src,
+    };
+    let kind = match (model.kind, set.kind()) {
+        (Measurement::Pose, Measurement::Pose) => Measurement::Pose,
+        _ => Measurement::Position,
+    };
+    let eps = model.full_errors::<R>()?;
+    let c = crate::validate::compare_source(set, kind, &eps, false)?;
+    say!(
+        "{}: {} model ({} parameters) on {} ({} poses, {})",
+        R::NAME,
+        crate::kind::kind_name(model.kind),
+        model.parameters.len(),
+        a.data.display(),
+        set.len(),
+        crate::kind::kind_name(kind)
+    );
+    super::console::out(format_args!(
+        "{}",
+        stats_table(&[("before", &c.before.stats), ("after", &c.after.stats)])
+    ));
+    say!(
+        "RMS position error {} smaller",
+        ratio(c.before.stats.position.rms, c.after.stats.position.rms)
+    );
+    Ok(())
+}
+
 /// A model with a run-time setup used on data its campaign gives no kind for.
 fn no_setup(setup: &crate::workflow::campaign::SetupRecord) -> CliError {
     CliError::Input(format!(
@@ -613,6 +666,9 @@ fn no_setup(setup: &crate::workflow::campaign::SetupRecord) -> CliError {
 
 pub(super) fn validate<R: ErrorModel>(a: &ValidateArgs) -> Result<(), CliError> {
     let model = read_model::<R>(&a.model, a.force)?;
+    if model.generalized.is_none() && model.setup.is_none() && a.residuals.is_none() {
+        return validate_streamed::<R>(a, &model);
+    }
     let mut set = read_set_lines::<R>(&a.data, &a.units)?.0;
     if let (Some(reg), false) = (&model.registration, a.world_frame) {
         // The model was identified from tracker data registered with this transform.
