@@ -20,6 +20,8 @@
 //! | `calibrate` | identify from a CSV, diagnose, validate, write the report and the calibrated YAML and URDF |
 //! | `validate` | before/after statistics of a calibrated model on a CSV |
 //! | `export` | a calibrated model as URDF |
+//! | `compensate` | joint commands with which the calibrated arm reaches target poses or positions |
+//! | `plan` | choose the configurations to measure and predict the accuracy they will give |
 //! | `new` | a ready calibration crate for another arm's URDF or DH table ([`new`]) |
 //!
 //! Files are only ever created new: an existing output file is an error, and an output folder
@@ -317,7 +319,7 @@ impl From<MethodArg> for Method {
 /// `demo`.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
-    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
+    /// Output folder: must not exist or be empty (default: a new `ta40-demo-<UTC time>` folder)
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Poses of the identification set
@@ -367,8 +369,8 @@ pub struct SimulateArgs {
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn or the joint names of the description in any order,
-    /// then x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header `q1..qn` or the joint names of the description in any order,
+    /// then `x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r]`)
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)
@@ -420,7 +422,7 @@ pub struct SetupArgs {
     /// identified with the arm
     #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub targets: Vec<String>,
-    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
+    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (format: docs/formats.md)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
     /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors

@@ -597,7 +597,7 @@ pub const SUSPECT_SIGMA0: f64 = 3.0;
 const LISTED: usize = 10;
 
 impl OutlierReport {
-    /// The summary lines: how many poses were flagged, which (the first [`LISTED`]) and how far.
+    /// The summary lines: how many poses were flagged, which (the first `LISTED`) and how far.
     pub fn summary(&self) -> String {
         let mut t = String::new();
         let list = |flags: &[Flagged]| {
