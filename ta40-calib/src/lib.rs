@@ -11,7 +11,7 @@
 //! | measurement kinds (the seam) | [`measure`] | [`measure::MeasurementKind`], [`measure::SampleRows`] |
 //! | unknowns and how they enter ε* (the seam) | [`param`] | [`param::Parametrisation`], [`param::Geometric`], [`param::Linear`] |
 //! | units, frame and joint values against the nominal model | [`plausibility`] | [`plausibility::check_joints`], [`plausibility::check_scale`], [`plausibility::check_misfit`] |
-//! | configuration- and load-dependent generalized errors (basis, rank test, selection, fit, compensation) | [`generalized`] | [`generalized::Generalized`], [`generalized::fit`], [`generalized::Evaluator`] |
+//! | configuration- and load-dependent generalized errors (basis, rank test, selection, fit, compensation) | [`generalized`] | [`generalized::Generalized`], [`generalized::fit()`], [`generalized::Evaluator`] |
 //! | identification (robust by default, outlier flags) | [`identify`] | [`identify::identify`], [`IdentifyOptions`], [`Identification`] |
 //! | identifiability | [`diagnostics`] | [`Diagnostics`], [`diagnostics::RankDeficiency`] |
 //! | validation | [`validate`] | [`validate::compare`], [`validate::k_fold`], [`validate::ErrorStats`] |
@@ -37,7 +37,7 @@
 //! The crate's [`Error`] is shared by all of them. Every module is also reachable at the crate
 //! root under its old path (`ta40_calib::identify`, `ta40_calib::data`, …).
 //!
-//! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
+//! Conventions (docs/design.md in the repository): metres and radians; the end-effector error is
 //! `ΔX = [Δp; δφ]`, `Δp = p_measured − p_model` in the world frame and
 //! `R_measured = exp([δφ]×)·R_model`; the identified vector is the reduced `ε*` of the
 //! measurement kind, `ε = expand(ε*)` is what `fk_with_errors` takes. Files are written to new
@@ -69,6 +69,8 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+#[cfg(doctest)]
+mod doc_examples;
 mod error;
 pub mod io;
 pub mod model;

@@ -26,8 +26,8 @@ const SUSPECT_FRAME_RMS: f64 = 0.05;
 /// `calibrate`.
 #[derive(Debug, Clone, Args)]
 pub struct CalibrateArgs {
-    /// Measurement CSV (header q1..qn or the joint names of the description in any order,
-    /// then x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r])
+    /// Measurement CSV (header `q1..qn` or the joint names of the description in any order,
+    /// then `x,y,z[,qw,qx,qy,qz][,sigma_p][,sigma_r]`)
     #[arg(long, value_name = "FILE")]
     pub data: PathBuf,
     /// Held-out measurement CSV for validation (same frame as --data)
@@ -79,7 +79,7 @@ pub struct SetupArgs {
     /// identified with the arm
     #[arg(long = "target", value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub targets: Vec<String>,
-    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (see the README)
+    /// Campaign YAML: targets, ballbar pivots and bar, contact planes (format: docs/formats.md)
     #[arg(long, value_name = "FILE", conflicts_with = "targets")]
     pub campaign: Option<PathBuf>,
     /// The unknowns: all independent errors, the joints' zero offsets only, the angular errors

@@ -19,7 +19,7 @@ use ta40_model::ErrorModel;
 /// `demo`.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
-    /// Output folder: must not exist or be empty (default: a new ta40-demo-<UTC time> folder)
+    /// Output folder: must not exist or be empty (default: a new `ta40-demo-<UTC time>` folder)
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Poses of the identification set

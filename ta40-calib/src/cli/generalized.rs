@@ -16,7 +16,7 @@ use ta40_model::ErrorModel;
 #[derive(Debug, Clone, Default, Args)]
 pub struct ElasticArgs {
     /// Simulate an elastic arm: link masses, joint torsional stiffness and link bending under
-    /// gravity and the payload (the TA-40 defaults of the README)
+    /// gravity and the payload (the TA-40 defaults: docs/generalized.md)
     #[arg(long)]
     pub elastic: bool,
     /// Payloads of the poses in percent of the rated load, taken in turn, e.g. 0,50,100 (writes

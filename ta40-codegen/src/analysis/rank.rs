@@ -25,11 +25,12 @@
 use super::{error_jacobian, error_name, ErrorSpace, Measurement, Reduction};
 use crate::dh::{DhModel, JointKind};
 use nalgebra::DMatrix;
+use ta40_core::ErrorComponent;
 
 /// Relative tolerance of the numerical rank: σ counts when `σ > RANK_RTOL · σ_max` (columns unit
 /// norm). Exact redundancies give σ/σ_max ≲ 1e-15; over 3000 random and special-value DH tables
 /// (the property-test generators, n ≤ 8) the smallest σ/σ_max of a kept `G_e` was 3.5e-3, and the
-/// table models of DESIGN.md §4 are all above 1e-2 — six orders of margin on either side.
+/// models of the counts table in docs/design.md are all above 1e-2 — six orders of margin on either side.
 pub const RANK_RTOL: f64 = 1e-9;
 
 /// Columns with a norm below this fraction of the largest are treated as exactly zero: their
@@ -237,7 +238,7 @@ pub fn check_identifiability(
     // before the relative zero and floor thresholds: a rotation's position rows scale with the
     // arm, and an arm of 1e-9 m must not look like one whose rotations do nothing.
     for (mut c, &i) in a.column_iter_mut().zip(&order) {
-        if i % 6 >= 3 {
+        if ErrorComponent::of(i).is_rotation() {
             c /= len;
         }
     }

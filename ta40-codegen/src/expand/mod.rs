@@ -37,7 +37,7 @@ pub fn expand_robot(
     // (crate::fallback) may have no file to embed.
     let description = if loaded.abs_path.is_file() {
         let path = loaded.abs_path.to_string_lossy().into_owned();
-        quote!(include_str!(#path))
+        quote!(::core::include_str!(#path))
     } else {
         quote!("")
     };
@@ -291,8 +291,12 @@ pub(crate) fn fast_copy(
         {
             #[target_feature(enable = "avx2,fma")]
             #[allow(unused_variables, clippy::all)]
+            #[allow(unused_unsafe)]
             unsafe fn fast(#params) -> #ret {
-                #body
+                // An explicit block: a user crate may deny `unsafe_op_in_unsafe_fn`.
+                unsafe {
+                    #body
+                }
             }
             if ::ta40_model::__private::has_avx2_fma() {
                 // SAFETY: the CPU has AVX2 and FMA (checked just above).
@@ -322,11 +326,17 @@ fn urdf_frames_tokens(loaded: &Loaded) -> Vec<TokenStream> {
         .zip(dh)
         .map(|(((link, out), l), f)| {
             let g = iso_tokens(&(f.inverse() * l));
+            let up = out.as_ref().is_some_and(|j| chain.up_joints.contains(j));
             let out = match out {
                 Some(j) => quote!(::core::option::Option::Some(#j)),
                 None => quote!(::core::option::Option::None),
             };
-            quote!(::ta40_model::UrdfFrame { link: #link, outgoing_joint: #out, link_in_dh: #g })
+            quote!(::ta40_model::UrdfFrame {
+                link: #link,
+                outgoing_joint: #out,
+                outgoing_up: #up,
+                link_in_dh: #g,
+            })
         })
         .collect()
 }

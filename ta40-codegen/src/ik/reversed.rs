@@ -3,7 +3,7 @@
 //! Pieper's method (Pieper 1968); the generated solver inverts the target, solves the reversed
 //! arm and maps the joints back.
 //!
-//! With `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (DESIGN.md §3),
+//! With `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)` (standard DH),
 //! `A_i⁻¹ = Rx(−α_i)·Tx(−a_i)·Tz(−d_i)·Rz(−θ_i)`; regrouping (`Tz` commutes with `Rz`, `Tx`
 //! with `Rx`), `T⁻¹ = T_tool⁻¹·A_6⁻¹⋯A_1⁻¹·B⁻¹ = B′·A′_1⋯A′_6·T′_tool` with
 //!
@@ -12,7 +12,7 @@
 //! * `B′ = T_tool⁻¹·Tx(−a_6)·Rx(−α_6)` and `T′_tool = B⁻¹`.
 
 use crate::dh::{dh_transform, DhJoint, DhModel, JointKind};
-use crate::expand::symbolic::lit;
+use crate::literal::lit;
 use proc_macro2::TokenStream;
 use quote::quote;
 

@@ -5,7 +5,7 @@
 //!
 //! Time: the workspace crates build at opt-level 0 in `cargo test`, so counts are scaled to keep
 //! the whole file under ~60 s on the loaded 2-core machine (50 s measured with the 1D search
-//! added; 78–87 s at load ≈ 4 with the general-6R tests of session 5, ~12 s of it theirs;
+//! added; 78–87 s at load ≈ 4 with the general-6R tests, ~12 s of it theirs;
 //! 10,000 poses per closed-form arm for FK(IK(x)) = x, 1,000 for the 1D search, 50 per
 //! general-6R arm; 200 poses × 50 seeds for "no solution missed").
 
@@ -112,6 +112,11 @@ struct FamMeet34;
 #[robot(dh = "tests/ik_fam_par345.dh.yaml")]
 struct FamPar345;
 
+/// KUKA KR 16 from its published geometry (tests/ik_kr16.dh.yaml; spherical wrist).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_kr16.dh.yaml")]
+struct Kr16;
+
 /// The URDF-derived TA-40 of ta40-model (what the benchmark times).
 use ta40_model::Ta40;
 
@@ -200,12 +205,14 @@ fn check_all<R: Robot>(sols: &[R::Joints], target: &Isometry3<f64>, tol: f64, wh
 
 mod analytic;
 mod calibrated;
+mod calibrated_all;
 mod completeness;
 mod continuum;
 mod fam_general6r;
 mod families;
 mod general;
 mod general6r;
+mod nearly;
 mod numerical;
 mod puma_misses;
 mod search;

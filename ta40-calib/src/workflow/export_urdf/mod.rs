@@ -27,6 +27,11 @@
 //! calibrated it and lists the parameters and the corrected joints. Joints of other branches of
 //! the tree (fingers, sensors) are left as they are: the calibration saw only the chain.
 //!
+//! A chain that runs up the URDF tree (a base below some of its joints, e.g. a humanoid's sole:
+//! [`ta40_model::UrdfFrame::outgoing_up`]) is refused with an error: the correction of such a
+//! frame acts after the joint's motion, on its URDF child link, which no `<origin>` edit
+//! expresses.
+//!
 //! # DH-table robots
 //!
 //! A model compiled from a DH table has no URDF to edit: the export writes a new URDF of its DH
@@ -180,6 +185,15 @@ pub fn calibrated_urdf<R: ErrorModel>(
 ) -> Result<CalibratedUrdf, Error> {
     if !eps.as_ref().iter().all(|v| v.is_finite()) {
         return Err(Error::Urdf("the errors are not finite".into()));
+    }
+    // A chain that runs up the tree (base below a joint, e.g. a humanoid's sole) would need the
+    // correction after a joint's motion, on its child link: editing `<origin>`s cannot say that.
+    if let Some(up) = R::urdf_frames().iter().find(|f| f.outgoing_up) {
+        return Err(Error::Urdf(format!(
+            "cannot export a calibrated URDF of a chain that runs up the URDF tree (joint `{}` leaves link `{}` towards its parent): only chains from a link down to a descendant can be exported; store the calibrated model instead",
+            up.outgoing_joint.unwrap_or("?"),
+            up.link
+        )));
     }
     match R::DESCRIPTION_KIND {
         DescriptionKind::Urdf => edit_urdf::<R>(eps, note),

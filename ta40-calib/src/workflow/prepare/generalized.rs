@@ -207,7 +207,7 @@ impl<R: ErrorModel> Prepared<R> for PreparedGeneralized<R> {
             lines: vec![
                 "calibrated.urdf holds the geometric part only (a URDF cannot hold \
                  configuration-dependent errors); calibrated.yaml holds the terms (formula: \
-                 ta40-calib/README.md)"
+                 docs/formats.md)"
                     .into(),
             ],
             ..Section::default()

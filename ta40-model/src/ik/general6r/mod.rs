@@ -6,19 +6,19 @@
 //! eigenproblem instead of the expanded degree-16 polynomial.
 //!
 //! 1. `M = B⁻¹·X·T_tool⁻¹ = T_1⋯T_6`; `T_3 T_4 T_5 = T_2⁻¹ T_1⁻¹ M T_6⁻¹` on the origin and `ẑ`
-//!    gives the 14 equations of [`fit`], free of θ6.
+//!    gives the 14 equations of `fit`, free of θ6.
 //! 2. Their coefficients in `(1, sin, cos)` of θ3, θ4, θ5 (left) and θ1, θ2 (right) are
-//!    obtained exactly by interpolation on a 3-point grid per angle ([`fit`]); the left side's
+//!    obtained exactly by interpolation on a 3-point grid per angle (`fit`); the left side's
 //!    are target-free and computed once in [`General6r::new`]. The angles are shifted,
 //!    `θ_k = ψ_k + δ_k` (k = 3, 4, 5, [`DELTA`]), so that ψ = π — x = tan(ψ/2) = ∞ — is no
 //!    special configuration such as θ = 0 or π.
 //! 3. With the right side's constant moved left, `P'(θ3)·v45 = Q·v12`, `Q` 14×8; the 6 rows `N`
-//!    of its left null space give `N·P'(θ3)·v45 = 0` ([`eliminate`]).
+//!    of its left null space give `N·P'(θ3)·v45 = 0` (`eliminate`).
 //! 4. Half-angle substitution and the same 6 equations times x4: `Σ(x3)·[x4^i x5^j] = 0`, 12×12,
 //!    quadratic in x3; `det Σ(x3) = 0` (degree 24: up to 16 real solutions) as a companion
 //!    eigenproblem.
 //! 5. Per real root, x4, x5 from the null vector, θ1, θ2 by least squares, θ6 from the
-//!    orientation ([`back`]); Newton steps on the full FK and the FK check (spurious roots fail
+//!    orientation (`back`); Newton steps on the full FK and the FK check (spurious roots fail
 //!    it); duplicates removed, joint limits applied, nearest to the seed first.
 //!
 //! Special geometry: the equations keep their form, and the solver is also complete (measured,
@@ -49,7 +49,7 @@ pub const DELTA: [f64; 3] = [0.731, -1.137, 1.913];
 const DUPLICATE: f64 = 1e-6;
 /// Accepted orientation residual of a solution (rad).
 const ROT_TOL: f64 = 1e-10;
-/// Accepted position residual per metre of the arm's length scale (at least 1e-10 m).
+/// Accepted position residual per metre of the arm's reach ([`crate::ik::reach`]).
 const POS_TOL: f64 = 1e-10;
 
 /// Why [`General6r::new`] refuses an arm.
@@ -99,6 +99,9 @@ pub struct General6r {
     tool_inv: Isometry3<f64>,
     /// The arm's length scale (m): the largest |a_i|, |d_i| (at least 1e-3).
     scale: f64,
+    /// The arm's reach (m, [`crate::ik::reach`]): the FK tolerance is relative to it, not to
+    /// the DH lengths (which nearly parallel axes make kilometres).
+    reach: f64,
     /// The left side's trilinear coefficients in ψ3, ψ4, ψ5 ([`fit::fit3`]).
     lhs: [[f64; 27]; fit::EQ],
     joints: &'static [JointSpec],
@@ -212,6 +215,7 @@ impl General6r {
             base_inv,
             tool_inv,
             scale,
+            reach: crate::ik::reach::<R>(),
             lhs: [[0.0; 27]; fit::EQ],
             joints: R::joints(),
             reversed,
@@ -272,7 +276,7 @@ impl General6r {
 
     /// All solutions for the world tool pose `target` (at most 16), within the joint limits
     /// (revolute angles shifted by 2π when that fits, the shift nearest to the seed), each with
-    /// FK residual ≤ 1e-10 (rad; m per metre of the arm's length scale), nearest to `seed`
+    /// FK residual ≤ 1e-10 (rad; m per metre of the arm's reach), nearest to `seed`
     /// first when one is given. An unreachable or non-finite target gives an empty list.
     pub fn solve(&self, target: &Isometry3<f64>, seed: Option<&[f64; 6]>) -> Solutions<[f64; 6]> {
         let mut out = Solutions::new();
@@ -285,7 +289,7 @@ impl General6r {
         let e = eliminate::eliminate(self, &m);
         let mut roots = Vec::with_capacity(24);
         eliminate::psi3_roots(&e, &mut roots);
-        let tol = POS_TOL * self.scale.max(1.0);
+        let tol = POS_TOL * self.reach;
         let mut found: Vec<[f64; 6]> = Vec::with_capacity(16);
         for psi3 in roots {
             let Some(th) = back::angles(self, &e, psi3) else {
