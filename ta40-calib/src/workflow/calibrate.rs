@@ -1178,7 +1178,9 @@ impl<R: ErrorModel> Calibration<R> {
     /// configuration.
     fn rows_and_poses(&self) -> String {
         let rows = self.identification.diagnostics.poses;
-        if self.configurations > 0 && self.configurations != rows {
+        // Fewer configurations than rows: targets share them (not the poses an outlier
+        // exclusion left out of the identification rows).
+        if self.configurations > 0 && self.configurations < rows {
             format!("{rows} rows ({} poses)", self.configurations)
         } else {
             format!("{rows} poses")
