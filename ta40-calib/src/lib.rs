@@ -23,7 +23,8 @@
 //!
 //! ## Layout
 //!
-//! The modules are grouped by phase; a group uses only the groups above it in this list:
+//! The modules are grouped by phase; a group uses only the groups above it in this list, and no
+//! modules form a cycle (a unit test scans the source for `crate::` paths to keep it so):
 //!
 //! | group | owns |
 //! |---|---|
@@ -34,7 +35,8 @@
 //! | [`report`] | the HTML report |
 //! | [`cli`] | the `ta40-calib` command line |
 //!
-//! The crate's [`Error`] is shared by all of them. Every module is also reachable at the crate
+//! The crate's [`Error`] and the error types it wraps (`error/`) are below them all. The
+//! sampling of configurations (`model::sampling`) is shared by the simulation and the planning. Every module is also reachable at the crate
 //! root under its old path (`ta40_calib::identify`, `ta40_calib::data`, …).
 //!
 //! Conventions (DESIGN.md §3): metres and radians; the end-effector error is
@@ -68,6 +70,8 @@
 
 #![warn(missing_docs)]
 
+#[cfg(test)]
+mod architecture;
 pub mod cli;
 mod error;
 pub mod io;

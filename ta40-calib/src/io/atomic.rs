@@ -13,13 +13,22 @@
 //! Temporary names start with a dot and end in `.partial`; permissions are the usual ones
 //! (`0666`/`0777` less the umask), not the private ones of temporary files.
 
-use crate::io::output::Overwrite;
 use crate::Error;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 const SUFFIX: &str = ".partial";
+
+/// Whether a writer may replace an existing file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Overwrite {
+    /// Fail with [`Error::OutputExists`] when the path exists (the default).
+    #[default]
+    Never,
+    /// Replace an existing file.
+    Allow,
+}
 
 /// The folder a path is in (`.` for a bare file name).
 fn parent_of(path: &Path) -> &Path {

@@ -158,3 +158,17 @@ pub(crate) fn check_robot<R: Robot>(found: &str) -> Result<(), Error> {
         found: crate::io::message::echo(found),
     })
 }
+
+/// One identified parameter in the file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterRecord {
+    /// The error's name (`εy3`).
+    pub name: String,
+    #[serde(deserialize_with = "finite")]
+    /// Estimate (m or rad).
+    pub value: f64,
+    #[serde(deserialize_with = "finite_non_negative")]
+    /// Standard deviation (m or rad).
+    pub sigma: f64,
+}

@@ -7,21 +7,13 @@
 //! [`Error::OutputExists`] and the file on disk is left untouched, so a calibration run cannot
 //! destroy its own inputs; a failure mid-way (full disk) leaves no partial file.
 
+/// Whether a writer may replace an existing file (defined beside the atomic writes).
+pub use crate::io::atomic::Overwrite;
 use crate::io::message::{echo, one_line};
 use crate::Error;
 use std::fs::File;
 use std::io::{BufWriter, Read};
 use std::path::Path;
-
-/// Whether a writer may replace an existing file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Overwrite {
-    /// Fail with [`Error::OutputExists`] when the path exists (the default).
-    #[default]
-    Never,
-    /// Replace an existing file.
-    Allow,
-}
 
 /// Writes `path` all or nothing (see [`crate::io::atomic::write_file`]): `write` fills a buffered
 /// writer on a temporary file, which is renamed to `path` when complete.

@@ -7,4 +7,7 @@
 pub mod measure;
 pub mod param;
 pub mod residual;
+pub mod rigid;
+pub mod sampling;
 pub mod setup;
+pub mod weights;

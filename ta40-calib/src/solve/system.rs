@@ -14,54 +14,14 @@ use crate::io::data::{Sample, Samples};
 use crate::model::measure::{MeasurementKind, SampleRows, SetupRows, MAX_ROWS, MAX_SETUP};
 use crate::model::param::Parametrisation;
 use crate::model::residual::Residual;
+/// The declared σ of the rows (defined with the measurement kinds that weight them).
+pub use crate::model::weights::Weights;
 use crate::solve::qr::{IncrementalQr, Triangular};
 use crate::solve::robust::RobustLoss;
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use ta40_model::{ErrorModel, FixedMatrix, Measurement};
-
-/// Declared measurement standard deviations (per coordinate); rows are weighted by `1/σ`.
-/// A row's own `sigma_p`/`sigma_r` (see [`crate::io::data`]) takes precedence.
-///
-/// Their ratio sets the relative weight of position and orientation; their absolute size only
-/// matters for the step tolerance and the robust-loss thresholds, since the reported standard
-/// deviations are scaled by the a-posteriori `σ̂`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Weights {
-    /// σ of each position coordinate (m).
-    pub position: f64,
-    /// σ of each orientation component (rad).
-    pub orientation: f64,
-}
-
-impl Default for Weights {
-    /// 10 µm and 10 µrad: a laser tracker at a few metres.
-    fn default() -> Self {
-        Weights {
-            position: 1e-5,
-            orientation: 1e-5,
-        }
-    }
-}
-
-impl Weights {
-    pub(crate) fn check(&self) -> Result<(), Error> {
-        for (what, v) in [
-            ("position", self.position),
-            ("orientation", self.orientation),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(
-                    "weights",
-                    format!("the {what} σ must be positive, not {v}"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
 
 /// How the columns of the stacked `G` are scaled before it is solved and analysed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

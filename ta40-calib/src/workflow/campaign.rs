@@ -171,7 +171,7 @@ pub struct SetupRecord {
     #[serde(default)]
     pub bar_offset: Option<f64>,
     /// The identified setup unknowns.
-    pub unknowns: Vec<crate::workflow::model_io::ParameterRecord>,
+    pub unknowns: Vec<crate::io::named::ParameterRecord>,
     /// The unknowns (arm and setup) the data did not determine, each with what it is a
     /// combination of.
     pub not_identified: Vec<String>,

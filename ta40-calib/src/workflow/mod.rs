@@ -11,4 +11,5 @@ pub mod generalized;
 pub mod model_io;
 pub mod plan;
 pub mod simulate;
+pub mod truth;
 pub mod validate;

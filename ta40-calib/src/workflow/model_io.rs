@@ -33,9 +33,7 @@
 //! ```
 
 use crate::io::kind::serde_kind;
-use crate::io::named::{
-    check_robot, finite, finite_non_negative, named_values, values_for, NamedValue,
-};
+use crate::io::named::{check_robot, finite_non_negative, named_values, values_for, NamedValue};
 use crate::io::output::{self, Overwrite};
 use crate::io::transform::RigidTransform;
 use crate::solve::identify::{Identification, Method};
@@ -45,19 +43,8 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use ta40_model::{ErrorModel, FixedVector, Measurement};
 
-/// One identified parameter in the file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParameterRecord {
-    /// The error's name (`εy3`).
-    pub name: String,
-    #[serde(deserialize_with = "finite")]
-    /// Estimate (m or rad).
-    pub value: f64,
-    #[serde(deserialize_with = "finite_non_negative")]
-    /// Standard deviation (m or rad).
-    pub sigma: f64,
-}
+/// One identified parameter (defined with the named values, which the campaign file uses too).
+pub use crate::io::named::ParameterRecord;
 
 /// Hex SHA-256 of a description text.
 pub fn sha256_hex(text: &str) -> String {

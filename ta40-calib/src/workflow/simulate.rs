@@ -27,26 +27,20 @@ pub mod setup;
 
 use crate::io::data::{Load, MeasurementSet, Sample};
 use crate::io::kind::serde_kind;
-use crate::io::named::{check_robot, named_values, values_for, NamedValue};
+use crate::io::named::{check_robot, values_for, NamedValue};
 use crate::io::output::{self, Overwrite};
 use crate::io::transform::RigidTransform;
+/// The sampling of configurations (shared with the experiment planning).
+pub use crate::model::sampling::{joint_range, random_configuration, rng};
 use crate::Error;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rand::seq::index;
-use rand::{Rng, RngExt, SeedableRng};
+use rand::{Rng, RngExt};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, UnitSphere};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use ta40_model::{ErrorModel, FixedVector, JointKind, Measurement, Robot};
-
-/// Range of a revolute joint without limits.
-pub const CONTINUOUS_REVOLUTE: (f64, f64) = (-std::f64::consts::PI, std::f64::consts::PI);
-/// Range of a prismatic joint without limits (m).
-pub const UNLIMITED_PRISMATIC: (f64, f64) = (-0.5, 0.5);
-
-/// Configurations of the noiseless fit in [`Simulator::equivalent_reduced`].
-pub const EQUIVALENCE_POSES: usize = 300;
+use ta40_model::{ErrorModel, FixedVector, Measurement, Robot};
 
 /// Laser-tracker maximum permissible error: `MPE = 15 µm + 6 µm/m · distance`.
 pub fn tracker_mpe(distance: f64) -> f64 {
@@ -221,37 +215,6 @@ impl SimConfig {
     }
 }
 
-/// A reproducible generator for `seed` and `stream`.
-pub fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
-    r.set_stream(stream);
-    r
-}
-
-/// The range a joint is drawn from: its limits, [`CONTINUOUS_REVOLUTE`] or
-/// [`UNLIMITED_PRISMATIC`].
-pub fn joint_range(j: &ta40_model::JointSpec) -> (f64, f64) {
-    match (j.limits, j.kind) {
-        (Some(l), _) => l,
-        (None, JointKind::Revolute) => CONTINUOUS_REVOLUTE,
-        (None, JointKind::Prismatic) => UNLIMITED_PRISMATIC,
-    }
-}
-
-/// A configuration drawn uniformly within the joint ranges.
-pub fn random_configuration<R: Robot>(rng: &mut impl Rng) -> R::Joints {
-    let mut q = R::Joints::zeros();
-    for (v, j) in q.as_mut().iter_mut().zip(R::joints()) {
-        let (lo, hi) = joint_range(j);
-        *v = if hi > lo {
-            rng.random_range(lo..=hi)
-        } else {
-            lo
-        };
-    }
-    q
-}
-
 fn normal(rng: &mut impl Rng) -> f64 {
     StandardNormal.sample(rng)
 }
@@ -413,36 +376,6 @@ impl<R: ErrorModel> Simulator<R> {
         R::reduce_dyn(kind, &self.true_errors)
     }
 
-    /// The independent errors that reproduce the true arm: the noiseless least-squares fit of
-    /// `fk_with_errors(q, expand(ε*))` to `fk_with_errors(q, ε_true)` over
-    /// [`EQUIVALENCE_POSES`] configurations (a dedicated stream of the seed).
-    ///
-    /// `reduce(ε_true)` ([`Self::true_reduced`]) is the first-order equivalent: with exact error
-    /// transforms it differs from this by O(ε²) — a few µm for 1 mm / 1 mrad errors on the
-    /// TA-40, which is several σ of a good calibration. An unbiased identification converges to
-    /// this vector; compare estimates with it. For full-pose data the fit is exact (the
-    /// elimination is an exact reparametrisation); position-only it is a best fit.
-    pub fn equivalent_reduced(&self, kind: Measurement) -> Result<Vec<f64>, Error> {
-        let mut r = rng(self.config.seed, u64::MAX);
-        let mut samples: Vec<Sample<R>> = Vec::with_capacity(EQUIVALENCE_POSES);
-        for _ in 0..EQUIVALENCE_POSES {
-            let q = random_configuration::<R>(&mut r);
-            let t = self.true_pose(&q);
-            samples.push(match kind {
-                Measurement::Pose => Sample::pose(q, &t),
-                Measurement::Position => Sample::position(q, t.translation.vector),
-            });
-        }
-        let set = MeasurementSet::new(kind, samples)?;
-        let options = crate::solve::identify::IdentifyOptions {
-            kind,
-            initial: Some(self.true_reduced(kind)),
-            step_tolerance: 1e-9,
-            ..crate::solve::identify::IdentifyOptions::pose()
-        };
-        Ok(crate::solve::identify::identify(&set, &options)?.estimate)
-    }
-
     /// `p_tracker = T·p_world`, when the data is expressed in a tracker frame.
     pub fn tracker_from_world(&self) -> Option<Isometry3<f64>> {
         self.tracker_from_world
@@ -527,40 +460,6 @@ impl<R: ErrorModel> Simulator<R> {
             data: MeasurementSet::new(kind, samples)?,
             outliers,
             stream,
-        })
-    }
-
-    /// The ground truth of the arm and of one simulated data set.
-    pub fn ground_truth(&self, sim: &Simulation<R>) -> Result<GroundTruth, Error> {
-        let eps = self.true_errors.as_ref();
-        Ok(GroundTruth {
-            robot: R::NAME.into(),
-            base_errors: R::BASE_ERRORS,
-            config: self.config,
-            poses: sim.data.len(),
-            stream: sim.stream,
-            outliers: sim.outliers.clone(),
-            true_errors: named_values(R::error_ids(), eps),
-            true_reduced_pose: named_values(
-                R::kept(Measurement::Pose),
-                &self.true_reduced(Measurement::Pose),
-            ),
-            true_reduced_position: named_values(
-                R::kept(Measurement::Position),
-                &self.true_reduced(Measurement::Position),
-            ),
-            equivalent_reduced_pose: named_values(
-                R::kept(Measurement::Pose),
-                &self.equivalent_reduced(Measurement::Pose)?,
-            ),
-            equivalent_reduced_position: named_values(
-                R::kept(Measurement::Position),
-                &self.equivalent_reduced(Measurement::Position)?,
-            ),
-            tracker_from_world: self.tracker_from_world.as_ref().map(RigidTransform::from),
-            tracker_origin: self.tracker_origin.into(),
-            elastic: self.elastic.clone(),
-            setup: None,
         })
     }
 }

@@ -51,18 +51,18 @@
 //! ```
 
 //!
-//! The module's files: `errors.rs` (what is wrong and where), `tokenizer.rs` (lines and fields:
+//! The module's files: `tokenizer.rs` (lines and fields:
 //! shared with `compensate`'s target files), `schema.rs` (the header's columns and one row),
 //! `source.rs` (sets in memory or streamed from a file, [`Samples`]).
 
-mod errors;
 mod load;
 mod reading;
 mod schema;
 mod source;
 pub(crate) mod tokenizer;
 
-pub use errors::{DataError, DataErrorKind, Location};
+/// The data errors (defined with the crate's error type, which wraps them).
+pub use crate::error::data::{DataError, DataErrorKind, Location};
 pub use load::{Load, GRAVITY, MAX_LOAD, WRENCH_COLUMNS};
 pub use reading::Reading;
 use source::convert_sample;

@@ -12,7 +12,7 @@
 //! the offset along it is a shift of the registration), which is checked.
 
 use crate::io::data::Samples;
-use crate::solve::register::fit_rigid;
+use crate::model::rigid::fit_rigid;
 use crate::Error;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use ta40_model::ErrorModel;

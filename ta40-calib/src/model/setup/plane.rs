@@ -16,7 +16,7 @@ use super::targets::TargetSet;
 use crate::io::data::{Reading, Sample, Samples};
 use crate::model::measure::{MeasurementKind, SampleRows, SetupRows, MAX_SETUP};
 use crate::model::residual::Residual;
-use crate::solve::system::Weights;
+use crate::model::weights::Weights;
 use crate::Error;
 use nalgebra::{DMatrix, Isometry3, Vector3};
 use ta40_model::{ErrorModel, Measurement};

@@ -5,7 +5,7 @@ use super::point::TargetPoint;
 use crate::io::data::{Sample, Samples};
 use crate::model::measure::{MeasurementKind, SampleRows, SetupRows, MAX_SETUP};
 use crate::model::residual::Residual;
-use crate::solve::system::Weights;
+use crate::model::weights::Weights;
 use crate::Error;
 use nalgebra::{Isometry3, Vector3};
 use ta40_model::{ErrorModel, Measurement};

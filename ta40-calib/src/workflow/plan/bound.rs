@@ -163,7 +163,7 @@ mod tests {
         );
         // The gap closes: the certificate is useful, not just valid.
         assert!(b.gap() < 0.02, "gap {}", b.gap());
-        let mut rng = crate::workflow::simulate::rng(5, 1);
+        let mut rng = crate::model::sampling::rng(5, 1);
         for n in [30usize, 60] {
             for _ in 0..20 {
                 let idx: Vec<usize> = (0..n).map(|_| rng.random_range(0..cands.len())).collect();

@@ -11,7 +11,7 @@ use super::constraints::joint_ranges;
 use crate::io::data::tokenizer::{csv_lines, parse_number};
 use crate::io::data::{DataError, DataErrorKind, Location, MAX_ABS_VALUE};
 use crate::io::message::{echo, echo_bytes};
-use crate::workflow::simulate::rng;
+use crate::model::sampling::rng;
 use crate::Error;
 use rand::RngExt;
 use std::path::Path;

@@ -3,8 +3,9 @@
 //! are dominated by the tracker's noise and say little about the model).
 
 use crate::io::data::MeasurementSet;
+use crate::model::sampling::{random_configuration, rng};
 use crate::solve::identify::{identify, IdentifyOptions};
-use crate::workflow::simulate::{random_configuration, rng, Simulator};
+use crate::workflow::simulate::Simulator;
 use crate::Error;
 use ta40_model::{ErrorModel, Measurement};
 

@@ -12,7 +12,7 @@
 //! direction from the tool point to the tracker. A reflector (a red-ring SMR accepts about
 //! ±30°) is visible when the angle is at most [`Sight::max_incidence`].
 
-use crate::workflow::simulate::joint_range;
+use crate::model::sampling::joint_range;
 use crate::Error;
 use nalgebra::Vector3;
 use ta40_model::{JointKind, Robot};

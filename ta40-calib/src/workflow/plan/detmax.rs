@@ -21,7 +21,7 @@
 use super::constraints::Separation;
 use super::criteria::log_det;
 use super::rows::CandidateRows;
-use crate::workflow::simulate::rng;
+use crate::model::sampling::rng;
 use crate::Error;
 use nalgebra::{Const, DMatrix, Dyn, OMatrix, SMatrix};
 use rand::seq::index;

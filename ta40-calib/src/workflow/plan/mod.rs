@@ -46,7 +46,7 @@ pub use predict::Prediction;
 pub use rows::{CandidateRows, NoiseSpec};
 
 use crate::model::measure::MeasurementKind;
-use crate::workflow::simulate::{random_configuration, rng};
+use crate::model::sampling::{random_configuration, rng};
 use crate::Error;
 use detmax::ExchangeOptions;
 use ta40_model::ErrorModel;

@@ -7,7 +7,7 @@ use std::fmt;
 pub enum Location {
     /// 1-based line of the CSV input.
     Line(u64),
-    /// 0-based index of a sample given to [`MeasurementSet::new`] or [`MeasurementSet::push`].
+    /// 0-based index of a sample given to [`MeasurementSet::new`](crate::io::data::MeasurementSet::new) or [`MeasurementSet::push`](crate::io::data::MeasurementSet::push).
     Sample(usize),
 }
 

@@ -1,8 +1,12 @@
 //! The crate's error type: every fallible function returns `Result<_, Error>` (user data never
 //! causes a panic).
 
-use crate::io::data::DataError;
-use crate::solve::diagnostics::RankDeficiency;
+pub mod data;
+pub mod rank;
+pub mod rows;
+
+use data::DataError;
+use rank::RankDeficiency;
 use std::path::{Path, PathBuf};
 
 /// Why a calibration step failed.
@@ -40,7 +44,7 @@ pub enum Error {
     OutputDirNotEmpty(PathBuf),
     /// Too few measurement rows to identify the parameters with any redundancy.
     #[error("{0}")]
-    TooFewRows(#[from] crate::solve::redundancy::TooFewRows),
+    TooFewRows(#[from] rows::TooFewRows),
     /// A problem with the content of a model or ground-truth file, with the line when known.
     #[error("{}: {}{source}", path.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default())]
     InFile {
