@@ -72,10 +72,12 @@
 
 #[cfg(test)]
 mod architecture;
+#[cfg(feature = "cli")]
 pub mod cli;
 mod error;
 pub mod io;
 pub mod model;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod solve;
 pub mod workflow;
@@ -92,7 +94,7 @@ pub use workflow::{
 
 pub use data::MeasurementSet;
 pub use diagnostics::Diagnostics;
-pub use error::Error;
+pub use error::{Error, Fix, Setting};
 pub use identify::{Identification, IdentifyOptions, Method};
 pub use measure::MeasurementKind;
 pub use model_io::CalibratedModel;

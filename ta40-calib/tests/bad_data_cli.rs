@@ -3,6 +3,9 @@
 //! clean one; data in millimetres or joints in degrees are errors naming the unit, and the unit
 //! flags convert them to the clean result. The binary is spawned as a user runs it.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use std::process::Command;
 

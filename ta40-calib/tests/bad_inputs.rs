@@ -2,6 +2,9 @@
 //! all or nothing. Every test spawns the binary, as a user would, and checks the exit status,
 //! the message and what is (not) left on disk.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};

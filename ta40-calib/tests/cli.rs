@@ -2,6 +2,9 @@
 //! validate → export chain, and user errors (missing file, malformed CSV, existing outputs, bad
 //! arguments) as clear messages on stderr with a non-zero status and no panic.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use ta40_calib::cli::{execute, Cli};

@@ -1,6 +1,9 @@
 //! `ta40-calib compensate`: the joint commands it writes bring the calibrated arm
 //! (`fk_with_errors` with the model's errors) onto the targets; the nominal commands miss.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use std::process::Command;
 use ta40_calib::CalibratedModel;

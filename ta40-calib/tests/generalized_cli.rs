@@ -2,6 +2,9 @@
 //! generalized`, `validate` per payload, `export` (geometric part), `compensate --payload`, and
 //! bad arguments.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use std::process::Command;
 use ta40_calib::CalibratedModel;

@@ -5,6 +5,9 @@
 //! calibrated arm (an independent URDF chain that applies the rule itself), and compensated
 //! commands reach their targets on it.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use ta40_calib::cli::{execute, Cli};
 use ta40_calib::CalibratedModel;

@@ -2,6 +2,9 @@
 //! whose only errors are joint zero offsets (a perturbed-URDF truth, tests/common/truth.rs),
 //! `--prior`, `--fix`, and their errors.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 mod common;
 
 use common::bin;

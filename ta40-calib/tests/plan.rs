@@ -204,9 +204,21 @@ fn constraints_hold_for_every_chosen_pose() {
     }
 }
 
-/// Infeasible constraints are errors that say which constraint.
+/// Infeasible constraints are errors that say which constraint: typed in the library (its
+/// message names no flag), shown with the flag on the command line.
+#[cfg(feature = "cli")]
 #[test]
 fn infeasible_constraints_are_named() {
+    use ta40_calib::cli::hint::error_message;
+    use ta40_calib::{Error, Setting};
+    let shown = |e: Error, setting: Setting| {
+        assert!(
+            matches!(e, Error::Setting { setting: s, .. } if s == setting),
+            "{e:?}"
+        );
+        assert!(!e.to_string().contains("--"), "{e}");
+        error_message(&e)
+    };
     let cands = plan::candidates::random::<Ta40>(500, 0.0, 1).unwrap();
     let run = |c: Constraints, poses: usize| {
         let o = PlanOptions {
@@ -214,15 +226,13 @@ fn infeasible_constraints_are_named() {
             constraints: c,
             ..PlanOptions::default()
         };
-        plan::plan::<Ta40>(cands.clone(), &Measurement::Position, None, &o)
-            .unwrap_err()
-            .to_string()
+        plan::plan::<Ta40>(cands.clone(), &Measurement::Position, None, &o).unwrap_err()
     };
     let far_box = Constraints {
         workspace: Some([5.0, 6.0, 5.0, 6.0, 5.0, 6.0]),
         ..Constraints::default()
     };
-    let e = run(far_box, 20);
+    let e = shown(run(far_box, 20), Setting::WorkspaceBox);
     assert!(
         e.contains("workspace box (--box) removed every remaining candidate"),
         "{e}"
@@ -236,33 +246,37 @@ fn infeasible_constraints_are_named() {
         }),
         ..Constraints::default()
     };
-    let e = run(sight(Some(0.5), None), 20);
+    let e = shown(run(sight(Some(0.5), None), 20), Setting::TrackerRange);
     assert!(
         e.contains("tracker range (--max-range) removed every remaining candidate"),
         "{e}"
     );
-    let e = run(sight(None, Some(0.05)), 20);
+    let e = shown(run(sight(None, Some(0.05)), 20), Setting::Incidence);
     assert!(e.contains("SMR incidence (--max-incidence)"), "{e}");
     assert!(
         e.contains("fewer than the 20 poses") || e.contains("removed every remaining"),
         "{e}"
     );
-    let e = run(
-        Constraints {
-            min_distance: 6.0,
-            ..Constraints::default()
-        },
-        20,
+    let e = shown(
+        run(
+            Constraints {
+                min_distance: 6.0,
+                ..Constraints::default()
+            },
+            20,
+        ),
+        Setting::MinDistance,
     );
     assert!(
         e.contains("min-distance") && e.contains("of the 20 poses can be chosen"),
         "{e}"
     );
-    let e = plan::candidates::random::<Ta40>(10, 2.0, 1)
-        .unwrap_err()
-        .to_string();
+    let e = shown(
+        plan::candidates::random::<Ta40>(10, 2.0, 1).unwrap_err(),
+        Setting::JointMargin,
+    );
     assert!(
-        e.contains("--margin 2") && e.contains("remove all of joint"),
+        e.contains("--margin) of 2") && e.contains("remove all of joint"),
         "{e}"
     );
 }

@@ -1,6 +1,9 @@
 //! `ta40-calib plan` end to end: the configurations CSV (the measurement CSV's joint columns),
 //! the report page, determinism, and errors that name the file, line or constraint.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 use std::path::Path;
 use std::process::Command;
 

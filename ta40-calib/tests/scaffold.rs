@@ -10,6 +10,9 @@
 //! workspace's `Cargo.lock`. So the first run compiles the dependencies once (minutes), and
 //! every later build only its small `main.rs` (a few seconds).
 
+// Runs `ta40-calib new` (feature `scaffold`).
+#![cfg(feature = "scaffold")]
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use ta40_model::{ErrorModel, Measurement};

@@ -3,6 +3,9 @@
 //! `calibrate --campaign` on the data with the nominal file recovers it — checked on held-out
 //! data through `validate` and against the ground truth's true setup.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 mod common;
 
 use common::bin;

@@ -3,6 +3,9 @@
 //! held-out rows; `compensate --frame tracker` with position-only targets brings the true
 //! arm (a perturbed-URDF truth, tests/common/truth.rs) onto them.
 
+// Runs the command line (feature `cli`).
+#![cfg(feature = "cli")]
+
 mod common;
 
 use common::bin;

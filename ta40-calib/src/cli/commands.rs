@@ -80,9 +80,10 @@ pub(super) fn read_set_lines<R: ErrorModel>(
 /// A plausibility error names the file.
 fn in_file(path: &Path, e: Error) -> CliError {
     match e {
-        Error::Implausible(m) => CliError::Input(format!(
-            "{}: implausible data: {m} (--no-plausibility identifies anyway)",
-            path.display()
+        Error::Implausible { .. } => CliError::Input(format!(
+            "{}: {} (--no-plausibility identifies anyway)",
+            path.display(),
+            super::hint::error_message(&e)
         )),
         e => e.into(),
     }
@@ -176,7 +177,7 @@ pub(super) fn identify_options(
     }
     Ok(IdentifyOptions {
         kind,
-        method: solver.method.into(),
+        method: solver.method,
         max_iterations: solver.max_iterations,
         robust: solver.loss.into(),
         outlier_threshold: t,

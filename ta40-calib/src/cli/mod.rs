@@ -38,6 +38,8 @@ pub(crate) mod console;
 mod demo;
 mod demo_planned;
 mod generalized;
+pub mod hint;
+#[cfg(feature = "scaffold")]
 pub mod new;
 pub mod plan;
 mod progress;
@@ -105,6 +107,7 @@ pub enum Command {
     /// identifiable counts, or the error the build would give), then writes DIR: Cargo.toml
     /// (path dependencies on this ta40 checkout), src/main.rs (the derive and this command
     /// line), the description and a README. Then: cd DIR && cargo run --release -- demo
+    #[cfg(feature = "scaffold")]
     New(new::NewArgs),
 }
 
@@ -199,8 +202,8 @@ impl SimArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SolverArgs {
     /// Solver: Levenberg–Marquardt, Gauss–Newton, or the source's single linear step
-    #[arg(long, value_enum, default_value_t = MethodArg::Lm)]
-    pub method: MethodArg,
+    #[arg(long, value_enum, default_value_t = Method::LevenbergMarquardt)]
+    pub method: Method,
     /// Maximum number of iterations
     #[arg(long, default_value_t = 30, value_name = "N")]
     pub max_iterations: usize,
@@ -289,27 +292,6 @@ impl UnitArgs {
             AngleUnit::Deg => std::f64::consts::PI / 180.0,
         };
         (m, r)
-    }
-}
-
-/// [`Method`] on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MethodArg {
-    /// Levenberg–Marquardt (re-linearised, damped)
-    Lm,
-    /// Gauss–Newton (re-linearised)
-    GaussNewton,
-    /// One linear least-squares step at the nominal model
-    Linear,
-}
-
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Method {
-        match m {
-            MethodArg::Lm => Method::LevenbergMarquardt,
-            MethodArg::GaussNewton => Method::GaussNewton,
-            MethodArg::Linear => Method::Linear,
-        }
     }
 }
 
@@ -508,8 +490,9 @@ pub struct ExportArgs {
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// A failure of the calibration library (data, files, identification).
-    #[error(transparent)]
+    /// A failure of the calibration library (data, files, identification), shown with the
+    /// flags of the settings it names ([`hint::error_message`]).
+    #[error("{}", hint::error_message(.0))]
     Calib(#[from] crate::Error),
     /// Options that do not make sense (or not together), e.g. `--poses 0`.
     #[error("{0}")]
@@ -589,6 +572,7 @@ pub fn execute<R: ErrorModel + AnalyticIk>(cli: &Cli) -> Result<(), CliError> {
         Command::Export(a) => commands::export::<R>(a),
         Command::Compensate(a) => compensate::compensate::<R>(a),
         Command::Plan(a) => plan::plan::<R>(a),
+        #[cfg(feature = "scaffold")]
         Command::New(a) => new::new_crate(a),
     }
 }

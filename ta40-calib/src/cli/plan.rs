@@ -14,30 +14,6 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use ta40_model::{ErrorModel, Measurement};
 
-/// `--criterion`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum CriterionArg {
-    /// D-optimal: maximise det(GᵀWG) (O1): every parameter well determined on average
-    D,
-    /// E-optimal: maximise the smallest singular value (O3): the worst direction
-    E,
-    /// Noise amplification index O4 = σ_min²/σ_max (Nahvi & Hollerbach 1996)
-    O4,
-    /// Minimise the expected RMS tool-position error over --working configurations
-    TestPose,
-}
-
-impl From<CriterionArg> for Criterion {
-    fn from(c: CriterionArg) -> Criterion {
-        match c {
-            CriterionArg::D => Criterion::D,
-            CriterionArg::E => Criterion::E,
-            CriterionArg::O4 => Criterion::O4,
-            CriterionArg::TestPose => Criterion::TestPose,
-        }
-    }
-}
-
 /// `--kind`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum KindArg {
@@ -68,8 +44,8 @@ pub struct PlanArgs {
     #[arg(long, value_enum, default_value_t = KindArg::Position)]
     pub kind: KindArg,
     /// The design criterion
-    #[arg(long, value_enum, default_value_t = CriterionArg::D)]
-    pub criterion: CriterionArg,
+    #[arg(long, value_enum, default_value_t = Criterion::D)]
+    pub criterion: Criterion,
     /// CSV of the working configurations (header q1..qn): needed by --criterion test-pose; the
     /// predicted model error over them is reported for every criterion
     #[arg(long, value_name = "FILE")]
@@ -167,14 +143,14 @@ fn options(a: &PlanArgs) -> Result<PlanOptions, CliError> {
     constraints
         .check()
         .map_err(|e| CliError::Usage(format!("{e}")))?;
-    if a.criterion == CriterionArg::TestPose && a.working.is_none() {
+    if a.criterion == Criterion::TestPose && a.working.is_none() {
         return Err(CliError::Usage(
             "--criterion test-pose needs --working FILE (the working configurations)".into(),
         ));
     }
     Ok(PlanOptions {
         poses: a.poses,
-        criterion: a.criterion.into(),
+        criterion: a.criterion,
         starts: a.starts,
         seed: a.seed,
         noise: NoiseSpec {

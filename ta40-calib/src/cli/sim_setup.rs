@@ -4,7 +4,7 @@
 use super::CliError;
 use crate::workflow::campaign::Campaign;
 use crate::workflow::simulate::setup::{SetupReading, TrueSetup};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::PathBuf;
 
 /// `simulate`: the cell's run-time setup.
@@ -21,7 +21,7 @@ pub struct SimSetupArgs {
     /// What the campaign measures (default: a ballbar when it has pivots, contacts when it has
     /// planes, else the targets' positions)
     #[arg(long, value_enum, value_name = "WHAT")]
-    pub measure: Option<MeasureKind>,
+    pub measure: Option<SetupReading>,
     /// σ of the true setup's difference from the nominal one: targets, pivots, plane offsets
     /// (m), plane tilt (rad), an identified bar's reading offset (m)
     #[arg(long, default_value_t = 1e-3, value_name = "M")]
@@ -29,17 +29,6 @@ pub struct SimSetupArgs {
     /// σ of a ballbar reading or of a contact along the plane's normal (m)
     #[arg(long, default_value_t = 1e-6, value_name = "M")]
     pub reading_sigma: f64,
-}
-
-/// What a simulated campaign measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MeasureKind {
-    /// The targets' positions (laser tracker)
-    Targets,
-    /// Distances from the pivots (ballbar)
-    Ballbar,
-    /// Contacts with the planes (touch probe)
-    Plane,
 }
 
 impl SimSetupArgs {
@@ -54,11 +43,7 @@ impl SimSetupArgs {
             return Ok(None);
         }
         let campaign = Campaign::from_options(self.campaign.as_deref(), &self.targets)?;
-        let choice = self.measure.map(|m| match m {
-            MeasureKind::Targets => SetupReading::Targets,
-            MeasureKind::Ballbar => SetupReading::Ballbar,
-            MeasureKind::Plane => SetupReading::Plane,
-        });
+        let choice = self.measure;
         let reading = SetupReading::of(&campaign, choice)?;
         Ok(Some(TrueSetup::draw(
             &campaign,

@@ -4,9 +4,11 @@
 pub mod data;
 pub mod rank;
 pub mod rows;
+pub mod setting;
 
 use data::DataError;
 use rank::RankDeficiency;
+pub use setting::{Fix, Setting};
 use std::path::{Path, PathBuf};
 
 /// Why a calibration step failed.
@@ -93,9 +95,22 @@ pub enum Error {
     #[error("numerical failure: {0}")]
     Numerical(String),
     /// Data the nominal model cannot explain with small geometric errors (wrong units, frame,
-    /// joint values): what is likely wrong and the fix ([`crate::solve::plausibility`]).
-    #[error("implausible data: {0}")]
-    Implausible(String),
+    /// joint values): what is likely wrong ([`crate::solve::plausibility`]).
+    #[error("implausible data: {message}")]
+    Implausible {
+        /// What is wrong, in the library's words.
+        message: String,
+        /// The setting that would fix it, when the check can tell.
+        fix: Option<Fix>,
+    },
+    /// A setting with a value that cannot be used, or that must change for the data.
+    #[error("{}", setting.message(reason, setting.name()))]
+    Setting {
+        /// The setting.
+        setting: Setting,
+        /// Why, in the library's words.
+        reason: String,
+    },
     /// The calibrated URDF cannot be written (a description the exporter cannot edit).
     #[error("URDF export: {0}")]
     Urdf(String),
@@ -114,6 +129,13 @@ impl Error {
         Error::Io {
             path: path.to_path_buf(),
             source,
+        }
+    }
+
+    pub(crate) fn setting(setting: Setting, reason: impl Into<String>) -> Self {
+        Error::Setting {
+            setting,
+            reason: reason.into(),
         }
     }
 

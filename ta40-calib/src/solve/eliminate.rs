@@ -17,6 +17,7 @@
 //! offsets plus three rotations that move the point like an offset change: 30 − 6 + 3 = 27 on
 //! the TA-40; on the last axis the last joint's offset goes too.
 
+use crate::error::Setting;
 use crate::io::data::Samples;
 use crate::model::measure::MeasurementKind;
 use crate::model::param::{Parametrisation, Subset};
@@ -224,13 +225,13 @@ pub fn identify_eliminating<R: ErrorModel>(
             .filter(|n| ["εx", "εy", "εz"].iter().any(|p| n.starts_with(p)))
             .collect();
         if !lengths.is_empty() {
-            return Err(Error::invalid(
-                "parametrisation",
+            return Err(Error::setting(
+                Setting::Parametrisation,
                 format!(
                     "{} readings carry no length (an arm scaled about any point touches the \
                      scaled planes at the same joint values): the arm's translation errors \
                      {} are not identifiable from them; identify the angular errors only \
-                     (e.g. --params joint-offsets), or fix these",
+                     (the joint-offsets parametrisation), or fix these",
                     kind.name(),
                     lengths.join(", ")
                 ),

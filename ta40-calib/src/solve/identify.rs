@@ -38,6 +38,7 @@ use ta40_model::{ErrorId, ErrorModel, Measurement};
 /// The solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Method {
     /// One linear step at the initial estimate (the source's method).
     Linear,
@@ -46,6 +47,7 @@ pub enum Method {
     /// Gauss–Newton with Levenberg–Marquardt damping (in scaled coordinates): steps that do not
     /// lower the cost are rejected and the damping raised.
     #[default]
+    #[cfg_attr(feature = "cli", value(name = "lm"))]
     LevenbergMarquardt,
 }
 

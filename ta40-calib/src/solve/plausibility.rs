@@ -23,6 +23,7 @@
 //!
 //! The medians make one corrupted row (the robust fit's business) no reason to refuse a set.
 
+use crate::error::{Fix, Setting};
 use crate::io::data::{Sample, Samples};
 use crate::Error;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -45,11 +46,19 @@ pub const MAX_MEDIAN_ANGLE: f64 = 0.1;
 /// The misfit medians use at most this many poses (every k-th of a larger set).
 pub const MISFIT_SAMPLE: usize = 100_000;
 
-/// Length units the command line converts (`--length-unit`), metres per unit.
+/// Length units the data may be converted from ([`Setting::LengthUnit`]), metres per unit.
 pub const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("in", 0.0254)];
 
 fn implausible(message: String) -> Error {
-    Error::Implausible(message)
+    Error::Implausible { message, fix: None }
+}
+
+/// Implausible data with the setting that would fix it.
+fn fixable(message: String, setting: Setting, value: Option<&'static str>) -> Error {
+    Error::Implausible {
+        message,
+        fix: Some(Fix { setting, value }),
+    }
 }
 
 /// How far `q` is outside the joint's range (0 inside); ±2π for a joint without limits.
@@ -95,11 +104,15 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
     // Every revolute joint within ±2π° (0.11 rad) of zero: radians read as degrees (or no motion).
     let tiny = std::f64::consts::TAU.to_radians();
     if n >= MIN_ROWS_FOR_SPAN && largest > 0.0 && largest < tiny {
-        return Err(implausible(format!(
-            "every revolute joint value of the {n} rows is within ±{largest:.4} rad: a \
-             calibration needs configurations spread over the workspace; if the file is in \
-             radians, do not pass --angle-unit deg"
-        )));
+        return Err(fixable(
+            format!(
+                "every revolute joint value of the {n} rows is within ±{largest:.4} rad: a \
+                 calibration needs configurations spread over the workspace; if the file is in \
+                 radians, the angle unit is rad"
+            ),
+            Setting::AngleUnit,
+            Some("rad"),
+        ));
     }
     let Some((line, i, k, v)) = first else {
         return Ok(());
@@ -121,10 +134,14 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
         k + 1,
     );
     if as_degrees as f64 >= 0.95 * n as f64 {
-        Err(implausible(format!(
-            "joint values look like degrees: {example}; read as degrees, {as_degrees} of {n} rows \
-             are within the limits; pass --angle-unit deg"
-        )))
+        Err(fixable(
+            format!(
+                "joint values look like degrees: {example}; read as degrees, {as_degrees} of {n} \
+                 rows are within the limits; the angle unit is deg"
+            ),
+            Setting::AngleUnit,
+            Some("deg"),
+        ))
     } else {
         Err(implausible(format!(
             "joint values far outside the limits: {example}; they are not degrees either \
@@ -178,15 +195,21 @@ pub fn check_scale<R: Robot>(set: &dyn Samples<R>) -> Result<(), Error> {
             "cm" => "centimetres",
             _ => "inches",
         };
-        return Err(implausible(format!(
-            "positions look like {name}: {what}; pass --length-unit {unit}"
-        )));
+        return Err(fixable(
+            format!("positions look like {name}: {what}; the length unit is {unit}"),
+            Setting::LengthUnit,
+            Some(unit),
+        ));
     }
     if LENGTH_UNITS.iter().any(|(_, m)| near(1.0 / m)) {
-        return Err(implausible(format!(
-            "positions look converted twice (or given in kilometres): {what}; the data must be \
-             in metres (drop --length-unit if the file is in metres)"
-        )));
+        return Err(fixable(
+            format!(
+                "positions look converted twice (or given in kilometres): {what}; the data must \
+                 be in metres (the length unit is m if the file is in metres)"
+            ),
+            Setting::LengthUnit,
+            Some("m"),
+        ));
     }
     Err(implausible(format!(
         "{what}: not a small geometric error; check the units of x, y, z and of the joints, the \
@@ -227,19 +250,22 @@ pub fn check_misfit<R: Robot>(
     })?;
     let misfit = median(position);
     if misfit > MAX_MEDIAN_MISFIT {
-        return Err(implausible(if registered {
-            format!(
+        if registered {
+            return Err(implausible(format!(
                 "after registration the nominal model still misses the measured positions by \
                  {misfit:.3} m (median): not a small geometric error; check the description, \
                  the joint order and signs, and the units"
-            )
-        } else {
+            )));
+        }
+        return Err(fixable(
             format!(
                 "the nominal model misses the measured positions by {misfit:.3} m (median): if \
-                 the data is in a tracker's frame, pass --register; otherwise check the \
+                 the data is in a tracker's frame, register it; otherwise check the \
                  description, the joint order and the units"
-            )
-        }));
+            ),
+            Setting::Register,
+            None,
+        ));
     }
     if kind != Measurement::Pose {
         return Ok(());

@@ -20,6 +20,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+use crate::error::Setting;
 use crate::io::data::{MeasurementSet, Samples, Transformed};
 use crate::model::measure::MeasurementKind;
 use crate::model::param::ParamSpec;
@@ -278,8 +279,8 @@ pub fn calibrate_source<R: ErrorModel>(
         .with_guessed_targets::<R>(data, options.register)?
         .kind::<R>(data)?;
     if campaign.is_some() && options.register && !data.reading().has_position() {
-        return Err(Error::invalid(
-            "--register",
+        return Err(Error::setting(
+            Setting::Register,
             format!(
                 "{} data has no tracker frame to register",
                 data.reading().name()
@@ -532,7 +533,7 @@ impl OutlierReport {
         if !self.identification.is_empty() {
             let _ = write!(t, ": {}", list(&self.identification));
             if self.excluded {
-                t.push_str("; excluded from the fit (--exclude-outliers)");
+                t.push_str("; excluded from the fit");
             }
         }
         t.push('\n');

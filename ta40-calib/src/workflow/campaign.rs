@@ -29,6 +29,7 @@
 //! positions ([`TargetPositions`]), `distance` → [`Ballbar`], `plane` → [`PlaneContacts`];
 //! positions without a campaign → the compiled model's own observation.
 
+use crate::error::Setting;
 use crate::io::data::{Reading, Samples};
 use crate::io::output;
 use crate::model::measure::MeasurementKind;
@@ -441,15 +442,15 @@ pub fn parse_target(text: &str) -> Result<TargetSpec, Error> {
         .map(|t| t.trim().parse::<f64>())
         .collect::<Result<_, _>>()
         .map_err(|_| {
-            Error::invalid(
-                "--target",
+            Error::setting(
+                Setting::Target,
                 format!("`{text}`: expected x,y,z in metres or `unknown`"),
             )
         })?;
     match v.as_slice() {
         [x, y, z] if v.iter().all(|a| a.is_finite()) => Ok(TargetSpec::Offset([*x, *y, *z])),
-        _ => Err(Error::invalid(
-            "--target",
+        _ => Err(Error::setting(
+            Setting::Target,
             format!("`{text}`: expected three finite numbers x,y,z in metres"),
         )),
     }

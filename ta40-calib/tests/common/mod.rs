@@ -3,6 +3,7 @@ pub mod truth;
 
 /// Runs the `ta40-calib` binary with `args` in `cwd`: (success, stdout, stderr).
 #[allow(dead_code)]
+#[cfg(feature = "cli")]
 pub fn bin(args: &[&str], cwd: &std::path::Path) -> (bool, String, String) {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
         .args(args)

@@ -2,6 +2,7 @@
 //! `--prior NAME=VALUE±SIGMA` (also `+-`), as a value the calibration builds from.
 
 use super::{Geometric, Linear, Parametrisation};
+use crate::error::Setting;
 use crate::Error;
 use ta40_model::{ErrorModel, Measurement};
 
@@ -25,8 +26,8 @@ impl ParamSet {
             "all" => Ok(ParamSet::All),
             "joint-offsets" => Ok(ParamSet::JointOffsets),
             "angular" => Ok(ParamSet::Angular),
-            other => Err(Error::invalid(
-                "--params",
+            other => Err(Error::setting(
+                Setting::Parametrisation,
                 format!("`{other}`: expected `all`, `joint-offsets` or `angular`"),
             )),
         }
@@ -72,11 +73,11 @@ impl ParamSpec {
         Ok(Box::new(p))
     }
 
-    /// Parses `NAME=VALUE` of a `--fix` option.
+    /// Parses `NAME=VALUE` of a fixed parameter.
     pub fn parse_fixed(text: &str) -> Result<(String, f64), Error> {
         let bad = || {
-            Error::invalid(
-                "--fix",
+            Error::setting(
+                Setting::FixedParameter,
                 format!("`{text}`: expected NAME=VALUE (m or rad), e.g. ey3=0.0002"),
             )
         };
@@ -85,11 +86,11 @@ impl ParamSpec {
         Ok((name.trim().to_owned(), value))
     }
 
-    /// Parses `NAME=VALUE±SIGMA` (or `+-`) of a `--prior` option.
+    /// Parses `NAME=VALUE±SIGMA` (or `+-`) of a prior.
     pub fn parse_prior(text: &str) -> Result<(String, f64, f64), Error> {
         let bad = || {
-            Error::invalid(
-                "--prior",
+            Error::setting(
+                Setting::Prior,
                 format!("`{text}`: expected NAME=VALUE±SIGMA (or +-), e.g. dq2=0+-0.0001"),
             )
         };

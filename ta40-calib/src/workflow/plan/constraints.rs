@@ -12,6 +12,7 @@
 //! direction from the tool point to the tracker. A reflector (a red-ring SMR accepts about
 //! ±30°) is visible when the angle is at most [`Sight::max_incidence`].
 
+use crate::error::Setting;
 use crate::model::sampling::joint_range;
 use crate::Error;
 use nalgebra::Vector3;
@@ -44,12 +45,12 @@ pub struct Constraints {
     pub min_distance: f64,
 }
 
-/// The constraint names used in messages.
-pub const NAMES: [&str; 4] = [
-    "joint margins (--margin)",
-    "workspace box (--box)",
-    "tracker range (--max-range)",
-    "SMR incidence (--max-incidence)",
+/// The constraints, in the order they are applied (their names are used in messages).
+pub const SETTINGS: [Setting; 4] = [
+    Setting::JointMargin,
+    Setting::WorkspaceBox,
+    Setting::TrackerRange,
+    Setting::Incidence,
 ];
 
 /// The range a joint's candidates are drawn from: its limits narrowed by the margin (joints
@@ -64,10 +65,10 @@ pub fn joint_ranges<R: Robot>(margin: f64) -> Result<Vec<(f64, f64)>, Error> {
             }
             let (a, b) = (lo + margin, hi - margin);
             if a > b {
-                Err(Error::invalid(
-                    "margin",
+                Err(Error::setting(
+                    Setting::JointMargin,
                     format!(
-                        "joint margins (--margin {margin}) remove all of joint {}'s range [{lo}, {hi}]",
+                        "joint margins of {margin} remove all of joint {}'s range [{lo}, {hi}]",
                         j.name
                     ),
                 ))
@@ -125,7 +126,7 @@ impl Constraints {
         Ok(())
     }
 
-    /// The first constraint (index into [`NAMES`]) configuration `q` violates, if any.
+    /// The first constraint (index into [`SETTINGS`]) configuration `q` violates, if any.
     pub fn violation<R: Robot>(&self, q: &R::Joints) -> Option<usize> {
         let inside = R::joints()
             .iter()
@@ -178,31 +179,37 @@ impl Constraints {
         if kept.len() >= poses && !kept.is_empty() {
             return Ok(kept);
         }
-        let counts: Vec<String> = NAMES
+        let counts: Vec<String> = SETTINGS
             .iter()
             .zip(removed)
             .filter(|(_, n)| *n > 0)
-            .map(|(name, n)| format!("{name} removed {n}"))
+            .map(|(c, n)| format!("{} removed {n}", c.name()))
             .collect();
         let counts = if counts.is_empty() {
             "no constraint removed any".to_string()
         } else {
             counts.join(", ")
         };
-        let reason = if kept.is_empty() {
-            // Applied in order: the last constraint that removed something removed the rest.
-            let last = (0..4)
-                .rev()
-                .find(|&c| removed[c] > 0)
-                .map_or("the candidates", |c| NAMES[c]);
-            format!("{last} removed every remaining candidate: none of the {total} candidates is feasible ({counts})")
-        } else {
-            format!(
+        // Applied in order: the last constraint that removed something removed the rest.
+        let last = (0..4).rev().find(|&c| removed[c] > 0);
+        let reason = match last {
+            Some(c) if kept.is_empty() => format!(
+                "{} removed every remaining candidate: none of the {total} candidates is feasible ({counts})",
+                SETTINGS[c].name()
+            ),
+            None if kept.is_empty() => format!(
+                "the candidates removed every remaining candidate: none of the {total} candidates is feasible ({counts})"
+            ),
+            _ => format!(
                 "only {} of the {total} candidates satisfy the constraints, fewer than the {poses} poses asked ({counts})",
                 kept.len()
-            )
+            ),
         };
-        Err(Error::invalid("constraints", reason))
+        // The error names the constraint to relax: the last one that removed candidates.
+        Err(match last {
+            Some(c) => Error::setting(SETTINGS[c], reason),
+            None => Error::invalid("constraints", reason),
+        })
     }
 }
 

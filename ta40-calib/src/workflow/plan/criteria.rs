@@ -18,8 +18,9 @@ use super::rows::CandidateRows;
 use nalgebra::{DMatrix, SymmetricEigen};
 use ta40_model::{ErrorModel, FixedMatrix, Measurement};
 
-/// What a plan maximises (`--criterion`).
+/// What a plan maximises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Criterion {
     /// D-optimal: `log det M` (the determinant of the information; O1).
     D,

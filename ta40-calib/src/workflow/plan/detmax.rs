@@ -21,6 +21,7 @@
 use super::constraints::Separation;
 use super::criteria::log_det;
 use super::rows::CandidateRows;
+use crate::error::Setting;
 use crate::model::sampling::rng;
 use crate::Error;
 use nalgebra::{Const, DMatrix, Dyn, OMatrix, SMatrix};
@@ -325,12 +326,12 @@ impl<'a, const K: usize> State<'a, K> {
 
 fn separation_error(sep: Option<&Separation>, found: usize, n: usize) -> Error {
     match sep {
-        Some(s) => Error::invalid(
-            "min-distance",
+        Some(s) => Error::setting(
+            Setting::MinDistance,
             format!(
                 "only {found} of the {n} poses can be chosen at least {} apart in joint space \
-                 among the candidates: lower --min-distance, allow more candidates or plan \
-                 fewer poses",
+                 among the candidates: lower the minimum joint distance, allow more candidates \
+                 or plan fewer poses",
                 s.min
             ),
         ),

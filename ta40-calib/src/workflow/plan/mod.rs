@@ -45,6 +45,7 @@ pub use criteria::{Criterion, TestWeights, Values};
 pub use predict::Prediction;
 pub use rows::{CandidateRows, NoiseSpec};
 
+use crate::error::Setting;
 use crate::model::measure::MeasurementKind;
 use crate::model::sampling::{random_configuration, rng};
 use crate::Error;
@@ -134,9 +135,9 @@ pub fn plan<R: ErrorModel>(
         return Err(Error::invalid("poses", "must be at least 1"));
     }
     if options.criterion == Criterion::TestPose && working.is_none_or(|w| w.is_empty()) {
-        return Err(Error::invalid(
-            "criterion",
-            "test-pose needs the working configurations (--working)",
+        return Err(Error::setting(
+            Setting::Working,
+            "the test-pose criterion needs the working configurations",
         ));
     }
     let given = candidates.len();

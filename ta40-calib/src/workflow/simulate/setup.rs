@@ -28,6 +28,7 @@ use ta40_model::ErrorModel;
 /// What a simulated setup measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum SetupReading {
     /// Positions of the targets (a laser tracker).
     Targets,

@@ -1,0 +1,106 @@
+//! The library's typed errors as the command line shows them: a [`Setting`] the error names
+//! becomes its flag, a [`Fix`] a hint `(pass FLAG VALUE)`.
+
+use crate::error::{Fix, Setting};
+use crate::Error;
+
+/// The command-line flag of a setting.
+pub fn flag(setting: Setting) -> &'static str {
+    match setting {
+        Setting::Parametrisation => "--params",
+        Setting::FixedParameter => "--fix",
+        Setting::Prior => "--prior",
+        Setting::JointMargin => "--margin",
+        Setting::WorkspaceBox => "--box",
+        Setting::TrackerRange => "--max-range",
+        Setting::Incidence => "--max-incidence",
+        Setting::MinDistance => "--min-distance",
+        Setting::Working => "--working",
+        Setting::Target => "--target",
+        Setting::Register => "--register",
+        Setting::AngleUnit => "--angle-unit",
+        Setting::LengthUnit => "--length-unit",
+    }
+}
+
+/// ` (pass FLAG VALUE)`.
+fn hint(fix: &Fix) -> String {
+    match fix.value {
+        Some(v) => format!(" (pass {} {v})", flag(fix.setting)),
+        None => format!(" (pass {})", flag(fix.setting)),
+    }
+}
+
+/// `e`'s message with the settings it names shown as flags.
+pub fn error_message(e: &Error) -> String {
+    match e {
+        Error::Setting { setting, reason } => setting.message(reason, flag(*setting)),
+        Error::Implausible { message, fix } => format!(
+            "implausible data: {message}{}",
+            fix.as_ref().map(hint).unwrap_or_default()
+        ),
+        Error::InFile { path, line, source } => format!(
+            "{}: {}{}",
+            path.display(),
+            line.map(|l| format!("line {l}: ")).unwrap_or_default(),
+            error_message(source)
+        ),
+        e => e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn every_setting_has_its_own_flag() {
+        let flags: BTreeSet<&str> = Setting::ALL.iter().map(|s| flag(*s)).collect();
+        assert_eq!(flags.len(), Setting::ALL.len());
+        assert!(flags.iter().all(|f| f.starts_with("--")));
+    }
+
+    #[test]
+    fn the_library_names_settings_and_the_command_line_its_flags() {
+        let mention = Error::setting(
+            Setting::TrackerRange,
+            "tracker range removed every remaining candidate",
+        );
+        assert_eq!(
+            mention.to_string(),
+            "tracker range removed every remaining candidate"
+        );
+        assert_eq!(
+            error_message(&mention),
+            "tracker range (--max-range) removed every remaining candidate"
+        );
+        let prefix = Error::setting(Setting::Parametrisation, "`x`: expected `all`");
+        assert_eq!(
+            prefix.to_string(),
+            "invalid parametrisation: `x`: expected `all`"
+        );
+        assert_eq!(
+            error_message(&prefix),
+            "invalid --params: `x`: expected `all`"
+        );
+        let implausible = Error::Implausible {
+            message: "positions look like millimetres; the length unit is mm".into(),
+            fix: Some(Fix {
+                setting: Setting::LengthUnit,
+                value: Some("mm"),
+            }),
+        };
+        assert!(!implausible.to_string().contains("--"));
+        let nested = Error::InFile {
+            path: "a.csv".into(),
+            line: Some(3),
+            source: Box::new(implausible),
+        };
+        assert_eq!(
+            error_message(&nested),
+            "a.csv: line 3: implausible data: positions look like millimetres; the length unit \
+             is mm (pass --length-unit mm)"
+        );
+    }
+}
