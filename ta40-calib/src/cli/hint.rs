@@ -23,11 +23,13 @@ pub fn flag(setting: Setting) -> &'static str {
     }
 }
 
-/// ` (pass FLAG VALUE)`.
+/// ` (pass FLAG VALUE)`; a unit the command line reads by default means its flag was wrong.
 fn hint(fix: &Fix) -> String {
-    match fix.value {
-        Some(v) => format!(" (pass {} {v})", flag(fix.setting)),
-        None => format!(" (pass {})", flag(fix.setting)),
+    match (fix.setting, fix.value) {
+        (Setting::AngleUnit, Some("rad")) => " (do not pass --angle-unit deg)".into(),
+        (Setting::LengthUnit, Some("m")) => " (drop --length-unit)".into(),
+        (s, Some(v)) => format!(" (pass {} {v})", flag(s)),
+        (s, None) => format!(" (pass {})", flag(s)),
     }
 }
 
