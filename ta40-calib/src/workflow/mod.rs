@@ -13,4 +13,5 @@ pub mod model_io;
 pub mod model_selection;
 pub mod plan;
 pub mod simulate;
+pub mod truth;
 pub mod validate;
