@@ -23,7 +23,8 @@
 //!
 //! ## Layout
 //!
-//! The modules are grouped by phase; a group uses only the groups above it in this list:
+//! The modules are grouped by phase; a group uses only the groups above it in this list, and no
+//! modules form a cycle (a unit test scans the source for `crate::` paths to keep it so):
 //!
 //! | group | owns |
 //! |---|---|
@@ -34,7 +35,8 @@
 //! | [`report`] | the HTML report |
 //! | [`cli`] | the `ta40-calib` command line |
 //!
-//! The crate's [`Error`] is shared by all of them. Every module is also reachable at the crate
+//! The crate's [`Error`] and the error types it wraps (`error/`) are below them all. The
+//! sampling of configurations (`model::sampling`) is shared by the simulation and the planning. Every module is also reachable at the crate
 //! root under its old path (`ta40_calib::identify`, `ta40_calib::data`, …).
 //!
 //! Conventions (docs/design.md in the repository): metres and radians; the end-effector error is
@@ -68,12 +70,16 @@
 
 #![warn(missing_docs)]
 
+#[cfg(test)]
+mod architecture;
+#[cfg(feature = "cli")]
 pub mod cli;
 #[cfg(doctest)]
 mod doc_examples;
 mod error;
 pub mod io;
 pub mod model;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod solve;
 pub mod workflow;
@@ -92,7 +98,7 @@ pub use workflow::{
 
 pub use data::MeasurementSet;
 pub use diagnostics::Diagnostics;
-pub use error::Error;
+pub use error::{Error, Fix, Setting};
 pub use identify::{Identification, IdentifyOptions, Method};
 pub use measure::MeasurementKind;
 pub use model_io::CalibratedModel;

@@ -23,6 +23,7 @@
 //!
 //! The medians make one corrupted row (the robust fit's business) no reason to refuse a set.
 
+use crate::error::{Fix, Setting};
 use crate::io::data::{Sample, Samples};
 use crate::Error;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -49,11 +50,19 @@ pub const MISFIT_SAMPLE: usize = 100_000;
 /// is below this fraction of the nominal one (and of [`MAX_MEDIAN_MISFIT`]).
 pub const TOOL_OFFSET_EXPLAINS: f64 = 0.2;
 
-/// Length units the command line converts (`--length-unit`), metres per unit.
+/// Length units the data may be converted from ([`Setting::LengthUnit`]), metres per unit.
 pub const LENGTH_UNITS: [(&str, f64); 3] = [("mm", 1e-3), ("cm", 1e-2), ("in", 0.0254)];
 
 fn implausible(message: String) -> Error {
-    Error::Implausible(message)
+    Error::Implausible { message, fix: None }
+}
+
+/// Implausible data with the setting that would fix it.
+fn fixable(message: String, setting: Setting, value: Option<&'static str>) -> Error {
+    Error::Implausible {
+        message,
+        fix: Some(Fix { setting, value }),
+    }
 }
 
 /// How far `q` is outside the joint's range (0 inside); ±2π for a joint without limits.
@@ -130,11 +139,15 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
     // Every revolute joint within ±2π° (0.11 rad) of zero: radians read as degrees (or no motion).
     let tiny = std::f64::consts::TAU.to_radians();
     if n >= MIN_ROWS_FOR_SPAN && largest > 0.0 && largest < tiny {
-        return Err(implausible(format!(
-            "every revolute joint value of the {n} rows is within ±{largest:.4} rad: a \
-             calibration needs configurations spread over the workspace; if the file is in \
-             radians, do not pass --angle-unit deg"
-        )));
+        return Err(fixable(
+            format!(
+                "every revolute joint value of the {n} rows is within ±{largest:.4} rad: a \
+                 calibration needs configurations spread over the workspace; if the file is in \
+                 radians, the angle unit is rad"
+            ),
+            Setting::AngleUnit,
+            Some("rad"),
+        ));
     }
     if n >= MIN_ROWS_FOR_SPAN && all_same {
         return Err(implausible(format!(
@@ -169,10 +182,14 @@ pub fn check_joints<R: Robot>(set: &dyn Samples<R>, lines: &[u64]) -> Result<(),
         )));
     }
     if as_degrees as f64 >= 0.95 * n as f64 {
-        Err(implausible(format!(
-            "joint values look like degrees: {example}; read as degrees, {as_degrees} of {n} rows \
-             are within the limits; pass --angle-unit deg"
-        )))
+        Err(fixable(
+            format!(
+                "joint values look like degrees: {example}; read as degrees, {as_degrees} of {n} \
+                 rows are within the limits; the angle unit is deg"
+            ),
+            Setting::AngleUnit,
+            Some("deg"),
+        ))
     } else {
         Err(implausible(format!(
             "joint values far outside the limits: {example}; they are not degrees either \
@@ -248,15 +265,21 @@ fn scale_check<R: Robot>(set: &dyn Samples<R>, strict: bool) -> Result<(), Error
             "cm" => "centimetres",
             _ => "inches",
         };
-        return Err(implausible(format!(
-            "positions look like {name}: {what}; pass --length-unit {unit}"
-        )));
+        return Err(fixable(
+            format!("positions look like {name}: {what}; the length unit is {unit}"),
+            Setting::LengthUnit,
+            Some(unit),
+        ));
     }
     if LENGTH_UNITS.iter().any(|(_, m)| near(1.0 / m)) {
-        return Err(implausible(format!(
-            "positions look converted twice (or given in kilometres): {what}; the data must be \
-             in metres (drop --length-unit if the file is in metres)"
-        )));
+        return Err(fixable(
+            format!(
+                "positions look converted twice (or given in kilometres): {what}; the data must \
+                 be in metres (the length unit is m if the file is in metres)"
+            ),
+            Setting::LengthUnit,
+            Some("m"),
+        ));
     }
     if !strict {
         return Ok(());
@@ -308,35 +331,42 @@ pub fn check_misfit<R: Robot>(
             .filter(|f| f.median < TOOL_OFFSET_EXPLAINS * misfit.min(MAX_MEDIAN_MISFIT));
         if let Some(f) = offset {
             let r = f.offset;
-            return Err(implausible(format!(
-                "the nominal model misses the measured positions by {misfit:.3} m (median), but \
-                 a point at ({:.4}, {:.4}, {:.4}) m in the tool frame fits them to {:.4} m \
-                 (median{}): the measured point is not the compiled tool point; pass \
-                 `--target unknown` (or --target X,Y,Z with the offset)",
-                r.x,
-                r.y,
-                r.z,
-                f.median,
-                if registered {
-                    ", registration refitted"
-                } else {
-                    ""
-                }
-            )));
+            return Err(fixable(
+                format!(
+                    "the nominal model misses the measured positions by {misfit:.3} m (median), \
+                     but a point at ({:.4}, {:.4}, {:.4}) m in the tool frame fits them to {:.4} m \
+                     (median{}): the measured point is not the compiled tool point; the target \
+                     is unknown (or give its offset)",
+                    r.x,
+                    r.y,
+                    r.z,
+                    f.median,
+                    if registered {
+                        ", registration refitted"
+                    } else {
+                        ""
+                    }
+                ),
+                Setting::Target,
+                Some("unknown"),
+            ));
         }
-        return Err(implausible(if registered {
-            format!(
+        if registered {
+            return Err(implausible(format!(
                 "after registration the nominal model still misses the measured positions by \
                  {misfit:.3} m (median): not a small geometric error; check the description, \
                  the joint order and signs, and the units"
-            )
-        } else {
+            )));
+        }
+        return Err(fixable(
             format!(
                 "the nominal model misses the measured positions by {misfit:.3} m (median): if \
-                 the data is in a tracker's frame, pass --register; otherwise check the \
+                 the data is in a tracker's frame, register it; otherwise check the \
                  description, the joint order and the units"
-            )
-        }));
+            ),
+            Setting::Register,
+            None,
+        ));
     }
     if kind != Measurement::Pose {
         return Ok(());

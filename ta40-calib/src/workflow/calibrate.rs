@@ -20,6 +20,7 @@
 //! # Ok::<(), ta40_calib::Error>(())
 //! ```
 
+use crate::error::Setting;
 use crate::io::data::Sample;
 use crate::io::data::{MeasurementSet, Samples, Transformed};
 use crate::model::measure::MeasurementKind;
@@ -336,8 +337,8 @@ impl Observation {
             .kind::<R>(data)?;
         match campaign {
             None => Ok(Observation::Compiled(options.identify.kind)),
-            Some(_) if options.register && !data.reading().has_position() => Err(Error::invalid(
-                "--register",
+            Some(_) if options.register && !data.reading().has_position() => Err(Error::setting(
+                Setting::Register,
                 format!(
                     "{} data has no tracker frame to register",
                     data.reading().name()
@@ -992,7 +993,7 @@ impl OutlierReport {
         if !self.identification.is_empty() {
             let _ = write!(t, ": {}", list(&self.identification));
             if self.excluded {
-                t.push_str("; excluded from the fit (--exclude-outliers)");
+                t.push_str("; excluded from the fit");
             }
         }
         t.push('\n');

@@ -29,6 +29,7 @@
 //! positions ([`TargetPositions`]), `distance` → [`Ballbar`], `plane` → [`PlaneContacts`];
 //! positions without a campaign → the compiled model's own observation.
 
+use crate::error::Setting;
 use crate::io::data::{Reading, Samples};
 use crate::io::output;
 use crate::model::measure::MeasurementKind;
@@ -171,7 +172,7 @@ pub struct SetupRecord {
     #[serde(default)]
     pub bar_offset: Option<f64>,
     /// The identified setup unknowns.
-    pub unknowns: Vec<crate::workflow::model_io::ParameterRecord>,
+    pub unknowns: Vec<crate::io::named::ParameterRecord>,
     /// The unknowns (arm and setup) the data did not determine, each with what it is a
     /// combination of.
     pub not_identified: Vec<String>,
@@ -456,15 +457,15 @@ pub fn parse_target(text: &str) -> Result<TargetSpec, Error> {
         .map(|t| t.trim().parse::<f64>())
         .collect::<Result<_, _>>()
         .map_err(|_| {
-            Error::invalid(
-                "--target",
+            Error::setting(
+                Setting::Target,
                 format!("`{text}`: expected x,y,z in metres or `unknown`"),
             )
         })?;
     match v.as_slice() {
         [x, y, z] if v.iter().all(|a| a.is_finite()) => Ok(TargetSpec::Offset([*x, *y, *z])),
-        _ => Err(Error::invalid(
-            "--target",
+        _ => Err(Error::setting(
+            Setting::Target,
             format!("`{text}`: expected three finite numbers x,y,z in metres"),
         )),
     }

@@ -14,4 +14,5 @@ pub mod model_selection;
 pub mod plan;
 pub mod prepare;
 pub mod simulate;
+pub mod truth;
 pub mod validate;
