@@ -170,7 +170,8 @@ fn joint_columns_by_description_name_in_any_order() {
 }
 
 /// A marker 7 cm from the compiled tool point: the misfit error says that an unknown tool
-/// offset explains it (with the offset) and suggests `--target unknown`, registered or not.
+/// offset explains it (with the offset) and names the unknown target (`--target unknown` on the
+/// command line), registered or not.
 #[test]
 fn misfit_explained_by_a_tool_offset_suggests_target_unknown() {
     let r = Vector3::new(0.04, -0.03, 0.05);
@@ -192,12 +193,31 @@ fn misfit_explained_by_a_tool_offset_suggests_target_unknown() {
             register,
             ..CalibrationOptions::default()
         };
-        let err = calibrate(&data, None, &options, &mut |_| {})
+        let e = calibrate(&data, None, &options, &mut |_| {})
             .err()
-            .expect("the misfit is refused")
-            .to_string();
-        assert!(err.contains("--target unknown"), "{err}");
+            .expect("the misfit is refused");
+        let err = e.to_string();
+        // The library names the setting; the command line shows it as its flag.
+        assert!(err.contains("the target is unknown"), "{err}");
         assert!(err.contains("a point at (0.040"), "{err}");
+        assert!(
+            matches!(
+                e.root(),
+                ta40_calib::Error::Implausible {
+                    fix: Some(ta40_calib::Fix {
+                        setting: ta40_calib::Setting::Target,
+                        value: Some("unknown")
+                    }),
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        #[cfg(feature = "cli")]
+        {
+            let shown = ta40_calib::cli::hint::error_message(&e);
+            assert!(shown.contains("(pass --target unknown)"), "{shown}");
+        }
     }
 }
 
