@@ -33,8 +33,8 @@ print(c.summary)
 for name, value, sigma in list(zip(c.names, c.estimates, c.sigma))[:5]:
     print(f"  {name:>5} = {value * 1e3:+.4f} ± {sigma * 1e3:.4f} (mm or mrad)")
 
-# 4. Residuals of the held-out poses before and after, from the Rust FK with the calibrated
-#    errors written out by the model (here recomputed from the poses with fk for the nominal arm).
+# 4. The held-out poses' position errors at the nominal arm, computed in numpy from the
+#    batched fk, and the library's before/after figures of the same poses.
 q = np.column_stack([test[f"q{i + 1}"] for i in range(ta40.DOF)])
 measured = np.column_stack([test["x"], test["y"], test["z"]])
 nominal = ta40.fk(q)[:, :3, 3]
