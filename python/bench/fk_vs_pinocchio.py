@@ -46,15 +46,22 @@ def main():
         model = pin.buildModelFromUrdf(str(ROOT / "urdf" / "ta40.urdf"))
         data = model.createData()
         tool = model.getFrameId("tool0")
+        # Pinocchio's configuration: a continuous joint is (cos q, sin q).
+        qp = np.zeros((n, model.nq))
+        for k, j in enumerate(list(model.joints)[1:]):
+            if j.nq == 2:
+                qp[:, j.idx_q], qp[:, j.idx_q + 1] = np.cos(q[:, k]), np.sin(q[:, k])
+            else:
+                qp[:, j.idx_q] = q[:, k]
 
         def loop():
             for i in range(n):
-                pin.forwardKinematics(model, data, q[i])
+                pin.forwardKinematics(model, data, qp[i])
                 pin.updateFramePlacement(model, data, tool)
 
         p = best(loop, rounds=3)
         # The same poses (a check that both compute the same thing).
-        pin.forwardKinematics(model, data, q[0])
+        pin.forwardKinematics(model, data, qp[0])
         pin.updateFramePlacement(model, data, tool)
         assert np.abs(data.oMf[tool].homogeneous - ta40.fk(q[0])).max() < 1e-12
         print(f"pinocchio forwardKinematics + updateFramePlacement loop: {p * 1e3:.1f} ms "
