@@ -416,7 +416,9 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
     ) -> usize {
         let n = R::DOF;
         let joints = R::joints();
-        for i in 0..nf {
+        // Only the solutions found before this step get null-direction starts.
+        let originals = nf;
+        for i in 0..originals {
             let q = found[i].0;
             let (_, jac) = self.chain.tool_and_jacobian(&q[..n]);
             let m = Matrix6::from_fn(|r, c| {
