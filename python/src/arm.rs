@@ -155,7 +155,7 @@ impl Arm {
         let ops = self.ops;
         let out = per_row(py, data, n, dof, 16, move |q, o| ops.fk_into(q, o))?;
         let shape = if single { vec![4, 4] } else { vec![n, 4, 4] };
-        Ok(PyArray1::from_vec(py, out).reshape(shape)?)
+        PyArray1::from_vec(py, out).reshape(shape)
     }
 
     /// The identification Jacobian J_e (6 × 6(n+1)): ΔX ≈ J_e ε with ΔX = [Δp; δφ] in the
@@ -173,7 +173,7 @@ impl Arm {
             ops.error_jacobian_into(q, o)
         })?;
         let shape = if single { vec![6, m] } else { vec![n, 6, m] };
-        Ok(PyArray1::from_vec(py, out).reshape(shape)?)
+        PyArray1::from_vec(py, out).reshape(shape)
     }
 
     /// All IK solutions (k, dof) for the 4 × 4 tool pose `target`, nearest to `seed` first;
@@ -204,7 +204,7 @@ impl Arm {
             .map_err(error)?;
         let dof = self.ops.dof();
         let flat: Vec<f64> = sols.iter().flatten().copied().collect();
-        Ok(PyArray1::from_vec(py, flat).reshape(vec![sols.len(), dof])?)
+        PyArray1::from_vec(py, flat).reshape(vec![sols.len(), dof])
     }
 
     /// A simulated campaign of the arm with random geometric errors; returns

@@ -2,7 +2,7 @@
 //! number in its shortest round-trip form: the reference the Python bindings' tests compare
 //! with bit for bit (`cargo run -p ta40-model --example fk_reference -- [N]`).
 
-use ta40_model::{ErrorModel, FixedMatrix, Robot, SplitMix64, Ta40};
+use ta40_model::{ErrorModel, SplitMix64, Ta40};
 
 fn list(v: impl IntoIterator<Item = f64>) -> String {
     let items: Vec<String> = v.into_iter().map(|x| format!("{x:?}")).collect();

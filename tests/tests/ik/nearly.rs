@@ -11,7 +11,7 @@ use ta40_tests::oracle::Oracle;
 
 #[test]
 fn kinova_keeps_its_spherical_wrist_solver() {
-    assert!(<Kinova as AnalyticIk>::HAS_ANALYTIC_IK);
+    const { assert!(<Kinova as AnalyticIk>::HAS_ANALYTIC_IK) };
     assert_eq!(
         <Kinova as AnalyticIk>::IK_FAMILY,
         IkFamily::SphericalWristEnd
@@ -41,9 +41,6 @@ fn reach_is_the_arms_size() {
     );
     assert!((ik::reach::<Ur5>() - Ur5::IK_REACH).abs() <= 1e-12);
     // UR5: |a2| + |a3| + the wrist offsets bound the reach; the base height does not count.
-    assert!(
-        Ur5::IK_REACH > 0.8 && Ur5::IK_REACH < 1.2,
-        "{}",
-        Ur5::IK_REACH
-    );
+    let reach = std::hint::black_box(Ur5::IK_REACH);
+    assert!(reach > 0.8 && reach < 1.2, "{reach}");
 }
