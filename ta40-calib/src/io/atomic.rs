@@ -334,7 +334,7 @@ fn publish(staged: &Path, target: &Path) -> Result<(), Error> {
     })
 }
 
-/// Name of the claim file [`fill_in_place`] holds while it moves entries into a folder.
+/// Name of the claim file `fill_in_place` holds while it moves entries into a folder.
 pub const CLAIM: &str = ".ta40-calib.incomplete";
 
 /// Fills the empty folder `target` with the entries of `staged`: first the claim file

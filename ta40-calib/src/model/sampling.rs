@@ -1,7 +1,7 @@
 //! Seeded sampling shared by the simulation and the experiment planning: reproducible random
 //! streams and configurations drawn within the joint ranges.
 //!
-//! The range of a joint without limits is ta40-core's ([`JointKind::sample_range`]), the
+//! The range of a joint without limits is ta40-core's ([`JointKind::sample_range`](ta40_model::JointKind::sample_range)), the
 //! same as the model compiler's proof and the IK restarts use.
 
 use rand::{Rng, RngExt, SeedableRng};
@@ -17,7 +17,7 @@ pub fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
 
 /// The range a joint is drawn from: its limits, or without them
 /// [`ta40_model::CONTINUOUS_REVOLUTE_RANGE`] / [`ta40_model::UNLIMITED_PRISMATIC_RANGE`]
-/// ([`JointKind::sample_range`]).
+/// ([`JointKind::sample_range`](ta40_model::JointKind::sample_range)).
 pub fn joint_range(j: &ta40_model::JointSpec) -> (f64, f64) {
     j.kind.sample_range(j.limits)
 }
