@@ -19,7 +19,7 @@ use ta40_model::{Measurement, Robot, SplitMix64};
 
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(
-    urdf = "../urdf/tiago_no_hand.urdf",
+    urdf = "tests/data/tiago_no_hand.urdf",
     base = "base_footprint",
     tip = "arm_tool_link"
 )]

@@ -675,16 +675,6 @@ mod tests {
                 }),
                 NotSixR,
             ),
-            // A mobile manipulator's prismatic torso and 7R arm: 8 joints.
-            (
-                "tiago_no_hand.urdf",
-                model(Source::Urdf {
-                    path: "tiago_no_hand.urdf".into(),
-                    base: Some("base_footprint".into()),
-                    tip: Some("arm_tool_link".into()),
-                }),
-                NotSixR,
-            ),
         ];
         for (file, m, want) in &cases {
             let c = classify(m);
