@@ -7,7 +7,7 @@
 
 use super::family::reach;
 use crate::dh::DhModel;
-use crate::expand::symbolic::lit;
+use crate::literal::lit;
 use proc_macro2::{Group, TokenStream, TokenTree};
 use quote::quote;
 
