@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
 
-    // Same start, same exchanges (tests/plan.rs checks they agree), on 2,000 candidates.
+    // Same start, same exchanges (ta40-calib/tests/it/plan.rs checks they agree), on 2,000 candidates.
     let qs = &candidates[..2000];
     let rows = CandidateRows::build::<Ta40>(qs, &kind, &NoiseSpec::tracker_default()).unwrap();
     let start = detmax::random_start(&rows, 30, 1, 7, None).unwrap();

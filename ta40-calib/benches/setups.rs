@@ -1,5 +1,5 @@
 //! Identification time of the run-time measurement setups: 1,000 samples of each
-//! kind on the TA-40, from the perturbed-URDF truth of the tests (tests/common/truth.rs):
+//! kind on the TA-40, from the perturbed-URDF truth of the tests (tests/it/common/truth.rs):
 //! one reflector 100 mm off the last axis, three reflectors (334 poses × 3), a ballbar
 //! (σ 1 µm) and plane contacts (joint offsets: contacts carry no length). Each run is the
 //! whole [`identify_eliminating`]: the run-time
@@ -7,7 +7,7 @@
 //!
 //! `cargo bench -p ta40-calib --bench setups`
 
-#[path = "../tests/common/truth.rs"]
+#[path = "../tests/it/common/truth.rs"]
 mod truth;
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -428,3 +428,23 @@ fn the_cycle_check_finds_a_cycle() {
         ]
     );
 }
+
+/// The integration tests link the crate once each: at most three binaries (a `tests/*.rs` file
+/// or a `tests/*/main.rs` folder each), so a new test goes into a module of `tests/it/`.
+#[test]
+fn at_most_three_integration_test_binaries() {
+    let tests = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let binaries: Vec<String> = std::fs::read_dir(&tests)
+        .expect("tests/ is readable")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            (p.is_file() && p.extension().is_some_and(|x| x == "rs"))
+                || (p.is_dir() && p.join("main.rs").is_file())
+        })
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        !binaries.is_empty() && binaries.len() <= 3,
+        "integration-test binaries: {binaries:?}"
+    );
+}

@@ -1,12 +1,12 @@
 //! Run-time targets through the command line: a tracker campaign with one reflector 100 mm off the
 //! joint-6 axis, known only roughly (`--target`), calibrated with `--register`; `validate` on
 //! held-out rows; `compensate --frame tracker` with position-only targets brings the true
-//! arm (a perturbed-URDF truth, tests/common/truth.rs) onto them.
+//! arm (a perturbed-URDF truth, tests/it/common/truth.rs) onto them.
 
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::bin;
 use common::truth::{configurations, TrueArm};

@@ -5,42 +5,12 @@
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
+use crate::common::cli::{no_panic, run, text, BIN};
 use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 use ta40_calib::CalibratedModel;
 use ta40_model::Ta40;
-
-const BIN: &str = env!("CARGO_BIN_EXE_ta40-calib");
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn no_panic(what: &str, o: &Output) {
-    let err = text(&o.stderr);
-    assert!(
-        !err.contains("panicked")
-            && !err.contains("RUST_BACKTRACE")
-            && o.status.code() != Some(101),
-        "{what} panicked:\n{err}"
-    );
-}
-
-/// Status, stdout, stderr of the binary run in `cwd`.
-fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    let o = Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    no_panic(&format!("{args:?}"), &o);
-    (
-        o.status.code().unwrap_or(-1),
-        text(&o.stdout),
-        text(&o.stderr),
-    )
-}
 
 #[track_caller]
 fn ok(args: &[&str], cwd: &Path) -> String {

@@ -6,25 +6,13 @@
 #![cfg(feature = "cli")]
 
 use std::path::Path;
-use std::process::Command;
 use ta40_calib::CalibratedModel;
 use ta40_model::Ta40;
 
 /// Exit status, stdout, stderr; never a panic. Option errors found after parsing exit with 1
 /// (clap's own with 2).
 fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .arg("-q")
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    let (out, err) = (
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    );
-    assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
-    (o.status.code().unwrap_or(-1), out, err)
+    crate::common::cli::run(&[args, &["-q"]].concat(), cwd)
 }
 
 #[track_caller]

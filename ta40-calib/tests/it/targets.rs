@@ -1,8 +1,8 @@
 //! Measured points known only at run time. The truth is the TA-40's URDF chain with
-//! rigidly perturbed joint origins, read by an independent oracle (tests/common/truth.rs), the
+//! rigidly perturbed joint origins, read by an independent oracle (tests/it/common/truth.rs), the
 //! targets at their true offsets, a laser tracker in its own frame.
 
-mod common;
+use crate::common;
 
 use common::truth::{configurations, TrueArm};
 use nalgebra::Vector3;

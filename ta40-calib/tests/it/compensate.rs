@@ -4,20 +4,10 @@
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
+use crate::common::cli::bin;
 use std::path::Path;
-use std::process::Command;
 use ta40_calib::CalibratedModel;
 use ta40_model::Ta40;
-
-fn bin(args: &[&str], cwd: &Path) -> (bool, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    let t = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (o.status.success(), t(&o.stdout), t(&o.stderr))
-}
 
 #[test]
 fn compensated_commands_reach_the_targets_on_the_calibrated_arm() {

@@ -1,9 +1,9 @@
 //! Partial measurements. A telescoping ballbar (the distance from one pivot) and
 //! contacts with one plane, against a truth the model did not make: the TA-40's URDF chain
 //! read by an independent oracle, with joint zero offsets (a rotation about each joint's own
-//! axis) or rigid perturbations of every joint origin (tests/common/truth.rs).
+//! axis) or rigid perturbations of every joint origin (tests/it/common/truth.rs).
 
-mod common;
+use crate::common;
 
 use common::truth::{configurations, normal, TrueArm};
 use nalgebra::Vector3;

@@ -6,23 +6,8 @@
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
+use crate::common::cli::run;
 use std::path::Path;
-use std::process::Command;
-
-/// Exit status, stdout, stderr (never a panic).
-fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs");
-    let (out, err) = (
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    );
-    assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
-    (o.status.code().unwrap_or(-1), out, err)
-}
 
 #[track_caller]
 fn ok(args: &[&str], cwd: &Path) -> String {

@@ -5,36 +5,13 @@
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
+use crate::common::cli::run;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use ta40_calib::cli::{execute, Cli};
 use ta40_calib::CalibratedModel;
 use ta40_model::{ErrorModel, Ta40};
 use ta40_tests::compare::pose_error;
 use ta40_tests::oracle::urdf::UrdfOracle;
-
-fn bin(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ta40-calib"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Exit status, stdout, stderr; stderr never shows a panic.
-fn run(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    let o = bin(args, cwd);
-    let (out, err) = (text(&o.stdout), text(&o.stderr));
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{args:?} panicked:\n{err}"
-    );
-    (o.status.code().unwrap_or(-1), out, err)
-}
 
 #[track_caller]
 fn ok(args: &[&str], cwd: &Path) -> String {

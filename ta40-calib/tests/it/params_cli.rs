@@ -1,11 +1,11 @@
 //! Parameter subsets through the command line: `--params joint-offsets` on an arm
-//! whose only errors are joint zero offsets (a perturbed-URDF truth, tests/common/truth.rs),
+//! whose only errors are joint zero offsets (a perturbed-URDF truth, tests/it/common/truth.rs),
 //! `--prior`, `--fix`, and their errors.
 
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::bin;
 use common::truth::{configurations, TrueArm};

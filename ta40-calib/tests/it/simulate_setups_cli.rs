@@ -6,7 +6,7 @@
 // Runs the command line (feature `cli`).
 #![cfg(feature = "cli")]
 
-mod common;
+use crate::common;
 
 use common::bin;
 use std::path::Path;
