@@ -448,3 +448,33 @@ fn at_most_three_integration_test_binaries() {
         "integration-test binaries: {binaries:?}"
     );
 }
+
+/// The library's messages name settings, never command-line flags (the CLI maps a typed
+/// [`crate::error::Setting`] to its flag): no `--name` in the code outside `cli/` and `bin/`,
+/// comments and tests excluded.
+#[test]
+fn no_library_string_names_a_flag() {
+    let src = src();
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut found = Vec::new();
+    for f in files {
+        let rel = f.strip_prefix(&src).unwrap();
+        if rel.starts_with("cli") || rel.starts_with("bin") || rel == Path::new("architecture.rs") {
+            continue;
+        }
+        let code = strip_tests(&strip_comments(&fs::read_to_string(&f).unwrap()));
+        for (k, _) in code.match_indices("--") {
+            let next = code[k + 2..].chars().next().unwrap_or(' ');
+            if next.is_ascii_lowercase() {
+                let line: String = code[k..].chars().take(30).collect();
+                found.push(format!("{}: {line}", rel.display()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "flags named by the library:\n{}",
+        found.join("\n")
+    );
+}

@@ -20,6 +20,7 @@ pub fn flag(setting: Setting) -> &'static str {
         Setting::Register => "--register",
         Setting::AngleUnit => "--angle-unit",
         Setting::LengthUnit => "--length-unit",
+        Setting::Tolerance => "--tolerance",
     }
 }
 
@@ -103,6 +104,28 @@ mod tests {
             error_message(&nested),
             "a.csv: line 3: implausible data: positions look like millimetres; the length unit \
              is mm (pass --length-unit mm)"
+        );
+    }
+
+    #[test]
+    fn library_settings_errors_show_their_flags() {
+        let tolerance = crate::workflow::model_selection::parse_tolerance("1e-3").unwrap_err();
+        assert!(!tolerance.to_string().contains("--"), "{tolerance}");
+        assert!(
+            error_message(&tolerance).starts_with("invalid tolerance (--tolerance): `1e-3`"),
+            "{}",
+            error_message(&tolerance)
+        );
+        let fixed = crate::model::param::Linear::with_fixed::<ta40_model::Ta40>(
+            ta40_model::Measurement::Pose,
+            &[("ey3", 1e300)],
+        )
+        .unwrap_err();
+        assert!(!fixed.to_string().contains("--"), "{fixed}");
+        assert!(
+            error_message(&fixed).starts_with("invalid fixed parameter (--fix): ey3 = 1e300"),
+            "{}",
+            error_message(&fixed)
         );
     }
 }

@@ -32,11 +32,13 @@ pub enum Setting {
     AngleUnit,
     /// The length unit of the data's positions, prismatic joint values and σ.
     LengthUnit,
+    /// The manufacturing tolerance of the model selection's prior (`SelectionOptions`).
+    Tolerance,
 }
 
 impl Setting {
     /// Every setting.
-    pub const ALL: [Setting; 13] = [
+    pub const ALL: [Setting; 14] = [
         Setting::Parametrisation,
         Setting::FixedParameter,
         Setting::Prior,
@@ -50,6 +52,7 @@ impl Setting {
         Setting::Register,
         Setting::AngleUnit,
         Setting::LengthUnit,
+        Setting::Tolerance,
     ];
 
     /// The setting in the library's words (as messages name it).
@@ -68,6 +71,7 @@ impl Setting {
             Setting::Register => "registration",
             Setting::AngleUnit => "angle unit",
             Setting::LengthUnit => "length unit",
+            Setting::Tolerance => "tolerance",
         }
     }
 

@@ -15,6 +15,7 @@
 //! frame. The fitted `F` then folds into the registration ([`fold`]).
 
 use crate::data::{Sample, Samples};
+use crate::error::Setting;
 use crate::measure::{MeasurementKind, SampleRows, SetupRows, MAX_ROWS, MAX_SETUP};
 use crate::residual::Residual;
 use crate::system::Weights;
@@ -50,11 +51,11 @@ impl<'a, R: ErrorModel> FrameKind<'a, R> {
     pub fn new(inner: &'a dyn MeasurementKind<R>) -> Result<Self, Error> {
         let own = inner.setup_names().len();
         if own + FRAME_UNKNOWNS > MAX_SETUP {
-            return Err(Error::invalid(
-                "--register",
+            return Err(Error::setting(
+                Setting::Register,
                 format!(
-                    "`{}` has {own} setup unknowns; with the measurement frame's six that is more \
-                     than {MAX_SETUP}",
+                    "registration inside the fit: `{}` has {own} setup unknowns; with the \
+                     measurement frame's six that is more than {MAX_SETUP}",
                     inner.name()
                 ),
             ));
@@ -239,7 +240,7 @@ impl FrameEstimate {
         let t = Vector3::new(self.values[0], self.values[1], self.values[2]).norm();
         let r = Vector3::new(self.values[3], self.values[4], self.values[5]).norm();
         let mut s = format!(
-            "measurement frame fitted with the parameters (--register): correction {:.3} mm, \
+            "measurement frame fitted with the parameters (registration inside the fit): correction {:.3} mm, \
              {:.3} mrad from the nominal registration",
             t * 1e3,
             r * 1e3

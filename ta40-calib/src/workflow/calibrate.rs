@@ -951,7 +951,7 @@ fn check_target_indices<R: ErrorModel>(
             "measurements",
             format!(
                 "{place}: target {k} does not exist: the campaign has {count} target{} \
-                 (--target once per target, in the order of the `target` column)",
+                 (one target offset per target, in the order of the `target` column)",
                 if count == 1 { "" } else { "s" }
             ),
         ))
@@ -1070,7 +1070,7 @@ impl<R: ErrorModel> Calibration<R> {
         if !id.converged {
             w.push(format!(
                 "the identification did NOT converge in {} iterations: the parameters are not a \
-                 least-squares minimum; raise --max-iterations, or look for fixed values or \
+                 least-squares minimum; raise the iteration limit, or look for fixed values or \
                  priors the data contradicts, data in the wrong units or frame, or a model that \
                  does not describe the arm",
                 id.iterations
@@ -1082,7 +1082,7 @@ impl<R: ErrorModel> Calibration<R> {
                 format!(
                     "the calibrated model fits the {name} data worse than the nominal model \
                      ({:.1} µm vs {:.1} µm RMS): fixed values or priors the data contradicts \
-                     (--fix, --prior), a fit that did not converge, or a held-out set of another \
+                     (fixed parameters, priors), a fit that did not converge, or a held-out set of another \
                      arm or frame",
                     a * 1e6,
                     b * 1e6
@@ -1097,8 +1097,8 @@ impl<R: ErrorModel> Calibration<R> {
             w.push(format!(
                 "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared σ \
                  are too small, or the data has errors the model does not: a measured point other \
-                 than the compiled tool point (a target), deflection under load (--model \
-                 generalized), fixed values or priors the data contradicts",
+                 than the compiled tool point (a target), deflection under load (the \
+                 generalized model), fixed values or priors the data contradicts",
                 id.sigma0, id.sigma0
             ));
         }

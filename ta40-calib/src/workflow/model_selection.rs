@@ -19,6 +19,7 @@
 //! (a richer model must earn its parameters). With the registration (`--register`) the frame is
 //! fitted inside each fit ([`crate::solve::frame`]).
 
+use crate::error::Setting;
 use crate::io::data::MeasurementSet;
 use crate::model::param::{LinearSpec, ParamSet};
 use crate::workflow::calibrate::{calibrate, Calibration, CalibrationOptions};
@@ -334,9 +335,10 @@ pub fn select<R: ErrorModel>(
         });
     }
     if scored.is_empty() {
-        return Err(Error::invalid(
-            "--params auto",
-            "no candidate parametrisation could be cross-validated on this data (too few poses?)",
+        return Err(Error::setting(
+            Setting::Parametrisation,
+            "automatic parametrisation: no candidate could be cross-validated on this data \
+             (too few poses?)",
         ));
     }
     let best = scored.iter().map(|c| c.score).fold(f64::INFINITY, f64::min);
@@ -370,12 +372,15 @@ pub fn calibrate_selected<R: ErrorModel>(
     Ok((calibrate(data, holdout, &chosen, progress)?, Some(s)))
 }
 
-/// Parses `--tolerance LENGTH,ANGLE` (m, rad; both finite and > 0).
+/// Parses a manufacturing tolerance `LENGTH,ANGLE` (m, rad; both finite and > 0).
 pub fn parse_tolerance(text: &str) -> Result<(f64, f64), Error> {
     let bad = || {
-        Error::invalid(
-            "--tolerance",
-            format!("`{text}`: expected LENGTH,ANGLE in m and rad, both > 0, e.g. 0.001,0.001"),
+        Error::setting(
+            Setting::Tolerance,
+            format!(
+                "invalid tolerance: `{text}`: expected LENGTH,ANGLE in m and rad, both > 0, \
+                 e.g. 0.001,0.001"
+            ),
         )
     };
     let (l, a) = text.split_once(',').ok_or_else(bad)?;

@@ -452,7 +452,7 @@ fn messages_name_the_cause() {
     fails(
         "t.csv",
         &["--fix", "ey3=1e300"],
-        "fixed value (--fix): ey3 = 1e300",
+        "invalid fixed parameter (--fix): ey3 = 1e300",
     );
     let mut with_target = vec![format!("{header},target")];
     for (k, l) in text.lines().skip(1).enumerate() {

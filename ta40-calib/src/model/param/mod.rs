@@ -21,6 +21,7 @@ mod subset;
 pub use spec::{LinearSpec, ParamSet};
 pub use subset::Subset;
 
+use crate::error::Setting;
 use crate::io::data::Sample;
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
@@ -117,14 +118,15 @@ impl<R: ErrorModel> Parametrisation<R> for Geometric {
 pub const MAX_VALUE: f64 = 1e3;
 
 /// Refuses a non-finite `value` or one beyond ±[`MAX_VALUE`], naming the option.
-fn check_magnitude(what: &'static str, name: &str, value: f64) -> Result<(), Error> {
+fn check_magnitude(setting: Setting, name: &str, value: f64) -> Result<(), Error> {
     if value.is_finite() && value.abs() <= MAX_VALUE {
         return Ok(());
     }
-    Err(Error::invalid(
-        what,
+    Err(Error::setting(
+        setting,
         format!(
-            "{} = {value:e}: expected a finite value within ±{MAX_VALUE} (m or rad)",
+            "invalid {setting}: {} = {value:e}: expected a finite value within ±{MAX_VALUE} \
+             (m or rad)",
             crate::message::echo(name.trim())
         ),
     ))
@@ -175,7 +177,7 @@ impl Linear {
         let mut offset = vec![0.0; p];
         let mut is_fixed = vec![false; p];
         for &(name, value) in fixed {
-            check_magnitude("fixed value (--fix)", name, value)?;
+            check_magnitude(Setting::FixedParameter, name, value)?;
             let k = kept_index::<R>(observation, name)?;
             if !value.is_finite() {
                 return Err(Error::invalid("fixed value", format!("{name} = {value}")));
@@ -307,8 +309,8 @@ impl Linear {
     /// Adds the prior `name = value ± sigma` on an unknown.
     pub fn with_prior(mut self, name: &str, value: f64, sigma: f64) -> Result<Self, Error> {
         let index = self.position(name, "prior")?;
-        check_magnitude("prior (--prior)", name, value)?;
-        check_magnitude("prior (--prior)", name, sigma)?;
+        check_magnitude(Setting::Prior, name, value)?;
+        check_magnitude(Setting::Prior, name, sigma)?;
         if !(value.is_finite() && sigma.is_finite() && sigma > 0.0) {
             return Err(Error::invalid(
                 "prior",
@@ -327,7 +329,7 @@ impl Linear {
     /// `T` moves into `c`. Priors on later unknowns keep their targets.
     pub fn fix(mut self, name: &str, value: f64) -> Result<Self, Error> {
         let j = self.position(name, "fixed value")?;
-        check_magnitude("fixed value (--fix)", name, value)?;
+        check_magnitude(Setting::FixedParameter, name, value)?;
         if self.priors.iter().any(|p| p.index == j) {
             return Err(Error::invalid(
                 "fixed value",
