@@ -93,7 +93,7 @@ pub use solve::{
 };
 pub use workflow::{
     calibrate, campaign, export_urdf, extrapolation, generalized, model_io, model_selection, plan,
-    prepare, simulate, validate,
+    prepare, simulate, validate, warning,
 };
 
 pub use data::MeasurementSet;
@@ -104,3 +104,4 @@ pub use measure::MeasurementKind;
 pub use model_io::CalibratedModel;
 pub use output::Overwrite;
 pub use simulate::{SimConfig, Simulator};
+pub use warning::Warning;

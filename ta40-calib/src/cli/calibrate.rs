@@ -285,7 +285,7 @@ fn calibrate_streamed<R: ErrorModel>(
     let ctx = report_context(a, data_fact, truth);
     let (dir, files) = publish(a, &c, &ctx, "")?;
     for w in c.warnings() {
-        tell!("warning: {w}");
+        tell!("warning: {}", super::hint::warning_message(&w));
     }
     say!(
         "(streamed from {}: {} passes over the file; no per-pose residual CSVs)",
@@ -390,7 +390,7 @@ pub(super) fn calibrate<R: ErrorModel>(
     let (dir, files) = publish(a, &c, &ctx, &notes)?;
     extrapolation_and_selection(&c, &data, holdout.as_ref(), selection.as_ref(), &options);
     for w in c.warnings() {
-        tell!("warning: {w}");
+        tell!("warning: {}", super::hint::warning_message(&w));
     }
     hints(a, &c, &data, &options);
     print_files(&dir, &files);

@@ -2,6 +2,7 @@
 //! becomes its flag, a [`Fix`] a hint `(pass FLAG VALUE)`.
 
 use crate::error::{Fix, Setting};
+use crate::workflow::warning::Warning;
 use crate::Error;
 
 /// The command-line flag of a setting.
@@ -20,6 +21,7 @@ pub fn flag(setting: Setting) -> &'static str {
         Setting::Register => "--register",
         Setting::AngleUnit => "--angle-unit",
         Setting::LengthUnit => "--length-unit",
+        Setting::IterationLimit => "--max-iterations",
         Setting::Tolerance => "--tolerance",
     }
 }
@@ -32,6 +34,11 @@ fn hint(fix: &Fix) -> String {
         (s, Some(v)) => format!(" (pass {} {v})", flag(s)),
         (s, None) => format!(" (pass {})", flag(s)),
     }
+}
+
+/// A calibration's warning with the settings it names shown as flags.
+pub fn warning_message(w: &Warning) -> String {
+    w.labelled(|s| flag(s).to_string())
 }
 
 /// `e`'s message with the settings it names shown as flags.

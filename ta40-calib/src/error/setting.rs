@@ -32,13 +32,15 @@ pub enum Setting {
     AngleUnit,
     /// The length unit of the data's positions, prismatic joint values and σ.
     LengthUnit,
+    /// The iteration limit of the identification (`IdentifyOptions::max_iterations`).
+    IterationLimit,
     /// The manufacturing tolerance of the model selection's prior (`SelectionOptions`).
     Tolerance,
 }
 
 impl Setting {
     /// Every setting.
-    pub const ALL: [Setting; 14] = [
+    pub const ALL: [Setting; 15] = [
         Setting::Parametrisation,
         Setting::FixedParameter,
         Setting::Prior,
@@ -52,6 +54,7 @@ impl Setting {
         Setting::Register,
         Setting::AngleUnit,
         Setting::LengthUnit,
+        Setting::IterationLimit,
         Setting::Tolerance,
     ];
 
@@ -71,6 +74,7 @@ impl Setting {
             Setting::Register => "registration",
             Setting::AngleUnit => "angle unit",
             Setting::LengthUnit => "length unit",
+            Setting::IterationLimit => "iteration limit",
             Setting::Tolerance => "tolerance",
         }
     }

@@ -35,6 +35,7 @@ use crate::workflow::campaign::{Campaign, CampaignKind};
 use crate::workflow::model_io::CalibratedModel;
 use crate::workflow::prepare::{ParamSpec, ParametrisationSpec, Prepared};
 use crate::workflow::validate::{compare_at, Comparison, ErrorStats, GroupedStats, PoseHook};
+use crate::workflow::warning::Warning;
 use crate::Error;
 use std::fmt::Write;
 use ta40_model::{ErrorModel, Measurement};
@@ -1064,28 +1065,38 @@ impl<R: ErrorModel> Calibration<R> {
     /// for a sound fit): no convergence, a fit worse than the nominal model on the
     /// identification or held-out set, σ̂ above [`SUSPECT_SIGMA0`], fewer poses than
     /// [`crate::solve::redundancy::recommended_poses`].
-    pub fn warnings(&self) -> Vec<String> {
+    pub fn warnings(&self) -> Vec<Warning> {
         let id = &self.identification;
         let mut w = Vec::new();
         if !id.converged {
-            w.push(format!(
-                "the identification did NOT converge in {} iterations: the parameters are not a \
-                 least-squares minimum; raise the iteration limit, or look for fixed values or \
-                 priors the data contradicts, data in the wrong units or frame, or a model that \
-                 does not describe the arm",
-                id.iterations
+            w.push(Warning::naming(
+                format!(
+                    "the identification did NOT converge in {} iterations: the parameters are \
+                     not a least-squares minimum; raise the iteration limit, or look for a fixed \
+                     parameter or a prior the data contradicts, data in the wrong units or frame, \
+                     or a model that does not describe the arm",
+                    id.iterations
+                ),
+                &[
+                    Setting::IterationLimit,
+                    Setting::FixedParameter,
+                    Setting::Prior,
+                ],
             ));
         }
         let worse = |name: &str, c: &Comparison| {
             let (b, a) = (c.before.stats.position.rms, c.after.stats.position.rms);
             (a > b).then(|| {
-                format!(
-                    "the calibrated model fits the {name} data worse than the nominal model \
-                     ({:.1} µm vs {:.1} µm RMS): fixed values or priors the data contradicts \
-                     (fixed parameters, priors), a fit that did not converge, or a held-out set of another \
-                     arm or frame",
-                    a * 1e6,
-                    b * 1e6
+                Warning::naming(
+                    format!(
+                        "the calibrated model fits the {name} data worse than the nominal model \
+                         ({:.1} µm vs {:.1} µm RMS): a fixed parameter or a prior the data \
+                         contradicts, a fit that did not converge, or a held-out set of another \
+                         arm or frame",
+                        a * 1e6,
+                        b * 1e6
+                    ),
+                    &[Setting::FixedParameter, Setting::Prior],
                 )
             })
         };
@@ -1094,23 +1105,29 @@ impl<R: ErrorModel> Calibration<R> {
             w.extend(worse("held-out", h));
         }
         if id.sigma0 > SUSPECT_SIGMA0 {
-            w.push(format!(
-                "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared σ \
-                 are too small, or the data has errors the model does not: a measured point other \
-                 than the compiled tool point (a target), deflection under load (the \
-                 generalized model), fixed values or priors the data contradicts",
-                id.sigma0, id.sigma0
+            w.push(Warning::naming(
+                format!(
+                    "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared \
+                     σ are too small, or the data has errors the model does not: a measured point \
+                     other than the compiled tool point (a target), deflection under load (the \
+                     generalized model), a fixed parameter or a prior the data contradicts",
+                    id.sigma0, id.sigma0
+                ),
+                &[Setting::Target, Setting::FixedParameter, Setting::Prior],
             ));
         }
         let p = id.unknowns.len() + id.setup.len();
         let recommended = crate::solve::redundancy::recommended_poses(id.kind, p);
         if id.diagnostics.poses < recommended {
-            w.push(format!(
-                "{} poses for {p} parameters: fewer than the {recommended} recommended ({}× the \
-                 parameters in rows); the σ are optimistic and outliers cannot be told from \
-                 errors, measure more poses",
-                id.diagnostics.poses,
-                crate::solve::redundancy::RECOMMENDED_RATIO
+            w.push(Warning::naming(
+                format!(
+                    "{} poses for {p} parameters: fewer than the {recommended} recommended ({}× \
+                     the parameters in rows); the σ are optimistic and outliers cannot be told \
+                     from errors, measure more poses",
+                    id.diagnostics.poses,
+                    crate::solve::redundancy::RECOMMENDED_RATIO
+                ),
+                &[],
             ));
         }
         w

@@ -16,3 +16,4 @@ pub mod prepare;
 pub mod simulate;
 pub mod truth;
 pub mod validate;
+pub mod warning;
