@@ -211,13 +211,19 @@ pub fn read_targets(path: &Path) -> Result<Vec<Target>, CliError> {
     Ok(out)
 }
 
-pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Result<(), CliError> {
-    if a.out.exists() {
-        return Err(crate::Error::OutputExists(a.out.clone()).into());
-    }
+/// The model read for compensation, with what every target needs from it.
+struct Setup<R: ErrorModel> {
+    model: crate::CalibratedModel,
+    eps: R::Errors,
+    /// Targets' frame → world (the model's registration for `--frame tracker`).
+    world_from_targets: Isometry3<f64>,
+    /// The point brought onto the targets, in the tool frame (a calibrated target, or 0).
+    offset: nalgebra::Vector3<f64>,
+}
+
+fn setup<R: ErrorModel>(a: &CompensateArgs) -> Result<Setup<R>, CliError> {
     let model = super::commands::read_model::<R>(&a.model, a.force)?;
     let eps = model.full_errors::<R>()?;
-    let targets = read_targets(&a.targets)?;
     let world_from_targets = match (a.frame, &model.registration) {
         (TargetFrame::Base, _) => Isometry3::identity(),
         (TargetFrame::Tracker, Some(r)) => r.to_isometry().inverse(),
@@ -228,7 +234,6 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             )))
         }
     };
-    // The point brought onto the targets, in the tool frame.
     let offsets: Vec<nalgebra::Vector3<f64>> = match &model.setup {
         Some(s) => s.calibrated.target_offsets()?,
         None => vec![nalgebra::Vector3::zeros()],
@@ -242,8 +247,20 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             offsets.len()
         ))
     })?;
-    let ik = CalibratedIk::<R>::new(&eps)
-        .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
+    Ok(Setup {
+        model,
+        eps,
+        world_from_targets,
+        offset,
+    })
+}
+
+/// `--payload` checked against the model: a mass in range, a warning when it has no effect or
+/// is missing for a load-dependent model.
+fn payload(
+    a: &CompensateArgs,
+    model: &crate::CalibratedModel,
+) -> Result<Option<crate::io::data::Load>, CliError> {
     if let Some(p) = a
         .payload
         .filter(|p| !(p.is_finite() && (0.0..=crate::io::data::MAX_LOAD).contains(p)))
@@ -268,20 +285,22 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
         (Some(p), true) => say!("payload: {p} kg at the tool"),
         (None, false) => {}
     }
-    let load = a.payload.map(crate::io::data::Load::payload);
-    // A model with generalized terms: its errors at the commands and the load.
-    let generalized = model
-        .generalized
-        .as_ref()
-        .map(|g| crate::workflow::generalized::Evaluator::of::<R>(g, model.kind, &model.estimate()))
-        .transpose()?;
-    let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
-        Some(ev) => {
-            crate::workflow::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed)
-        }
-        None => command::<R>(&ik, t, seed, a.branch),
-    };
-    // The whole table first, then one atomic write: never a file cut mid-row.
+    Ok(a.payload.map(crate::io::data::Load::payload))
+}
+
+/// Solves a full tool pose from an optional seed.
+type PoseSolver<'a, J> =
+    dyn Fn(&Isometry3<f64>, Option<&J>) -> Result<IkSolution<J>, IkError<J>> + 'a;
+
+/// The commands CSV for `targets` (one row each, `ok` or `unreachable` with the best
+/// residuals) and how many were reached; each solution seeds the next target's.
+fn command_table<R: ErrorModel + AnalyticIk>(
+    a: &CompensateArgs,
+    s: &Setup<R>,
+    targets: &[Target],
+    solve: &PoseSolver<'_, R::Joints>,
+    full_pose_only: bool,
+) -> Result<(String, usize), CliError> {
     let mut table = String::new();
     let qs: Vec<String> = (1..=R::DOF).map(|i| format!("q{i}")).collect();
     let _ = writeln!(
@@ -291,11 +310,12 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
     );
     let (mut reached, mut seed): (usize, Option<R::Joints>) = (0, None);
     for (k, t) in targets.iter().enumerate() {
-        let position = world_from_targets
+        let position = s
+            .world_from_targets
             .transform_point(&t.position.into())
             .coords;
         let Some(r) = t.orientation else {
-            if generalized.is_some() {
+            if full_pose_only {
                 return Err(CliError::Usage(format!(
                     "{}: target {} has no orientation; a model with generalized terms needs \
                      full-pose targets",
@@ -304,7 +324,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
                 )));
             }
             let (q, p, ok) =
-                super::reach::reach_point::<R>(&eps, &offset, &position, seed.as_ref());
+                super::reach::reach_point::<R>(&s.eps, &s.offset, &position, seed.as_ref());
             let vals: Vec<String> = q.as_ref().iter().map(|v| format!("{v:?}")).collect();
             let status = if ok { "ok" } else { "unreachable" };
             let _ = writeln!(table, "{},{},{p:?},,{status}", k + 1, vals.join(","));
@@ -314,14 +334,14 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             }
             continue;
         };
-        let rotation = world_from_targets.rotation * r;
+        let rotation = s.world_from_targets.rotation * r;
         // The tool pose that puts the point at the target.
         let tool =
-            Isometry3::from_parts(Translation3::from(position - rotation * offset), rotation);
+            Isometry3::from_parts(Translation3::from(position - rotation * s.offset), rotation);
         let (q, p, o, status) = match solve(&tool, seed.as_ref()) {
-            Ok(s) => {
+            Ok(sol) => {
                 reached += 1;
-                (s.q, s.position_residual, s.orientation_residual, "ok")
+                (sol.q, sol.position_residual, sol.orientation_residual, "ok")
             }
             Err(IkError::Unreachable {
                 best,
@@ -336,6 +356,35 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             seed = Some(q);
         }
     }
+    Ok((table, reached))
+}
+
+pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Result<(), CliError> {
+    if a.out.exists() {
+        return Err(crate::Error::OutputExists(a.out.clone()).into());
+    }
+    let s = setup::<R>(a)?;
+    let targets = read_targets(&a.targets)?;
+    let ik = CalibratedIk::<R>::new(&s.eps)
+        .map_err(|e: IkError<R::Joints>| CliError::Failed(format!("compensate: {e}")))?;
+    let load = payload(a, &s.model)?;
+    // A model with generalized terms: its errors at the commands and the load.
+    let generalized = s
+        .model
+        .generalized
+        .as_ref()
+        .map(|g| {
+            crate::workflow::generalized::Evaluator::of::<R>(g, s.model.kind, &s.model.estimate())
+        })
+        .transpose()?;
+    let solve = |t: &Isometry3<f64>, seed: Option<&R::Joints>| match &generalized {
+        Some(ev) => {
+            crate::workflow::generalized::compensate::command::<R>(ev, t, load.as_ref(), seed)
+        }
+        None => command::<R>(&ik, t, seed, a.branch),
+    };
+    // The whole table first, then one atomic write: never a file cut mid-row.
+    let (table, reached) = command_table(a, &s, &targets, &solve, generalized.is_some())?;
     output::write_with(&a.out, Overwrite::Never, |w| {
         std::io::Write::write_all(w, table.as_bytes())
     })?;
@@ -347,7 +396,7 @@ pub(super) fn compensate<R: ErrorModel + AnalyticIk>(a: &CompensateArgs) -> Resu
             TargetFrame::Base => "base",
             TargetFrame::Tracker => "tracker",
         },
-        if model.setup.is_some() {
+        if s.model.setup.is_some() {
             format!(", calibrated target {} brought onto them", a.point)
         } else {
             String::new()
