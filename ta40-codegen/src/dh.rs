@@ -1,8 +1,8 @@
 //! The standard Denavit–Hartenberg model every description is compiled into (source §2.3).
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-pub use ta40_core::JointKind;
+use nalgebra::Isometry3;
 use ta40_core::SplitMix64;
+pub use ta40_core::{dh_transform, DhRow, JointKind};
 
 /// One row of the standard DH table: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2),
 /// with `θ_i = q_i + theta` (revolute) or `d_i = q_i + d` (prismatic), and `K_i` the constant
@@ -87,24 +87,23 @@ impl DhJoint {
         self.kind.split(self.theta, self.d, q)
     }
 
+    /// The row's geometry, as the runtime reads it.
+    pub fn row(&self) -> DhRow {
+        DhRow {
+            kind: self.kind,
+            theta: self.theta,
+            d: self.d,
+            a: self.a,
+            alpha: self.alpha,
+            post: self.post,
+        }
+    }
+
     /// The link transform `A_i(q)` (Eq. 2.3.3, corrected: see the errata in docs/design.md), times `K_i`
     /// when the row has one.
     pub fn transform(&self, q: f64) -> Isometry3<f64> {
-        let (theta, d) = self.theta_d(q);
-        let a = dh_transform(theta, d, self.a, self.alpha);
-        match &self.post {
-            Some(k) => a * k,
-            None => a,
-        }
+        self.row().transform(q)
     }
-}
-
-/// `Rz(θ)·Tz(d)·Tx(a)·Rx(α)` as an isometry.
-pub fn dh_transform(theta: f64, d: f64, a: f64, alpha: f64) -> Isometry3<f64> {
-    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
-    let rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), alpha);
-    let p = rz * Vector3::new(a, 0.0, d);
-    Isometry3::from_parts(Translation3::from(p), rz * rx)
 }
 
 impl DhModel {

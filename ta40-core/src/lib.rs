@@ -25,6 +25,7 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`dh`] | [`DhRow`] and its transform, [`dh_matrix`] / [`dh_transform`] (Eq. 2.3.2–2.3.3) |
 //! | [`joint`] | [`JointKind`] with its behaviour (θ/d split, motion, units, sampling range) |
 //! | [`measurement`] | [`Measurement`]: what the generated error model observes (pose or point) |
 //! | [`error_id`] | [`ErrorComponent`] and [`ErrorId`]: the names of the generalized errors |
@@ -44,6 +45,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod dh;
 pub mod error_id;
 pub mod error_transform;
 pub mod ik_family;
@@ -53,6 +55,7 @@ pub mod pieper;
 pub mod rng;
 pub mod target_family;
 
+pub use dh::{dh_matrix, dh_transform, DhRow};
 pub use error_id::{ErrorComponent, ErrorId};
 pub use error_transform::{error_transform, exp_and_left_jacobian, left_jacobian};
 pub use ik_family::{IkFamily, Search1dParams, ThreeParallelParams};

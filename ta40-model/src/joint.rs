@@ -59,45 +59,7 @@ pub fn row_values(rows: &[RowJoint], q: &[f64]) -> Vec<f64> {
     rows.iter().map(|r| r.value(q)).collect()
 }
 
-/// One row of the standard DH table, `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)·K_i` (Eq. 2.3.2).
-/// `theta` and `d` are the constant parts θ⁰ and d⁰; `K_i` ([`DhRow::post`]) is the identity
-/// except after the first joint of a nearly parallel pair of URDF axes, which the compiler takes
-/// as exactly parallel and keeps exact with the constant residual `K_i` (docs/descriptions.md, "Nearly
-/// parallel axes").
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DhRow {
-    /// Revolute or prismatic.
-    pub kind: JointKind,
-    /// θ⁰ (rad): θ = q + θ⁰ for a revolute joint, the constant θ for a prismatic one.
-    pub theta: f64,
-    /// d⁰ (m): d = q + d⁰ for a prismatic joint, the constant d for a revolute one.
-    pub d: f64,
-    /// a (m), along x_i.
-    pub a: f64,
-    /// α (rad), about x_i.
-    pub alpha: f64,
-    /// `K_i`: the constant rigid transform after `Rx(α_i)`; `None` = identity (every row of a
-    /// DH table, and of a URDF without nearly parallel axes).
-    pub post: Option<nalgebra::Isometry3<f64>>,
-}
-
-impl DhRow {
-    /// `(θ_i, d_i)` at joint value `q`.
-    pub fn theta_d(&self, q: f64) -> (f64, f64) {
-        self.kind.split(self.theta, self.d, q)
-    }
-
-    /// `A_i(q)` as a homogeneous matrix (Eq. 2.3.3 with its rows corrected: see the errata in docs/design.md), times
-    /// `K_i` when the row has one.
-    pub fn matrix(&self, q: f64) -> nalgebra::Matrix4<f64> {
-        let (theta, d) = self.theta_d(q);
-        let a = crate::spatial::dh_matrix(theta, d, self.a, self.alpha);
-        match &self.post {
-            Some(k) => a * k.to_homogeneous(),
-            None => a,
-        }
-    }
-}
+pub use ta40_core::DhRow;
 
 /// Where DH frame k sits in the URDF the model was compiled from (empty for DH tables):
 /// what an exporter needs to write a calibrated URDF.

@@ -99,27 +99,4 @@ pub fn trans(a: f64, b: f64, c: f64) -> Matrix4<f64> {
     t
 }
 
-/// `A_i = Rot(z, θ)·Trans(0, 0, d)·Trans(a, 0, 0)·Rot(x, α)` (Eq. 2.3.2), written out as the
-/// corrected Eq. 2.3.3.
-pub fn dh_matrix(theta: f64, d: f64, a: f64, alpha: f64) -> Matrix4<f64> {
-    let (st, ct) = theta.sin_cos();
-    let (sa, ca) = alpha.sin_cos();
-    Matrix4::new(
-        ct,
-        -st * ca,
-        st * sa,
-        a * ct,
-        st,
-        ct * ca,
-        -ct * sa,
-        a * st,
-        0.0,
-        sa,
-        ca,
-        d,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-    )
-}
+pub use ta40_core::dh_matrix;

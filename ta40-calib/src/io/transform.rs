@@ -4,7 +4,7 @@ use crate::io::named::finite_array;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
-/// Largest accepted deviation of a stored quaternion's norm from 1.
+/// Largest accepted deviation of a quaternion's norm from 1, stored (YAML) or measured (CSV).
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
 
 /// Deserializes a finite unit quaternion `[w, x, y, z]` (norm 1 within

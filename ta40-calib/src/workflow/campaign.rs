@@ -50,13 +50,13 @@ pub enum TargetSpec {
     /// The nominal offset.
     Offset([f64; 3]),
     /// Not known: guessed from the data.
-    Unknown(Unknown),
+    Unknown(UnknownWord),
 }
 
-/// The word `unknown`.
+/// The word `unknown` in a campaign file (a target offset guessed from the data).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Unknown {
+pub enum UnknownWord {
     /// `unknown`.
     Unknown,
 }
@@ -450,7 +450,7 @@ impl Campaign {
 /// Parses `x,y,z` (m) or `unknown` of a `--target` option.
 pub fn parse_target(text: &str) -> Result<TargetSpec, Error> {
     if text.trim() == "unknown" {
-        return Ok(TargetSpec::Unknown(Unknown::Unknown));
+        return Ok(TargetSpec::Unknown(UnknownWord::Unknown));
     }
     let v: Vec<f64> = text
         .split(',')

@@ -64,8 +64,8 @@ use std::path::Path;
 use ta40_model::{Measurement, Robot};
 use tokenizer::csv_lines;
 
-/// Largest accepted deviation of a measured quaternion's norm from 1.
-pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+/// Largest accepted deviation of a measured quaternion's norm from 1 (the same as a stored one's).
+pub use crate::io::transform::QUATERNION_NORM_TOLERANCE;
 
 /// One measured configuration.
 pub struct Sample<R: Robot> {

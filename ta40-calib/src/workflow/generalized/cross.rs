@@ -11,7 +11,7 @@ use ta40_model::ErrorModel;
 
 /// The result of [`cross_validate`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct CrossValidation {
+pub struct GeneralizedCrossValidation {
     /// The geometric model's predictions of the held-out folds.
     pub geometric: ErrorStats,
     /// The generalized model's (selected per fold).
@@ -26,7 +26,7 @@ pub fn cross_validate<R: ErrorModel>(
     options: &FitOptions,
     k: usize,
     seed: u64,
-) -> Result<CrossValidation, Error> {
+) -> Result<GeneralizedCrossValidation, Error> {
     let parts = folds(set.len(), k, seed)?;
     let (mut geo, mut gen, mut terms) = (Vec::<Residual>::new(), Vec::new(), Vec::new());
     for held in &parts {
@@ -44,7 +44,7 @@ pub fn cross_validate<R: ErrorModel>(
         gen.extend(f.evaluator()?.residuals(&test));
         terms.push(f.selection.selected.len());
     }
-    Ok(CrossValidation {
+    Ok(GeneralizedCrossValidation {
         geometric: ErrorStats::of(&geo),
         generalized: ErrorStats::of(&gen),
         terms,

@@ -27,7 +27,7 @@ pub mod model;
 pub mod select;
 
 pub use basis::{candidates, Context, Family, Function, Point, Term};
-pub use cross::{cross_validate, CrossValidation};
+pub use cross::{cross_validate, GeneralizedCrossValidation};
 pub use fit::{fit, FitOptions, GeneralizedFit};
 pub use model::{Evaluator, GeneralizedModel, TermRecord};
 pub use select::{select, Redundant, SelectOptions, Selected, Selection};
