@@ -2,6 +2,7 @@
 
 pub mod errors;
 pub mod frames;
+pub mod hygiene;
 pub mod symbolic;
 
 use crate::attr::RobotAttr;
@@ -157,7 +158,7 @@ pub fn expand_robot(
         0
     };
 
-    quote! {
+    hygiene::prefix_locals(quote! {
 
         #[doc = #table_doc]
         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
@@ -271,7 +272,7 @@ pub fn expand_robot(
                 #ident::frames(q)
             }
         }
-    }
+    })
 }
 
 /// The AVX2 + FMA copy of a generated function's body, run when the CPU has both: the same

@@ -1,5 +1,6 @@
 //! Bad descriptions and bad attributes are compile errors (trybuild): `ui/*.rs`, each deriving
-//! `Robot` on a file in `ui/descriptions/`, with the expected message in `ui/*.stderr`.
+//! `Robot` on a file in `ui/descriptions/`, with the expected message in `ui/*.stderr`; the
+//! cases of `ui/pass/` compile and run.
 //!
 //! trybuild compiles the cases in its own crate, `<target>/tests/trybuild/ta40-tests/`, so that
 //! is the manifest directory the macro resolves `ui/descriptions/...` against: the descriptions
@@ -28,10 +29,13 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// One `TestCases` (trybuild's project directory is shared): the bad cases fail with their
+/// messages, and `ui/pass/` (generated code beside a user's lowercase constants) compiles and runs.
 #[test]
-fn bad_descriptions_are_compile_errors() {
+fn bad_descriptions_are_compile_errors_and_generated_code_is_hygienic() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("ui/descriptions");
     copy_dir(&src, &trybuild_project_dir().join("ui/descriptions"));
     let t = trybuild::TestCases::new();
     t.compile_fail("ui/*.rs");
+    t.pass("ui/pass/*.rs");
 }
