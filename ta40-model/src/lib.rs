@@ -46,6 +46,7 @@ pub mod __private {
     pub use crate::ik::reversed::solve_search1d as search1d_reversed_solve;
     pub use crate::ik::search1d::solve as search1d_solve;
     pub use crate::ik::three_parallel::solve as three_parallel_solve;
+    pub use crate::ik::three_parallel::solve_relaxed as three_parallel_solve_relaxed;
     pub use crate::pose::{pose_from_columns, sin_cos};
     #[cfg(target_arch = "x86_64")]
     pub use crate::sincos::{has_avx2_fma, load_scalars, sin_cos_array_fma};

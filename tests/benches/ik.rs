@@ -4,7 +4,9 @@
 //! 6R's generated elimination vs the numerical multi-start.
 //!
 //! `cargo bench -p ta40-tests --bench ik -- --warm-up-time 1 --measurement-time 3`
-//! (the general 6R alone: `cargo bench -p ta40-tests --bench ik -- general`)
+//! (the general 6R alone: `cargo bench -p ta40-tests --bench ik -- general`; every solution of
+//! the calibrated UR5, KR 16 and TA-40 beside their nominal solvers:
+//! `cargo bench -p ta40-tests --bench ik -- calibrated_all`)
 //!
 //! Every variant runs over the same 64 seeded random reachable poses (FK of configurations
 //! inside the limits) in turn; inputs and outputs go through `black_box`. Before timing, the
@@ -475,12 +477,89 @@ fn bench_general(c: &mut Criterion) {
     g.finish();
 }
 
+/// KUKA KR 16 from its published geometry (tests/ik_kr16.dh.yaml; spherical wrist).
+#[derive(ta40_model::Robot, Debug, Clone, Copy, Default)]
+#[robot(dh = "tests/ik_kr16.dh.yaml")]
+struct Kr16;
+
+/// Gaussian errors σ = 1 mm / 1 mrad on every error parameter (Box–Muller, seeded).
+fn calibrated_eps<R: ErrorModel>(seed: u64) -> R::Errors {
+    let mut r = Rng::new(seed);
+    let mut eps = R::Errors::zeros();
+    for v in eps.as_mut() {
+        let (u, w) = (r.unit().max(1e-300), r.unit());
+        *v = 1e-3 * (-2.0 * u.ln()).sqrt() * (2.0 * PI * w).cos();
+    }
+    eps
+}
+
+/// 64 seeded configurations of the calibrated `R` inside its limits and the poses the
+/// calibrated chain reaches with them, checked: every solution of `solve_all` reproduces its
+/// pose on `fk_with_errors` (1e-10 m / rad), and the configuration is among them.
+fn calibrated_cases<R: ErrorModel + AnalyticIk<Joints = [f64; 6]>>(
+    seed: u64,
+) -> (CalibratedIk<R>, Vec<Isometry3<f64>>) {
+    let eps = calibrated_eps::<R>(seed);
+    let cal = CalibratedIk::<R>::new(&eps).expect("6 joints");
+    let mut r = Rng::new(seed + 1);
+    let poses = (0..N)
+        .map(|_| {
+            let mut q = [0.0; 6];
+            for (v, j) in q.iter_mut().zip(R::joints()) {
+                let (lo, hi) = j.limits.unwrap_or((-PI, PI));
+                *v = lo + (hi - lo) * r.unit();
+            }
+            let x = R::fk_with_errors(&q, &eps);
+            let sols = cal.solve_all(&x, None);
+            for s in sols.iter() {
+                let f = R::fk_with_errors(&s.q, &eps);
+                assert!((f.translation.vector - x.translation.vector).norm() < 1e-10);
+                assert!(f.rotation.angle_to(&x.rotation) < 1e-10);
+            }
+            assert!(sols.iter().any(|s| s.q.iter().zip(&q).all(|(a, b)| {
+                let d = (a - b).rem_euclid(2.0 * PI);
+                d.min(2.0 * PI - d) < 1e-7
+            })));
+            x
+        })
+        .collect();
+    (cal, poses)
+}
+
+/// Every solution of the calibrated arm (`CalibratedIk::solve_all`, errors σ 1 mm / 1 mrad)
+/// beside the nominal analytic solver on the same poses, same run: UR5, KR 16, TA-40.
+fn bench_calibrated_all(c: &mut Criterion) {
+    fn rows<R: ErrorModel + AnalyticIk<Joints = [f64; 6]>>(c: &mut Criterion, seed: u64) {
+        let (cal, poses) = calibrated_cases::<R>(seed);
+        let mut g = c.benchmark_group(format!("calibrated_all/{}", R::NAME));
+        g.bench_function("nominal_analytic_all_solutions", |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % N;
+                black_box(R::ik_analytic(black_box(&poses[i]), None))
+            })
+        });
+        g.bench_function("calibrated_solve_all", |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % N;
+                black_box(cal.solve_all(black_box(&poses[i]), None))
+            })
+        });
+        g.finish();
+    }
+    rows::<Ur5>(c, 0x5eed_0011);
+    rows::<Kr16>(c, 0x5eed_0012);
+    rows::<Ta40>(c, 0x5eed_0013);
+}
+
 criterion_group!(
     benches,
     bench_ik,
     bench_ur5,
     bench_families,
     bench_general,
+    bench_calibrated_all,
     cpu_time_report
 );
 criterion_main!(benches);

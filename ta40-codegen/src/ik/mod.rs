@@ -399,11 +399,11 @@ fn relaxed_starts(f: IkFamily) -> TokenStream {
             p.tolerance = p.tolerance.max(slack);
             ::ta40_model::__private::reversed_pieper_solve(&p, #free, target, None)
         }},
-        IkFamily::ThreeParallelUr => quote! {{
-            let mut p = Self::IK_PARAMS;
-            p.tolerance = p.tolerance.max(slack);
-            ::ta40_model::__private::three_parallel_solve(&p, #free, target, None)
-        }},
+        IkFamily::ThreeParallelUr => quote! {
+            ::ta40_model::__private::three_parallel_solve_relaxed(
+                &Self::IK_PARAMS, #free, target, slack,
+            )
+        },
         _ => quote!(Self::ik_all(target, None)),
     }
 }

@@ -217,7 +217,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
 
     /// (cos, sin) of each row's rotation about z: `q_i + θ⁰_i` (revolute) or `θ⁰_i`.
     #[inline(always)]
-    fn angles(&self, q: &[f64]) -> [(f64, f64); MAX_DOF] {
+    pub(super) fn angles(&self, q: &[f64]) -> [(f64, f64); MAX_DOF] {
         let mut cs = [(1.0, 0.0); MAX_DOF];
         for (i, l) in self.links[..self.n].iter().enumerate() {
             let a = match l.kind {
@@ -268,7 +268,43 @@ impl<R: ErrorModel> CalibratedChain<R> {
         self.tool_and_jacobian_cs(q, &self.angles(q))
     }
 
-    fn tool_and_jacobian_cs(&self, q: &[f64], cs: &[(f64, f64); MAX_DOF]) -> (Rigid, Jacobian) {
+    /// Tool frame alone, with the joints' (cos, sin) given.
+    #[inline]
+    pub(super) fn tool_cs(&self, q: &[f64], cs: &[(f64, f64); MAX_DOF]) -> Rigid {
+        self.walk_cs(q, cs, |_, _| {})
+    }
+
+    /// Turns the joints' (cos, sin) `cs` from `before` to `after`: a short series for small
+    /// steps (error below Δ⁶/720), `sin_cos` otherwise (Newton's later steps are small: the
+    /// series saves the six `sin_cos` per iteration).
+    #[inline]
+    pub(super) fn turn(&self, cs: &mut [(f64, f64); MAX_DOF], before: &[f64], after: &[f64]) {
+        for (i, l) in self.links[..self.n].iter().enumerate() {
+            match l.kind {
+                JointKind::Revolute => {}
+                // θ is constant: its (cos, sin) never changes.
+                JointKind::Prismatic => continue,
+            }
+            let d = self.value(after, i) - self.value(before, i);
+            if d.abs() < 1e-3 {
+                let d2 = d * d;
+                let cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+                let sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+                let (c, s) = cs[i];
+                cs[i] = (c * cd - s * sd, s * cd + c * sd);
+            } else {
+                let (s, c) = (self.value(after, i) + l.theta0).sin_cos();
+                cs[i] = (c, s);
+            }
+        }
+    }
+
+    /// [`Self::tool_and_jacobian`] with the joints' (cos, sin) given.
+    pub(super) fn tool_and_jacobian_cs(
+        &self,
+        q: &[f64],
+        cs: &[(f64, f64); MAX_DOF],
+    ) -> (Rigid, Jacobian) {
         let mut axes = [([0.0; 3], [0.0; 3]); MAX_DOF];
         let tool = self.walk_cs(q, cs, |i, t| {
             axes[i] = ([t.r[0][2], t.r[1][2], t.r[2][2]], t.p);
@@ -367,26 +403,7 @@ impl<R: ErrorModel> CalibratedChain<R> {
                 *v += scale * dq[i];
             }
             q = project(joints, q);
-            // Joint (cos, sin) turned by the step: a short series for small steps (error
-            // below Δ⁶/720), sin_cos otherwise.
-            for (i, l) in self.links[..self.n].iter().enumerate() {
-                match l.kind {
-                    JointKind::Revolute => {}
-                    // θ is constant: its (cos, sin) never changes.
-                    JointKind::Prismatic => continue,
-                }
-                let d = self.value(q.as_ref(), i) - self.value(before.as_ref(), i);
-                if d.abs() < 1e-3 {
-                    let d2 = d * d;
-                    let cd = 1.0 - d2 * (0.5 - d2 / 24.0);
-                    let sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
-                    let (c, s) = cs[i];
-                    cs[i] = (c * cd - s * sd, s * cd + c * sd);
-                } else {
-                    let (s, c) = (self.value(q.as_ref(), i) + l.theta0).sin_cos();
-                    cs[i] = (c, s);
-                }
-            }
+            self.turn(&mut cs, before.as_ref(), q.as_ref());
         }
         None
     }

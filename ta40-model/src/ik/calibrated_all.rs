@@ -18,7 +18,11 @@
 //! path stays within a quarter of its separation from its start, no two paths can reach the
 //! same solution or swap. The certificate ([`Certificate::Tracked`]) records the steps, the
 //! separation and the largest contraction. Typically one step (h = 1) and three Newton
-//! iterations suffice: calibrated errors move the solutions by milliradians.
+//! iterations suffice: calibrated errors move the solutions by milliradians. The corrector
+//! factorises the reach-scaled 6×6 Jacobian with nalgebra's LU and reuses the factors while
+//! they contract by 10× or more (chord steps, under the same contraction test), turns the
+//! joints' sines and cosines by a series between iterations, and polishes a converged point
+//! near a singularity with fresh Newton steps (`corrector.rs`).
 //!
 //! # When two branches meet (the documented fallback)
 //! Near a singularity of the nominal arm two solutions are close (`sep` small) or complex:
@@ -31,13 +35,16 @@
 //!   `2·q_c − q` through the solution `q` found from it is tried for the pair's other member
 //!   ([`Fallback::Mirror`]) — and the nominal solutions of the target moved radially about the
 //!   base by `±s` (s = slack / reach, a few per cent: the wrist centre comes back inside the
-//!   elbow's outer or inner boundary, where the pair exists), each finished by damped Newton
-//!   on the calibrated chain at the true target ([`Fallback::NearMiss`]) unless it lies within
-//!   `2s` of a solution already found;
+//!   elbow's outer or inner boundary, where the pair exists): each solution already found
+//!   claims its nearest moved start, and the unclaimed ones farther than `2s` from every
+//!   solution are finished by damped Newton on the calibrated chain at the true target
+//!   ([`Fallback::NearMiss`]);
 //! * near an aligned wrist (or any singularity of the calibrated arm: `σ_min/σ_max` of its
 //!   reach-scaled Jacobian below 1e-2) the errors turn the wrist's joints far (≈ ε / sin θ5),
 //!   so from such a solution steps along the Jacobian's null direction are finished too
-//!   ([`Fallback::Singular`]).
+//!   ([`Fallback::Singular`]) — when a branch may have been lost: a path needed the damped
+//!   fallback, two paths met, or a start was a near miss (with every path certified and
+//!   distinct, each nominal branch has its calibrated solution).
 //!
 //! Uncertified solutions are still exact (the same FK(IK) check); what is not certified is
 //! the one-to-one map to the nominal branches. Duplicates are removed (1e-6 rad), certified
@@ -53,7 +60,8 @@
 //! zero on its singular surface; the same function labels nominal solutions
 //! ([`branch_of`]), so a controller keeps its configuration across the calibration.
 
-use super::calibrated::{rigid_residual, solve6, CalibratedChain, CalibratedIk};
+use super::calibrated::{rigid_residual, CalibratedChain, CalibratedIk};
+use super::corrector::{correct, norm3};
 use super::numerical::IkOptions;
 use super::pieper::Rigid;
 use super::solutions::{wrap_into_limits, MAX_SOLUTIONS};
@@ -64,15 +72,11 @@ use nalgebra::{Isometry3, Matrix6, Vector3};
 
 /// Most step halvings of a path (smallest step 2⁻⁶).
 pub const HALVINGS: u32 = 6;
-/// Newton iterations per corrector.
-const CORRECTOR_ITERATIONS: usize = 8;
 /// Solutions closer than this (max-abs, rad, modulo 2π) are one.
 const DUPLICATE: f64 = 1e-6;
 /// `σ_min / σ_max` of the reach-scaled Jacobian below which a solution gets
 /// [`CalibratedIk::singular_starts`].
 const SINGULAR: f64 = 1e-2;
-/// Steps below this (rad) are rounding: the contraction test ignores them.
-const ROUNDING_STEP: f64 = 1e-11;
 
 /// The signs (−1, 0, +1) of the shoulder, elbow and wrist triple products (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -225,7 +229,14 @@ fn distance(a: &[f64], b: &[f64], kinds: &[crate::JointSpec]) -> f64 {
         .zip(b)
         .zip(kinds)
         .map(|((x, y), j)| match j.kind {
-            JointKind::Revolute => ((x - y + PI).rem_euclid(TAU) - PI).abs(),
+            JointKind::Revolute => {
+                let d = (x - y).abs();
+                if d <= PI {
+                    d
+                } else {
+                    (d - TAU * (d / TAU).round()).abs()
+                }
+            }
             JointKind::Prismatic => (x - y).abs(),
         })
         .fold(0.0, f64::max)
@@ -264,10 +275,59 @@ pub fn branch_of<R: Robot>(q: &R::Joints, reach: f64) -> Branch {
     }
 }
 
-/// The result of one corrector: the converged joints and the largest contraction ratio.
-struct Corrected {
+/// A solution before it is wrapped into the limits: the joints, how they were found, and their
+/// residual on the calibrated chain when the corrector already has it.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
     q: [f64; 12],
-    contraction: f64,
+    certificate: Certificate,
+    residual: Option<[f64; 6]>,
+    /// A lower bound on `σ_min/σ_max` of the reach-scaled Jacobian (0 when unknown).
+    conditioning: f64,
+}
+
+impl Candidate {
+    fn uncertified(q: [f64; 12], why: Fallback) -> Self {
+        Candidate {
+            q,
+            certificate: Certificate::Uncertified(why),
+            residual: None,
+            conditioning: 0.0,
+        }
+    }
+}
+
+/// The candidates found so far (at most twice [`MAX_SOLUTIONS`]).
+struct Found {
+    items: [Candidate; 2 * MAX_SOLUTIONS],
+    len: usize,
+}
+
+impl Found {
+    fn new() -> Self {
+        Found {
+            items: [Candidate::uncertified([0.0; 12], Fallback::Mirror); 2 * MAX_SOLUTIONS],
+            len: 0,
+        }
+    }
+
+    fn full(&self) -> bool {
+        self.len == self.items.len()
+    }
+
+    /// Appends `c` unless full or within [`DUPLICATE`] of a candidate already there; whether
+    /// it was appended.
+    fn add_unique(&mut self, c: Candidate, n: usize, joints: &[crate::JointSpec]) -> bool {
+        let dup = self.items[..self.len]
+            .iter()
+            .any(|p| distance(&p.q[..n], &c.q[..n], joints) <= DUPLICATE);
+        if dup || self.full() {
+            return false;
+        }
+        self.items[self.len] = c;
+        self.len += 1;
+        true
+    }
 }
 
 impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
@@ -294,14 +354,14 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
         // Exact nominal solutions first (they get certificates), near misses after.
         let mut exact = [false; MAX_SOLUTIONS];
         for (i, s) in starts.iter().enumerate() {
-            let (tool, _) = self.nominal.tool_and_jacobian(s.as_ref());
-            let e = rigid_residual(&tgt, &tool);
+            let cs = self.nominal.angles(s.as_ref());
+            let e = rigid_residual(&tgt, &self.nominal.tool_cs(s.as_ref(), &cs));
             exact[i] = norm3(&e[..3]) <= nominal_tol && norm3(&e[3..]) <= nominal_tol / self.reach;
         }
         let joints = R::joints();
-        let mut found: [([f64; 12], Certificate); 2 * MAX_SOLUTIONS] =
-            [([0.0; 12], Certificate::Uncertified(Fallback::Mirror)); 2 * MAX_SOLUTIONS];
-        let mut nf = 0;
+        let mut found = Found::new();
+        // A branch may be lost: a path that needed the fallback, or two that met.
+        let mut lost = false;
         for (i, s) in starts.iter().enumerate().filter(|(i, _)| exact[*i]) {
             let sep = starts
                 .iter()
@@ -311,38 +371,41 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                 .fold(f64::INFINITY, f64::min);
             let mut q0 = [0.0; 12];
             q0[..n].copy_from_slice(s.as_ref());
-            let r = match self.track(&q0, target, sep) {
-                Some(r) => Some(r),
-                None => self
-                    .finish(&q0, target)
-                    .map(|q| (q, Certificate::Uncertified(Fallback::BranchesMeet))),
+            let c = match self.track(&q0, &tgt, sep) {
+                Some(c) => Some(c),
+                None => {
+                    lost = true;
+                    self.finish(&q0, target)
+                        .map(|q| Candidate::uncertified(q, Fallback::BranchesMeet))
+                }
             };
-            if let Some(r) = r {
-                found[nf] = r;
-                nf += 1;
+            if let Some(c) = c {
+                lost |= !found.add_unique(c, n, joints);
             }
         }
         for (_, s) in starts.iter().enumerate().filter(|(i, _)| !exact[*i]) {
+            // A near miss: a pair out of the nominal arm's reach, met at a singularity.
+            lost = true;
             let mut qc = [0.0; 12];
             qc[..n].copy_from_slice(s.as_ref());
             let Some(qa) = self.finish(&qc, target) else {
                 continue;
             };
-            found[nf] = (qa, Certificate::Uncertified(Fallback::NearMiss));
-            nf += 1;
+            found.add_unique(Candidate::uncertified(qa, Fallback::NearMiss), n, joints);
             let mut qm = [0.0; 12];
             for ((m, c), a) in qm.iter_mut().zip(&qc).zip(&qa).take(n) {
                 *m = 2.0 * c - a;
             }
             if let Some(qb) = self.finish(&qm, target) {
-                found[nf] = (qb, Certificate::Uncertified(Fallback::Mirror));
-                nf += 1;
+                found.add_unique(Candidate::uncertified(qb, Fallback::Mirror), n, joints);
             }
         }
-        nf = self.fold_starts(target, &mut found, nf);
-        nf = self.singular_starts(target, &mut found, nf);
-        for (q, cert) in &found[..nf] {
-            self.push(&mut out, q, *cert, target, seed);
+        self.fold_starts(target, &mut found);
+        if lost {
+            self.singular_starts(target, &mut found);
+        }
+        for c in &found.items[..found.len] {
+            self.push(&mut out, c, &tgt, seed);
         }
         if let Some(s) = seed {
             let d = |q: &R::Joints| -> f64 {
@@ -361,14 +424,10 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
     /// calibrated one does (a fold of the nominal arm moved by the errors; module docs): the
     /// nominal solutions of the target moved radially about the base by `±s`, `s` = slack /
     /// reach (so a wrist centre just beyond the elbow's outer or inner boundary comes back
-    /// inside), each finished on the calibrated chain at `target` unless it lies within `2s` rad
-    /// of a solution already found. Returns the new count.
-    fn fold_starts(
-        &self,
-        target: &Isometry3<f64>,
-        found: &mut [([f64; 12], Certificate); 2 * MAX_SOLUTIONS],
-        mut nf: usize,
-    ) -> usize {
+    /// inside). Each solution found so far claims its nearest moved start (they continue the
+    /// branches already found); the unclaimed ones farther than `2s` rad from every solution
+    /// found are finished on the calibrated chain at `target`.
+    fn fold_starts(&self, target: &Isometry3<f64>, found: &mut Found) {
         let n = R::DOF;
         let s = self.slack / self.reach;
         let o = R::base().translation.vector;
@@ -379,47 +438,56 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             let Some(starts) = R::ik_starts(&x, self.slack) else {
                 continue;
             };
-            for st in starts.iter() {
-                let near = found[..nf]
+            let mut claimed = [false; MAX_SOLUTIONS];
+            for c in &found.items[..found.len] {
+                let nearest = starts
                     .iter()
-                    .any(|(q, _)| distance(&q[..n], st.as_ref(), joints) <= 2.0 * s);
-                if near || nf == found.len() {
+                    .enumerate()
+                    .filter(|(k, _)| !claimed[*k])
+                    .map(|(k, st)| (k, distance(&c.q[..n], st.as_ref(), joints)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                if let Some((k, _)) = nearest {
+                    claimed[k] = true;
+                }
+            }
+            for (k, st) in starts.iter().enumerate() {
+                if claimed[k] || found.full() {
+                    continue;
+                }
+                let near = found.items[..found.len]
+                    .iter()
+                    .any(|c| distance(&c.q[..n], st.as_ref(), joints) <= 2.0 * s);
+                if near {
                     continue;
                 }
                 let mut q0 = [0.0; 12];
                 q0[..n].copy_from_slice(st.as_ref());
                 if let Some(q) = self.finish(&q0, target) {
-                    let dup = found[..nf]
-                        .iter()
-                        .any(|(p, _)| distance(&p[..n], &q[..n], joints) <= DUPLICATE);
-                    if !dup {
-                        found[nf] = (q, Certificate::Uncertified(Fallback::NearMiss));
-                        nf += 1;
-                    }
+                    found.add_unique(Candidate::uncertified(q, Fallback::NearMiss), n, joints);
                 }
             }
         }
-        nf
     }
 
-    /// Starts near a singularity of the calibrated arm: from each solution found whose
-    /// Jacobian (lengths divided by the reach) has `σ_min < SINGULAR·σ_max`, steps of 0.5, 1, 2
+    /// Starts near a singularity of the calibrated arm, when a branch may have been lost (a
+    /// path needed the fallback, two met, or a start was a near miss): from each solution found
+    /// whose Jacobian (lengths
+    /// divided by the reach) has `σ_min < SINGULAR·σ_max` (checked by the SVD where the
+    /// determinant bound of the corrector does not exclude it), steps of 0.5, 1, 2
     /// and π rad (max-abs) both ways along its right singular vector of `σ_min`, each finished
     /// on the calibrated chain ([`Fallback::Singular`]). Near an aligned wrist the errors turn
     /// the wrist's joints far from the nominal solution (by about ε / sin θ5), so the other
     /// member of the pair lies along that direction.
-    fn singular_starts(
-        &self,
-        target: &Isometry3<f64>,
-        found: &mut [([f64; 12], Certificate); 2 * MAX_SOLUTIONS],
-        mut nf: usize,
-    ) -> usize {
+    fn singular_starts(&self, target: &Isometry3<f64>, found: &mut Found) {
         let n = R::DOF;
         let joints = R::joints();
         // Only the solutions found before this step get null-direction starts.
-        let originals = nf;
+        let originals = found.len;
         for i in 0..originals {
-            let q = found[i].0;
+            if found.items[i].conditioning >= SINGULAR {
+                continue;
+            }
+            let q = found.items[i].q;
             let (_, jac) = self.chain.tool_and_jacobian(&q[..n]);
             let m = Matrix6::from_fn(|r, c| {
                 let v = jac.cols[c][r];
@@ -438,42 +506,33 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             let v = vt.row(imin);
             let vmax = v.amax();
             for a in [0.5, 1.0, 2.0, PI, -0.5, -1.0, -2.0] {
-                if nf == found.len() {
-                    return nf;
+                if found.full() {
+                    return;
                 }
                 let mut q0 = q;
                 for (x, vk) in q0.iter_mut().zip(v.iter()).take(n) {
                     *x += a * vk / vmax;
                 }
-                let Some(qn) = self.finish(&q0, target) else {
-                    continue;
-                };
-                let dup = found[..nf]
-                    .iter()
-                    .any(|(p, _)| distance(&p[..n], &qn[..n], joints) <= DUPLICATE);
-                if !dup {
-                    found[nf] = (qn, Certificate::Uncertified(Fallback::Singular));
-                    nf += 1;
+                if let Some(qn) = self.finish(&q0, target) {
+                    found.add_unique(Candidate::uncertified(qn, Fallback::Singular), n, joints);
                 }
             }
         }
-        nf
     }
 
-    /// Wraps `q` into the limits (preferring the seed's turn), labels it and appends it unless
-    /// it duplicates a solution already there or leaves the limits.
+    /// Wraps the candidate into the limits (preferring the seed's turn), labels it and appends
+    /// it unless it duplicates a solution already there or leaves the limits.
     fn push(
         &self,
         out: &mut CalibratedSolutions<R::Joints>,
-        q: &[f64; 12],
-        certificate: Certificate,
-        target: &Isometry3<f64>,
+        c: &Candidate,
+        target: &Rigid,
         seed: Option<&R::Joints>,
     ) {
         let joints = R::joints();
         let mut w = R::Joints::zeros();
         for (i, (v, j)) in w.as_mut().iter_mut().zip(joints).enumerate() {
-            match wrap_into_limits(j, q[i], seed.map(|s| s.as_ref()[i])) {
+            match wrap_into_limits(j, c.q[i], seed.map(|s| s.as_ref()[i])) {
                 Some(x) => *v = x,
                 None => return,
             }
@@ -484,12 +543,16 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
         if dup || out.len == MAX_SOLUTIONS {
             return;
         }
-        let (tool, _) = self.chain.tool_and_jacobian(w.as_ref());
-        let e = rigid_residual(&Rigid::from_isometry(target), &tool);
+        // The corrector's residual is the one at `c.q`; wrapping by whole turns changes the
+        // chain's sines and cosines by rounding only.
+        let e = c.residual.unwrap_or_else(|| {
+            let (tool, _) = self.chain.tool_and_jacobian(w.as_ref());
+            rigid_residual(target, &tool)
+        });
         out.items[out.len] = CalibratedSolution {
             q: w,
             branch: branch_of::<R>(&w, self.reach),
-            certificate,
+            certificate: c.certificate,
             position_residual: norm3(&e[..3]),
             orientation_residual: norm3(&e[3..]),
         };
@@ -498,23 +561,20 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
 
     /// The path from the nominal solution `q0` (t = 0) to t = 1 with step control (module
     /// docs); `None` when the step control gives up or the path's budget `sep/4` runs out.
-    fn track(
-        &self,
-        q0: &[f64; 12],
-        target: &Isometry3<f64>,
-        sep: f64,
-    ) -> Option<([f64; 12], Certificate)> {
+    fn track(&self, q0: &[f64; 12], target: &Rigid, sep: f64) -> Option<Candidate> {
         let (mut t, mut h, mut q) = (0.0f64, 1.0f64, *q0);
         let (mut steps, mut halvings, mut worst) = (0u32, 0u32, 0.0f64);
         let budget = 0.25 * sep;
-        while t < 1.0 {
+        loop {
             let t1 = if t + h >= 1.0 - 1e-12 { 1.0 } else { t + h };
             let moved = distance(&q[..R::DOF], &q0[..R::DOF], R::joints());
+            // The final tolerance (1e-11 per metre of reach) at t = 1; an intermediate point
+            // of the path only needs to lie in the next corrector's basin (1e-8).
             let corrected = if t1 == 1.0 {
-                self.corrector(&self.chain, &q, target, budget - moved, true)
+                correct(&self.chain, &q, target, self.reach, budget - moved, 1e-11)
             } else {
                 let chain = self.chain_at(t1)?;
-                self.corrector(&chain, &q, target, budget - moved, false)
+                correct(&chain, &q, target, self.reach, budget - moved, 1e-8)
             };
             match corrected {
                 Some(c) => {
@@ -523,6 +583,18 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                     steps += 1;
                     worst = worst.max(c.contraction);
                     h = (2.0 * h).min(1.0 - t);
+                    if t == 1.0 {
+                        return Some(Candidate {
+                            q,
+                            certificate: Certificate::Tracked {
+                                steps,
+                                separation: sep,
+                                contraction: worst,
+                            },
+                            residual: Some(c.residual),
+                            conditioning: c.conditioning,
+                        });
+                    }
                 }
                 None if halvings < HALVINGS => {
                     halvings += 1;
@@ -531,14 +603,6 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                 None => return None,
             }
         }
-        Some((
-            q,
-            Certificate::Tracked {
-                steps,
-                separation: sep,
-                contraction: worst,
-            },
-        ))
     }
 
     /// The calibrated chain at `t·ε`.
@@ -548,55 +612,6 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             *v *= t;
         }
         CalibratedChain::new(&e).ok()
-    }
-
-    /// Newton on `chain` from `q` (module docs): `None` when the first step exceeds `radius`,
-    /// a later one is more than half the one before, or it does not converge. `last`: the
-    /// final tolerance (1e-11 per metre of reach), else 1e-8 (an intermediate point of the
-    /// path only needs to lie in the next corrector's basin).
-    fn corrector(
-        &self,
-        chain: &CalibratedChain<R>,
-        q: &[f64; 12],
-        target: &Isometry3<f64>,
-        radius: f64,
-        last: bool,
-    ) -> Option<Corrected> {
-        let tgt = Rigid::from_isometry(target);
-        let tol = if last { 1e-11 } else { 1e-8 };
-        let (tol_p, tol_o) = (tol * self.reach, tol);
-        let n = R::DOF;
-        let (mut q, mut prev, mut worst) = (*q, f64::INFINITY, 0.0f64);
-        for it in 0..=CORRECTOR_ITERATIONS {
-            let (tool, jac) = chain.tool_and_jacobian(&q[..n]);
-            let e = rigid_residual(&tgt, &tool);
-            if norm3(&e[..3]) <= tol_p && norm3(&e[3..]) <= tol_o {
-                return Some(Corrected {
-                    q,
-                    contraction: worst,
-                });
-            }
-            if it == CORRECTOR_ITERATIONS || n != 6 {
-                return None;
-            }
-            let dq = solve6(&jac, &e)?;
-            let step = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if !step.is_finite() || (it == 0 && step > radius) {
-                return None;
-            }
-            if it > 0 && step > ROUNDING_STEP {
-                let theta = step / prev;
-                if theta > 0.5 {
-                    return None;
-                }
-                worst = worst.max(theta);
-            }
-            prev = step;
-            for (v, d) in q.iter_mut().zip(dq) {
-                *v += d;
-            }
-        }
-        None
     }
 
     /// Damped Newton on the calibrated chain from `q` (the fallback), without joint limits.
@@ -613,10 +628,8 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
             .newton(&super::FREE_JOINTS_6, target, &j, &opts)?;
         let mut o = [0.0; 12];
         o[..R::DOF].copy_from_slice(s.q.as_ref());
-        Some(o)
+        // Polished like a tracked solution (converged already: no step-size limit).
+        let tgt = Rigid::from_isometry(target);
+        Some(correct(&self.chain, &o, &tgt, self.reach, f64::INFINITY, 1e-11).map_or(o, |c| c.q))
     }
-}
-
-fn norm3(v: &[f64]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }

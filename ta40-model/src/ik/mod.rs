@@ -37,6 +37,7 @@
 mod calibrated;
 mod calibrated_all;
 mod continuum;
+mod corrector;
 mod exact;
 pub mod general6r;
 mod jacobian;

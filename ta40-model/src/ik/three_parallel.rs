@@ -76,6 +76,32 @@ pub fn solve(
     target: &Isometry3<f64>,
     seed: Option<&[f64; 6]>,
 ) -> Solutions<[f64; 6]> {
+    solve_within(k, joints, target, seed, k.tolerance)
+}
+
+/// [`solve`] with the reach checks (the clamps of θ1's arcsine and the elbow's arccosine, the
+/// orientation and 2R residuals) relaxed to `slack` (m), for the starts of the calibrated arm's
+/// IK (`AnalyticIk::ik_starts`): a branch pair just out of reach is returned clamped. The
+/// singular cases (the wrist centre on axis 1, the elbow folded onto axis 2) keep the solver's
+/// own tolerance: with a slack of centimetres they would otherwise swallow regular poses.
+pub fn solve_relaxed(
+    k: &ThreeParallelParams,
+    joints: &[JointSpec],
+    target: &Isometry3<f64>,
+    slack: f64,
+) -> Solutions<[f64; 6]> {
+    solve_within(k, joints, target, None, k.tolerance.max(slack))
+}
+
+/// [`solve`] with the reach checks' tolerance `reach_tol` (m).
+#[inline(always)]
+fn solve_within(
+    k: &ThreeParallelParams,
+    joints: &[JointSpec],
+    target: &Isometry3<f64>,
+    seed: Option<&[f64; 6]>,
+    reach_tol: f64,
+) -> Solutions<[f64; 6]> {
     let mut out = Solutions::new();
     if joints.len() != 6 {
         return out;
@@ -102,13 +128,13 @@ pub fn solve(
     // Joints chosen rather than solved (bit i = joint i): a continuum's representative.
     let free1 = u32::from(rho <= tol);
     let n1 = if rho <= tol {
-        if kk.abs() > tol {
+        if kk.abs() > reach_tol {
             return out;
         }
         cs1[0] = seed_theta(0).sin_cos().swap();
         1
     } else {
-        if kk.abs() > rho + tol {
+        if kk.abs() > rho + reach_tol {
             return out;
         }
         let psi = (x / rho, y / rho);
@@ -132,7 +158,7 @@ pub fn solve(
     let (s2g, s23) = (k.ca[1], k.ca[1] * k.ca[2]);
     let (d5, a4) = (k.d[4], k.a[3]);
     let (a2, a3) = (k.a[1], k.a[2]);
-    let rtol2 = (tol / k.length) * (tol / k.length);
+    let rtol2 = (reach_tol / k.length) * (reach_tol / k.length);
     for (i1, &(c1, s1)) in cs1[..n1].iter().enumerate() {
         if i1 == 1 && (cs1[1].0 - cs1[0].0).abs() + (cs1[1].1 - cs1[0].1).abs() < 1e-15 {
             continue; // double root (|k| = ρ)
@@ -211,7 +237,7 @@ pub fn solve(
             let py = o5y + d5 * cphi * sb - a4 * sphi;
             let p2 = px * px + py * py;
             let cg = (p2 - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
-            let slack = (p2.sqrt() + tol) * tol / (a2 * a3).abs();
+            let slack = (p2.sqrt() + reach_tol) * reach_tol / (a2 * a3).abs();
             if !cg.is_finite() || cg.abs() > 1.0 + slack {
                 continue;
             }
@@ -245,7 +271,7 @@ pub fn solve(
                 let ex = a2 * cs2.0 + a3 * cs23.0 - px;
                 let ey = a2 * cs2.1 + a3 * cs23.1 - py;
                 let e2 = ex * ex + ey * ey;
-                if e2.is_nan() || e2 > tol * tol {
+                if e2.is_nan() || e2 > reach_tol * reach_tol {
                     continue;
                 }
                 let g = gsign * gamma;
