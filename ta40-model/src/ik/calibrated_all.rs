@@ -65,7 +65,7 @@ use super::corrector::{correct, norm3};
 use super::numerical::IkOptions;
 use super::pieper::Rigid;
 use super::solutions::{wrap_into_limits, MAX_SOLUTIONS};
-use super::AnalyticIk;
+use super::{AnalyticIk, IkFamily};
 use crate::{ErrorModel, FixedVector, JointKind, Robot};
 use core::f64::consts::{PI, TAU};
 use nalgebra::{Isometry3, Matrix6, Vector3};
@@ -400,7 +400,15 @@ impl<R: ErrorModel + AnalyticIk> CalibratedIk<R> {
                 found.add_unique(Candidate::uncertified(qb, Fallback::Mirror), n, joints);
             }
         }
-        self.fold_starts(target, &mut found);
+        // A closed-form family has at most eight solutions: with eight found, no pair is
+        // missing at a fold.
+        let closed_form = matches!(
+            R::IK_FAMILY,
+            IkFamily::SphericalWristEnd | IkFamily::SphericalWristStart | IkFamily::ThreeParallelUr
+        );
+        if !(closed_form && found.len >= 8) {
+            self.fold_starts(target, &mut found);
+        }
         if lost {
             self.singular_starts(target, &mut found);
         }

@@ -3,13 +3,13 @@
 //! (partial pivoting), its position rows divided by the arm's reach so that metres and radians
 //! weigh alike.
 //!
-//! The factorisation is reused while it contracts well (a chord step, Deuflhard 2004 §2.1.4,
-//! "simplified Newton"): a step is accepted from the old factors when it is at most a tenth of
-//! the one before, otherwise the Jacobian at the current point is factorised and the step
-//! recomputed. Either way the accepted steps must shrink by at least half each
-//! (the contraction θ the certificate records): with θ ≤ ½ the iterates stay within twice the
-//! first step of the start and converge to the only solution there (Newton–Mysovskikh, Deuflhard
-//! 2004 Thm 2.2; its simplified-Newton form, Thm 2.5). The joints' sines and cosines are turned
+//! The factorisation is reused while it contracts well (a chord step, the "simplified Newton"
+//! iteration): a step is accepted from the old factors when it is at most a tenth of the one
+//! before, otherwise the Jacobian at the current point is factorised and the step recomputed.
+//! Either way the accepted steps must shrink by at least half each (the contraction θ the
+//! certificate records), so they form a geometric series: the iterates stay within twice the
+//! first step of the start and converge there — for full Newton steps to the only solution of
+//! that ball (Newton–Mysovskikh, Deuflhard 2004 Thm 2.2). The joints' sines and cosines are turned
 //! by a short series between iterations ([`CalibratedChain::turn`]), so an iteration costs one
 //! walk of the chain plus, when it refactorises, one LU.
 //!
