@@ -1,5 +1,6 @@
 //! The Python classes: `Arm` (one generated arm) and `Calibration` (a finished calibration).
 
+use crate::batch::batch;
 use crate::calibration::{CalibrateRequest, CalibrationOutput, Source, Stats};
 use crate::columns;
 use crate::ops::ArmOps;
@@ -12,11 +13,7 @@ use ta40_calib::simulate::{NoiseModel, Outliers, SimConfig, TrackerPlacement, Tr
 use ta40_model::nalgebra::Matrix4;
 use ta40_model::Measurement;
 
-/// Batches at least this long run with the GIL released (a shorter call would spend more on
-/// releasing and taking it back than it saves).
-const DETACH_ABOVE: usize = 64;
-
-fn error(message: impl Into<String>) -> PyErr {
+pub(crate) fn error(message: impl Into<String>) -> PyErr {
     Ta40Error::new_err(message.into())
 }
 
@@ -28,50 +25,6 @@ fn kind(name: &str) -> PyResult<Measurement> {
             "kind: expected \"pose\" or \"position\", got {other:?}"
         ))),
     }
-}
-
-/// The rows of `q` (shape `(dof,)` or `(N, dof)`): the flat values, N, and whether it was 1-D.
-fn rows(q: &PyReadonlyArrayDyn<'_, f64>, dof: usize) -> PyResult<(Vec<f64>, usize, bool)> {
-    let shape = q.shape().to_vec();
-    let (n, single) = match shape.as_slice() {
-        [d] if *d == dof => (1, true),
-        [n, d] if *d == dof => (*n, false),
-        _ => {
-            return Err(error(format!(
-                "q: expected an array of shape ({dof},) or (N, {dof}), got {shape:?}"
-            )))
-        }
-    };
-    let data = q
-        .as_slice()
-        .map_err(|_| error("q: the array must be C-contiguous (numpy.ascontiguousarray)"))?
-        .to_vec();
-    Ok((data, n, single))
-}
-
-/// Applies `f` to every row of `data` (`dof` values each), writing `width` outputs per row;
-/// the GIL is released for long batches.
-fn per_row(
-    py: Python<'_>,
-    data: Vec<f64>,
-    n: usize,
-    dof: usize,
-    width: usize,
-    f: impl Fn(&[f64], &mut [f64]) -> Result<(), String> + Send,
-) -> PyResult<Vec<f64>> {
-    let run = move || {
-        let mut out = vec![0.0; n * width];
-        for (i, o) in out.chunks_mut(width).enumerate() {
-            f(&data[i * dof..(i + 1) * dof], o).map_err(|e| format!("row {i}: {e}"))?;
-        }
-        Ok::<_, String>(out)
-    };
-    let out = if n > DETACH_ABOVE {
-        py.detach(run)
-    } else {
-        run()
-    };
-    out.map_err(error)
 }
 
 /// Measurements as Python gives them: a CSV path, or (name, values) columns.
@@ -145,35 +98,38 @@ impl Arm {
     }
 
     /// Tool pose(s) `[R p; 0 1]`: q of shape (dof,) gives (4, 4), (N, dof) gives (N, 4, 4).
+    /// Long batches run without the GIL on `threads` threads (None: one per core); `out`: an
+    /// array of the result's shape to write into (returned).
+    #[pyo3(signature = (q, threads = None, out = None))]
     fn fk<'py>(
         &self,
         py: Python<'py>,
         q: PyReadonlyArrayDyn<'py, f64>,
+        threads: Option<usize>,
+        out: Option<Bound<'py, PyArrayDyn<f64>>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let dof = self.ops.dof();
-        let (data, n, single) = rows(&q, dof)?;
         let ops = self.ops;
-        let out = per_row(py, data, n, dof, 16, move |q, o| ops.fk_into(q, o))?;
-        let shape = if single { vec![4, 4] } else { vec![n, 4, 4] };
-        PyArray1::from_vec(py, out).reshape(shape)
+        batch(py, &q, ops.dof(), [4, 4], threads, out, &|q, o| {
+            ops.fk_rows(q, o)
+        })
     }
 
     /// The identification Jacobian J_e (6 × 6(n+1)): ΔX ≈ J_e ε with ΔX = [Δp; δφ] in the
-    /// world frame. (dof,) gives (6, m), (N, dof) gives (N, 6, m).
+    /// world frame. (dof,) gives (6, m), (N, dof) gives (N, 6, m); `threads` and `out` as
+    /// for `fk`.
+    #[pyo3(signature = (q, threads = None, out = None))]
     fn error_jacobian<'py>(
         &self,
         py: Python<'py>,
         q: PyReadonlyArrayDyn<'py, f64>,
+        threads: Option<usize>,
+        out: Option<Bound<'py, PyArrayDyn<f64>>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let dof = self.ops.dof();
-        let m = self.ops.error_names().len();
-        let (data, n, single) = rows(&q, dof)?;
         let ops = self.ops;
-        let out = per_row(py, data, n, dof, 6 * m, move |q, o| {
-            ops.error_jacobian_into(q, o)
-        })?;
-        let shape = if single { vec![6, m] } else { vec![n, 6, m] };
-        PyArray1::from_vec(py, out).reshape(shape)
+        let m = ops.error_count();
+        batch(py, &q, ops.dof(), [6, m], threads, out, &|q, o| {
+            ops.error_jacobian_rows(q, o)
+        })
     }
 
     /// All IK solutions (k, dof) for the 4 × 4 tool pose `target`, nearest to `seed` first;

@@ -141,6 +141,8 @@ fn read<R: ErrorModel>(source: &Source) -> OpResult<(MeasurementSet<R>, Vec<u64>
 
 /// Runs the calibration of `r` on the arm `R`.
 pub fn run<R: ErrorModel>(r: &CalibrateRequest) -> OpResult<CalibrationOutput> {
+    // The options first, as the CLI checks its arguments before it reads a file.
+    loss(&r.loss)?;
     let (set, lines) = read::<R>(&r.data)?;
     let holdout = r.holdout.as_ref().map(read::<R>).transpose()?;
     let kind = if r.position_only {

@@ -9,6 +9,7 @@
 //! expected: inputs are checked first).
 
 mod arm;
+mod batch;
 mod calibration;
 mod columns;
 mod ops;

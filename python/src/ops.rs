@@ -14,6 +14,9 @@ use ta40_model::{ErrorModel, FixedMatrix, FixedVector, Measurement, Robot};
 /// An error for Python: the library's message, unchanged.
 pub type OpResult<T> = Result<T, String>;
 
+/// A batch's error: the 0-based row and the message about it.
+pub type RowResult = Result<(), (usize, String)>;
+
 /// A simulated campaign: the measurement CSV text and the ground truth YAML, as the CLI's
 /// `simulate` writes them.
 pub struct SimOutput {
@@ -33,12 +36,16 @@ pub trait ArmOps: Send + Sync + 'static {
     fn joint_names(&self) -> Vec<&'static str>;
     /// Names of the full error vector ε.
     fn error_names(&self) -> Vec<String>;
+    /// Length of the full error vector ε, 6(n+1).
+    fn error_count(&self) -> usize;
     /// Names of the independent errors ε* of a kind.
     fn independent_names(&self, kind: Measurement) -> Vec<String>;
-    /// The tool pose `[R p; 0 1]`, row-major, into `out` (16 values).
-    fn fk_into(&self, q: &[f64], out: &mut [f64]) -> OpResult<()>;
-    /// `J_e(q)` (6 × 6(n+1)), row-major, into `out`.
-    fn error_jacobian_into(&self, q: &[f64], out: &mut [f64]) -> OpResult<()>;
+    /// The tool poses `[R p; 0 1]` of the rows of `q` (`dof` values each), row-major, into
+    /// `out` (16 values a row): one tight loop over the generated FK, so the batch costs one
+    /// dynamic call, not one a row.
+    fn fk_rows(&self, q: &[f64], out: &mut [f64]) -> RowResult;
+    /// `J_e` (6 × 6(n+1)) of the rows of `q`, row-major, into `out` (6·6(n+1) values a row).
+    fn error_jacobian_rows(&self, q: &[f64], out: &mut [f64]) -> RowResult;
     /// All IK solutions of the nominal arm (`model_yaml`: of the calibrated arm).
     fn ik_all(
         &self,
@@ -73,6 +80,29 @@ pub(crate) fn joints<R: Robot>(q: &[f64]) -> OpResult<R::Joints> {
             q.len()
         )
     })
+}
+
+/// The tool poses of the rows of `q`, row-major, into `out` (16 values a row).
+#[inline(always)]
+fn fk_rows<R: Robot>(q: &[f64], out: &mut [f64]) -> RowResult {
+    let rows = q.chunks_exact(R::DOF).zip(out.chunks_exact_mut(16));
+    for (i, (q, o)) in rows.enumerate() {
+        let m = R::fk_matrix(&joints::<R>(q).map_err(|e| (i, e))?);
+        // Row-major for numpy; nalgebra stores columns.
+        o.copy_from_slice(m.transpose().as_slice());
+    }
+    Ok(())
+}
+
+/// [`fk_rows`] compiled with AVX2 and FMA, so the generated FK's AVX2 copy inlines into the
+/// loop (a call to it per row, from a function without the features, was about 10 % slower).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn fk_rows_avx2_fma<R: Robot>(q: &[f64], out: &mut [f64]) -> RowResult {
+    fk_rows::<R>(q, out)
 }
 
 /// A 4 × 4 homogeneous matrix as an isometry, or a message saying what is wrong with it.
@@ -119,25 +149,32 @@ impl<R: ErrorModel + AnalyticIk> ArmOps for Ops<R> {
         R::error_ids().iter().map(|id| id.to_string()).collect()
     }
 
+    fn error_count(&self) -> usize {
+        R::N_ERRORS
+    }
+
     fn independent_names(&self, kind: Measurement) -> Vec<String> {
         R::kept(kind).iter().map(|id| id.to_string()).collect()
     }
 
-    fn fk_into(&self, q: &[f64], out: &mut [f64]) -> OpResult<()> {
-        let m = R::fk_matrix(&joints::<R>(q)?);
-        // Row-major for numpy; nalgebra stores columns.
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = m[(i / 4, i % 4)];
+    fn fk_rows(&self, q: &[f64], out: &mut [f64]) -> RowResult {
+        #[cfg(target_arch = "x86_64")]
+        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
+            return unsafe { fk_rows_avx2_fma::<R>(q, out) };
         }
-        Ok(())
+        fk_rows::<R>(q, out)
     }
 
-    fn error_jacobian_into(&self, q: &[f64], out: &mut [f64]) -> OpResult<()> {
-        let j = R::error_jacobian(&joints::<R>(q)?);
+    fn error_jacobian_rows(&self, q: &[f64], out: &mut [f64]) -> RowResult {
         let cols = R::N_ERRORS;
-        let data = j.as_slice(); // column-major, 6 rows
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = data[(i % cols) * 6 + i / cols];
+        let rows = q.chunks_exact(R::DOF).zip(out.chunks_exact_mut(6 * cols));
+        for (i, (q, o)) in rows.enumerate() {
+            let j = R::error_jacobian(&joints::<R>(q).map_err(|e| (i, e))?);
+            let data = j.as_slice(); // column-major, 6 rows
+            for (k, o) in o.iter_mut().enumerate() {
+                *o = data[(k % cols) * 6 + k / cols];
+            }
         }
         Ok(())
     }

@@ -62,14 +62,22 @@ def _columns(data: Data, what: str) -> Any:
     return out
 
 
-def fk(q: Any) -> np.ndarray:
-    """Tool pose ``[R p; 0 1]``: q of shape (dof,) gives (4, 4), (N, dof) gives (N, 4, 4)."""
-    return arm.fk(_array(q, "q"))
+def fk(q: Any, threads: Union[int, None] = None,
+       out: Union[np.ndarray, None] = None) -> np.ndarray:
+    """Tool pose ``[R p; 0 1]``: q of shape (dof,) gives (4, 4), (N, dof) gives (N, 4, 4).
+
+    A long batch runs without the GIL, split over ``threads`` threads (None: one per core;
+    a thread gets at least 16,384 rows). ``out``: a C-contiguous float64 array of the
+    result's shape to write into and return (no new memory: repeated batches skip the page
+    faults of a fresh result)."""
+    return arm.fk(_array(q, "q"), threads, out)
 
 
-def error_jacobian(q: Any) -> np.ndarray:
-    """J_e (6 × 6(n+1)); (N, dof) gives (N, 6, 6(n+1))."""
-    return arm.error_jacobian(_array(q, "q"))
+def error_jacobian(q: Any, threads: Union[int, None] = None,
+                   out: Union[np.ndarray, None] = None) -> np.ndarray:
+    """J_e (6 × 6(n+1)); (N, dof) gives (N, 6, 6(n+1)); ``threads`` and ``out`` as for
+    :func:`fk`."""
+    return arm.error_jacobian(_array(q, "q"), threads, out)
 
 
 def independent_count(kind: str = "pose") -> int:

@@ -40,6 +40,32 @@ def test_batched_equals_single(reference):
     assert je.shape == (len(reference), 6, 42)
 
 
+def test_threads_and_out_give_the_same_numbers(reference):
+    q = np.array([e["q"] for e in reference])
+    # Long enough to be split over two threads (16,384 rows each at least).
+    big = np.tile(q, (2 * 16_384 // len(q) + 1, 1))
+    one = ta40.fk(big, threads=1)
+    assert np.array_equal(ta40.fk(big, threads=2), one)
+    assert np.array_equal(one[: len(q)].reshape(len(q), 16), [e["fk"] for e in reference])
+    buf = np.full((len(big), 4, 4), np.nan)
+    assert ta40.fk(big, threads=2, out=buf) is buf
+    assert np.array_equal(buf, one)
+    je = np.empty((len(q), 6, 42))
+    ta40.error_jacobian(q, out=je)
+    assert np.array_equal(je.reshape(len(q), -1), [e["error_jacobian"] for e in reference])
+    # A bad row in the second thread's block is named by its row in the whole batch.
+    bad = big.copy()
+    bad[len(big) - 3, 2] = np.inf
+    with pytest.raises(ta40.Ta40Error, match=rf"row {len(big) - 3}: q: joint values must be finite"):
+        ta40.fk(bad, threads=2)
+    with pytest.raises(ta40.Ta40Error, match=r"out: expected an array of shape \[3, 4, 4\]"):
+        ta40.fk(q[:3], out=np.empty((3, 16)))
+    with pytest.raises(ta40.Ta40Error, match="out: .*C-contiguous"):
+        ta40.fk(q[:3], out=np.empty((4, 3, 4)).transpose(1, 0, 2))
+    with pytest.raises(ta40.Ta40Error, match="threads: must be at least 1"):
+        ta40.fk(q, threads=0)
+
+
 def test_ik_all_contains_the_configuration():
     rng = np.random.default_rng(3)
     lo = np.array([-2.0, -0.5, -2.0, -2.0, -1.8, -3.0])

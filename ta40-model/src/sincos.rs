@@ -44,14 +44,17 @@ pub fn load_scalars<const N: usize>(q: &[f64; N]) -> [f64; N] {
 }
 
 /// `(sin x_i, cos x_i)` for every entry of `x`, within 1 ulp of `libm::sincos(x_i)`, four
-/// angles per AVX2 register. It inlines into AVX2 + FMA callers (the generated FK's fast copy),
-/// so the angles and results stay in registers.
+/// angles per AVX2 register. It always inlines, so in an AVX2 + FMA caller (the generated FK's
+/// fast copy) the angles and results stay in registers. (As a `#[target_feature]` function of
+/// its own, which cannot be `#[inline(always)]`, LLVM kept it out of line: the arrays went
+/// through memory and the TA-40's `fk_matrix` took about 20 % longer.)
 ///
 /// # Safety
-/// The CPU must support AVX2 and FMA ([`has_avx2_fma`]).
+/// The CPU must support AVX2 and FMA ([`has_avx2_fma`]). Call it from a function compiled with
+/// both (`#[target_feature(enable = "avx2,fma")]`); elsewhere it is correct but its intrinsics
+/// are calls.
 #[cfg(target_arch = "x86_64")]
-#[inline]
-#[target_feature(enable = "avx2,fma")]
+#[inline(always)]
 pub unsafe fn sin_cos_array_fma<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     use core::arch::x86_64::{_mm256_loadu_pd, _mm256_storeu_pd};
     let mut s = [0.0; N];
