@@ -20,6 +20,12 @@ pub use ops::{ArmOps, Ops};
 
 use pyo3::prelude::*;
 
+// The bindings crates, for [`arm_module!`]'s expansion in a crate that depends only on this one.
+#[doc(hidden)]
+pub use pyo3;
+// `ta40_python::…` paths (the expansion's `crate = "ta40_python::pyo3"`) inside this crate too.
+extern crate self as ta40_python;
+
 pyo3::create_exception!(
     ta40,
     Ta40Error,
@@ -38,14 +44,17 @@ pub fn init_module(m: &Bound<'_, PyModule>, ops: &'static dyn ArmOps) -> PyResul
     Ok(())
 }
 
-/// Defines the `#[pymodule]` of a generated arm: `ta40_python::arm_module!(_my_arm, MyArm);`
-/// in the extension crate (which depends on `pyo3` and `ta40-python`) gives the module
-/// `_my_arm` whose `arm` object computes on `MyArm`.
+/// Defines the `#[pymodule]` of a generated arm: `ta40_python::arm_module!(my_arm, MyArm);`
+/// in the extension crate (which depends on `ta40-python` under that name; `pyo3` comes
+/// through it) gives the module `my_arm` whose `arm` object computes on `MyArm`.
 #[macro_export]
 macro_rules! arm_module {
     ($module:ident, $robot:ty) => {
-        #[::pyo3::pymodule]
-        fn $module(m: &::pyo3::Bound<'_, ::pyo3::types::PyModule>) -> ::pyo3::PyResult<()> {
+        #[$crate::pyo3::pymodule]
+        #[pyo3(crate = "ta40_python::pyo3")]
+        fn $module(
+            m: &$crate::pyo3::Bound<'_, $crate::pyo3::types::PyModule>,
+        ) -> $crate::pyo3::PyResult<()> {
             static OPS: $crate::Ops<$robot> = $crate::Ops::<$robot>::NEW;
             $crate::init_module(m, &OPS)
         }

@@ -45,6 +45,8 @@ mod generalized;
 pub mod hint;
 #[cfg(feature = "scaffold")]
 pub mod new;
+#[cfg(feature = "scaffold")]
+mod new_python;
 pub mod plan;
 mod progress;
 mod reach;
@@ -117,7 +119,9 @@ pub enum Command {
     /// Checks the description with the model compiler first (prints the chain, DH table and
     /// identifiable counts, or the error the build would give), then writes DIR: Cargo.toml
     /// (path dependencies on this ta40 checkout), src/main.rs (the derive and this command
-    /// line), the description and a README. Then: cd DIR && cargo run --release -- demo
+    /// line), the description and a README. Then: cd DIR && cargo run --release -- demo.
+    /// With --python: a Python package instead (pyproject.toml for maturin, src/lib.rs with
+    /// the derive and the extension module); then: pip install DIR
     #[cfg(feature = "scaffold")]
     New(new::NewArgs),
 }

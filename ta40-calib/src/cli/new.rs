@@ -14,7 +14,11 @@
 //! - the description, copied under its own file name;
 //! - `src/main.rs`: `#[derive(ta40_model::Robot)]` on the arm and `ta40_calib::cli::run::<Arm>()`;
 //! - `README.md` with the next commands, and `.gitignore`.
+//!
+//! With `--python` the folder is a Python package instead ([`super::new_python`]): a
+//! `pyproject.toml` for maturin and a `cdylib` crate whose extension module derives the arm.
 
+use super::new_python::PythonScaffold;
 use super::CliError;
 use crate::cli::console::say;
 use clap::Args;
@@ -45,6 +49,10 @@ pub struct NewArgs {
     /// The ta40 checkout to depend on (default: the one this binary was built from)
     #[arg(long, value_name = "PATH")]
     pub ta40: Option<PathBuf>,
+    /// A Python package instead of a command-line crate: `pip install DIR` builds its
+    /// extension module (numpy in and out; the API of the ta40 Python package)
+    #[arg(long)]
+    pub python: bool,
 }
 
 /// The checkout this binary was built from, if it is still there.
@@ -121,8 +129,9 @@ fn syn_ident_ok(s: &str) -> bool {
 }
 
 /// The files and folders the scaffold writes: a description of that name would be replaced.
-const SCAFFOLD_NAMES: [&str; 6] = [
+const SCAFFOLD_NAMES: [&str; 7] = [
     "Cargo.toml",
+    "pyproject.toml",
     "Cargo.lock",
     "README.md",
     ".gitignore",
@@ -131,7 +140,7 @@ const SCAFFOLD_NAMES: [&str; 6] = [
 ];
 
 /// TOML basic string.
-fn toml_str(s: &str) -> String {
+pub(crate) fn toml_str(s: &str) -> String {
     let mut out = String::from("\"");
     for c in s.chars() {
         match c {
@@ -192,6 +201,12 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
             )
         })?,
     };
+    if a.python && !checkout.join("python/Cargo.toml").is_file() {
+        return Err(CliError::Usage(format!(
+            "--python: the ta40 checkout {} has no python/ package (ta40-python) to depend on",
+            checkout.display()
+        )));
+    }
     // The compiler's verdict, as the build will give it (paths as in the new crate).
     let source = if is_urdf {
         Source::Urdf {
@@ -232,26 +247,45 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     };
     let text = std::fs::read(desc).map_err(|e| crate::Error::io(desc, e))?;
     std::fs::write(root.join(&file_name), text).map_err(|e| crate::Error::io(desc, e))?;
-    write(
-        "Cargo.toml",
-        &cargo_toml(&robot, &shown_file, &package, &checkout),
-    )?;
     if let Ok(lock) = std::fs::read(checkout.join("Cargo.lock")) {
         std::fs::write(root.join("Cargo.lock"), lock)
             .map_err(|e| crate::Error::io(&root.join("Cargo.lock"), e))?;
     }
     let attr = derive_attr(&source);
+    let dof = report.model.dof();
+    let report = report.to_string();
+    if a.python {
+        let module = super::new_python::module_name(&package, syn_ident_ok);
+        let scaffold = PythonScaffold {
+            robot: &robot,
+            shown_file: &shown_file,
+            package: &package,
+            module: &module,
+            ty: &ty,
+            attr: &attr,
+            report: &report,
+        };
+        for (rel, text) in scaffold.files(&checkout) {
+            write(rel, &text)?;
+        }
+        let dir = staging.commit()?;
+        say!(
+            "created {} (Python package `{package}`, module `{module}`, type `{ty}`, depending on {})\nnext: pip install {} && python -c \"import {module}; print({module}.arm)\"",
+            dir.display(),
+            checkout.display(),
+            dir.display()
+        );
+        return Ok(());
+    }
+    write(
+        "Cargo.toml",
+        &cargo_toml(&robot, &shown_file, &package, &checkout),
+    )?;
     write("src/main.rs", &main_rs(&robot, &shown_file, &attr, &ty))?;
     write(".gitignore", "/target\n")?;
     write(
         "README.md",
-        &readme(
-            &package,
-            &robot,
-            &shown_file,
-            &report.to_string(),
-            report.model.dof(),
-        ),
+        &readme(&package, &robot, &shown_file, &report, dof),
     )?;
     let dir = staging.commit()?;
     say!(
@@ -262,6 +296,22 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
     );
     Ok(())
 }
+
+/// The end of every scaffold's Cargo.toml: standalone, optimised dependencies in dev builds.
+/// The Rust and the Python scaffold share it, so builds of both kinds sharing a target folder
+/// reuse each other's compiled ta40 crates (cargo hashes a path dependency outside the
+/// workspace by its absolute path: the same for every scaffold).
+pub(crate) const SCAFFOLD_PROFILE: &str = "\
+# Standalone: not a member of an enclosing workspace.
+[workspace]
+
+# As in the ta40 workspace: optimised dependencies and model compiler in dev builds.
+[profile.dev.package.\"*\"]
+opt-level = 2
+
+[profile.dev.package.ta40-codegen]
+opt-level = 2
+";
 
 /// The scaffold's Cargo.toml: path dependencies on the checkout, standalone, optimised deps.
 fn cargo_toml(robot: &str, shown_file: &str, package: &str, checkout: &Path) -> String {
@@ -277,10 +327,7 @@ fn cargo_toml(robot: &str, shown_file: &str, package: &str, checkout: &Path) -> 
              # The ta40 crates from the checkout at {co}. Without a checkout, a git dependency on\n\
              # the ta40 repository works the same: ta40-model = {{ git = \"…\" }} (and ta40-calib).\n\
              [dependencies]\n{m}\n{c}\n\n\
-             # Standalone: not a member of an enclosing workspace.\n[workspace]\n\n\
-             # As in the ta40 workspace: optimised dependencies and model compiler in dev builds.\n\
-             [profile.dev.package.\"*\"]\nopt-level = 2\n\n\
-             [profile.dev.package.ta40-codegen]\nopt-level = 2\n",
+             {SCAFFOLD_PROFILE}",
             pkg = toml_str(package),
             co = checkout.display(),
             m = dep("ta40-model"),

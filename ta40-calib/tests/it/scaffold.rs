@@ -340,3 +340,70 @@ fn deep_dh_yaml_and_unbounded_files_are_refused_by_the_loader() {
         assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
     }
 }
+
+/// `new --python`: a maturin package whose `cdylib` derives the arm and calls
+/// `ta40_python::arm_module!` (CI builds one and runs its smoke test); the Cargo profile is the
+/// Rust scaffold's, so the two kinds share compiled ta40 crates in one target folder; a folder
+/// named like a Python keyword gets a module name that imports.
+#[test]
+fn new_python_writes_a_maturin_package_of_the_derived_arm() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ws = workspace();
+    let urdf = ws.join("urdf/ur5.urdf");
+    let u = urdf.to_str().unwrap();
+    let (py, rs) = (tmp.path().join("ur5-py"), tmp.path().join("ur5-rs"));
+    let tip = ["--base", "base_link", "--tip", "tool0"];
+    let (code, out, err) =
+        new(&[&[py.to_str().unwrap(), "--python", "--urdf", u], &tip[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("module `ur5_py`"), "{out}");
+    let (code, _, err) = new(&[&[rs.to_str().unwrap(), "--urdf", u], &tip[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap();
+    let pyproject = read(&py.join("pyproject.toml"));
+    assert!(
+        pyproject.contains("build-backend = \"maturin\""),
+        "{pyproject}"
+    );
+    assert!(pyproject.contains("name = \"ur5-py\""), "{pyproject}");
+    assert!(
+        pyproject.contains("module-name = \"ur5_py\""),
+        "{pyproject}"
+    );
+    let cargo = read(&py.join("Cargo.toml"));
+    assert!(cargo.contains("crate-type = [\"cdylib\"]"), "{cargo}");
+    let python = ws.canonicalize().unwrap().join("python");
+    assert!(
+        cargo.contains(&format!(
+            "path = {:?}, default-features = false",
+            python.display().to_string()
+        )),
+        "{cargo}"
+    );
+    // The same profile text ends both manifests.
+    let rust_cargo = read(&rs.join("Cargo.toml"));
+    let profile = &rust_cargo[rust_cargo.find("# Standalone").unwrap()..];
+    assert!(cargo.ends_with(profile), "{cargo}\n---\n{profile}");
+    let lib = read(&py.join("src/lib.rs"));
+    assert!(
+        lib.contains("#[robot(urdf = \"ur5.urdf\", base = \"base_link\", tip = \"tool0\")]"),
+        "{lib}"
+    );
+    assert!(
+        lib.contains("ta40_python::arm_module!(ur5_py, Ur5);"),
+        "{lib}"
+    );
+    assert_eq!(read(&py.join("ur5.urdf")), read(&urdf));
+    assert_eq!(read(&py.join("Cargo.lock")), read(&ws.join("Cargo.lock")));
+    assert!(!py.join("src/main.rs").exists());
+    // A keyword as the folder name: the module is prefixed.
+    let class = tmp.path().join("class");
+    let (code, out, err) = new(&[
+        &[class.to_str().unwrap(), "--python", "--urdf", u],
+        &tip[..],
+    ]
+    .concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("module `arm_class`"), "{out}");
+    assert!(read(&class.join("src/lib.rs")).contains("arm_module!(arm_class, Ur5);"));
+}
