@@ -3,8 +3,9 @@
 //! - `pyproject.toml`: a maturin build, so `pip install DIR` compiles the extension module
 //!   (the Rust toolchain is the only requirement);
 //! - `Cargo.toml`: a standalone `cdylib` depending on `ta40-model` and `ta40-python` by path in
-//!   the ta40 checkout, with the Rust scaffold's profile ([`super::new::SCAFFOLD_PROFILE`]: a
-//!   build sharing a target folder with scaffolded Rust crates reuses their ta40 crates);
+//!   the ta40 checkout, with the Rust scaffold's profile ([`super::new::SCAFFOLD_PROFILE`]:
+//!   optimised registry crates, as the workspace builds them, so a build sharing its target
+//!   folder reuses them);
 //! - `src/lib.rs`: `#[derive(ta40_model::Robot)]` on the arm and `ta40_python::arm_module!`,
 //!   the module whose `arm` object has the TA-40 module's API (`fk`, `error_jacobian`,
 //!   `ik_all`, `simulate`, `calibrate`, …);
