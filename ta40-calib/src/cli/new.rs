@@ -298,9 +298,10 @@ pub fn new_crate(a: &NewArgs) -> Result<(), CliError> {
 }
 
 /// The end of every scaffold's Cargo.toml: standalone, optimised dependencies in dev builds.
-/// The Rust and the Python scaffold share it, so builds of both kinds sharing a target folder
-/// reuse each other's compiled ta40 crates (cargo hashes a path dependency outside the
-/// workspace by its absolute path: the same for every scaffold).
+/// The Rust and the Python scaffold share it: scaffolded crates sharing a target folder reuse
+/// each other's compiled crates where their dependencies' features agree (cargo hashes a path
+/// dependency outside the workspace by its absolute path, the same for every scaffold; the
+/// bindings' pyo3 asks for more `syn` features, which rebuilds what depends on `syn`).
 pub(crate) const SCAFFOLD_PROFILE: &str = "\
 # Standalone: not a member of an enclosing workspace.
 [workspace]
