@@ -75,11 +75,12 @@ pub trait MeasurementKind<R: ErrorModel> {
     fn setup_names(&self) -> Vec<String> {
         Vec::new()
     }
-    /// Whether the readings carry no length (contacts with planes of unknown place: an arm
-    /// scaled about any point touches the scaled planes at the same joint values), so that the
-    /// arm's lengths are not identifiable from them.
-    fn scale_free(&self) -> bool {
-        false
+    /// When the readings carry no length (contacts with planes of unknown place: an arm scaled
+    /// about any point touches the scaled planes at the same joint values): the setup unknowns'
+    /// change per unit of a uniform scale of the cell about the world origin, at `setup`
+    /// ([`crate::solve::scale`]). `None` (the default): the readings carry a length.
+    fn scale_setup(&self, _setup: &[f64]) -> Option<Vec<f64>> {
+        None
     }
     /// Whether this kind can use `sample` (e.g. its target number exists); the message says
     /// what is wrong, the caller adds the place.

@@ -16,14 +16,20 @@
 //! name and a reason. For one target the tool frame's six errors are the target's three
 //! offsets plus three rotations that move the point like an offset change: 30 − 6 + 3 = 27 on
 //! the TA-40; on the last axis the last joint's offset goes too.
+//!
+//! Readings that carry no length (plane contacts) leave one more direction undetermined, the
+//! cell's uniform scale, which the column test at a misfitting start cannot see (the scale moves
+//! the rows by the residual itself; [`crate::solve::scale`]). When the parametrisation can scale
+//! the arm, the arm's unknown that carries most of the scale is dropped first and named
+//! ([`Reason::UniformScale`]); holding it sets the calibrated arm's scale.
 
-use crate::error::Setting;
 use crate::io::data::Samples;
 use crate::model::measure::MeasurementKind;
 use crate::model::param::{Parametrisation, Subset};
 use crate::model::setup::FixedSetup;
 use crate::solve::identify::{identify_source, Identification, IdentifyOptions, IterationRecord};
 use crate::solve::robust::RobustLoss;
+use crate::solve::scale::uniform_scale;
 use crate::solve::system::{assemble, Weighting};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
@@ -38,16 +44,30 @@ pub const DEPENDENCE_TOLERANCE: f64 = 1e-6;
 /// (rounding leaves ~1e-17 of an exactly zero column).
 pub const NO_EFFECT_TOLERANCE: f64 = 1e-10;
 
+/// Why an unknown is not determined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// Its column is a combination of the kept ones (none: it has no effect).
+    Combination,
+    /// It carries the cell's uniform scale, which readings without a length do not see
+    /// ([`crate::solve::scale`]): held at its start, it sets the calibrated arm's scale. Its
+    /// `like` is the scale's combination, exact at a perfect fit.
+    UniformScale,
+}
+
 /// An unknown the data does not determine.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dropped {
     /// Its name.
     pub name: String,
-    /// Distance of its unit-scaled column from the kept span (0: an exact combination).
+    /// Distance of its unit-scaled column from the kept span at the start (0: an exact
+    /// combination).
     pub distance: f64,
     /// The kept unknowns it moves the measurements like, with the coefficients of the
     /// combination (largest first, at most four), in the unknowns' own units per unit.
     pub like: Vec<(String, f64)>,
+    /// Why.
+    pub reason: Reason,
 }
 
 impl fmt::Display for Dropped {
@@ -60,7 +80,15 @@ impl fmt::Display for Dropped {
             .iter()
             .map(|(n, c)| format!("{c:+.3}·{n}"))
             .collect();
-        write!(f, "{} ≈ {}", self.name, like.join(" "))
+        write!(f, "{} ≈ {}", self.name, like.join(" "))?;
+        if self.reason == Reason::UniformScale {
+            write!(
+                f,
+                " (the arm's uniform scale, which the readings do not see: held, it sets the \
+                 calibrated arm's scale)"
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -93,12 +121,26 @@ impl Elimination {
     }
 }
 
-/// Tests the unknowns of `params` and `kind` on `set` (see the module documentation).
+/// Tests the unknowns of `params` and `kind` on `set` at their start (see the module
+/// documentation).
 pub fn eliminate<R: ErrorModel>(
     set: &dyn Samples<R>,
     kind: &dyn MeasurementKind<R>,
     params: &dyn Parametrisation<R>,
     options: &IdentifyOptions,
+) -> Result<Elimination, Error> {
+    let mut x0 = params.initial();
+    x0.extend(kind.setup_initial());
+    eliminate_at(set, kind, params, options, &x0)
+}
+
+/// [`eliminate`] at the unknowns `x0` (`[θ; setup]`, full vectors).
+pub fn eliminate_at<R: ErrorModel>(
+    set: &dyn Samples<R>,
+    kind: &dyn MeasurementKind<R>,
+    params: &dyn Parametrisation<R>,
+    options: &IdentifyOptions,
+    x0: &[f64],
 ) -> Result<Elimination, Error> {
     kind.accepts(set)?;
     params.check(kind.observation())?;
@@ -109,14 +151,12 @@ pub fn eliminate<R: ErrorModel>(
         .map(|j| params.name(j))
         .chain(setup_names.iter().cloned())
         .collect();
-    let mut x0 = params.initial();
-    x0.extend(kind.setup_initial());
     let weighting = Weighting {
         weights: &options.weights,
         robust: RobustLoss::None,
         scale: 1.0,
     };
-    let a = assemble(set, kind, params, &x0, &weighting, true)?;
+    let a = assemble(set, kind, params, x0, &weighting, true)?;
     let tri = a
         .tri
         .ok_or_else(|| Error::Numerical("the system was assembled without its Jacobian".into()))?;
@@ -128,49 +168,58 @@ pub fn eliminate<R: ErrorModel>(
     }
     let norms: Vec<f64> = (0..m + e).map(|j| r.column(j).norm()).collect();
     let longest = norms.iter().copied().fold(0.0, f64::max);
-    let order: Vec<usize> = (m..m + e).chain(0..m).collect();
-    let mut kept: Vec<usize> = Vec::new();
     let mut dropped = Vec::new();
+    // The scale first: the start's misfit hides it from the column test.
+    let scale =
+        uniform_scale(set, kind, params, x0)?.and_then(|v| scale_unknown(&v, &norms, m, &names));
+    let order: Vec<usize> = (m..m + e)
+        .chain(0..m)
+        .filter(|&j| scale.as_ref().is_none_or(|(s, _)| *s != j))
+        .collect();
+    let mut kept: Vec<usize> = Vec::new();
     for &j in &order {
         if norms[j] <= NO_EFFECT_TOLERANCE * longest {
             dropped.push(Dropped {
                 name: names[j].clone(),
                 distance: 0.0,
                 like: Vec::new(),
+                reason: Reason::Combination,
             });
             continue;
         }
-        let col = r.column(j) / norms[j];
         if kept.is_empty() {
             kept.push(j);
             continue;
         }
-        let k = DMatrix::from_fn(r.nrows(), kept.len(), |i, c| {
-            r[(i, kept[c])] / norms[kept[c]]
-        });
-        let svd = k.clone().svd(true, true);
-        let coef: DVector<f64> = svd
-            .solve(&col, 1e-12)
-            .map_err(|e| Error::Numerical(format!("elimination: {e}")))?;
-        let distance = (&col - &k * &coef).norm();
+        let (distance, coef) = from_span(&r, &norms, &kept, j)?;
         if distance > DEPENDENCE_TOLERANCE {
             kept.push(j);
             continue;
         }
         // Coefficients in the unknowns' own units: col_j/‖j‖ = Σ c·col_k/‖k‖.
-        let mut like: Vec<(String, f64)> = kept
-            .iter()
-            .zip(coef.iter())
-            .map(|(&k, &c)| (names[k].clone(), c * norms[j] / norms[k]))
-            .filter(|(_, c)| c.abs() > 1e-9)
-            .collect();
-        like.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
-        like.truncate(4);
+        let like = largest(
+            kept.iter()
+                .zip(coef.iter())
+                .map(|(&k, &c)| (names[k].clone(), c * norms[j] / norms[k])),
+        );
         dropped.push(Dropped {
             name: names[j].clone(),
             distance,
             like,
+            reason: Reason::Combination,
         });
+    }
+    if let Some((j, like)) = scale {
+        let (distance, _) = from_span(&r, &norms, &kept, j)?;
+        dropped.insert(
+            0,
+            Dropped {
+                name: names[j].clone(),
+                distance,
+                like,
+                reason: Reason::UniformScale,
+            },
+        );
     }
     let mut free_params: Vec<usize> = kept.iter().copied().filter(|&j| j < m).collect();
     let mut free_setup: Vec<usize> = kept.iter().filter(|&&j| j >= m).map(|j| j - m).collect();
@@ -189,6 +238,57 @@ pub fn eliminate<R: ErrorModel>(
         params: m,
         setup: e,
     })
+}
+
+/// Distance of unknown `j`'s unit-scaled column of `r` from the span of the `kept` ones, and
+/// the combination's coefficients (of the unit-scaled columns; SVD least squares).
+fn from_span(
+    r: &DMatrix<f64>,
+    norms: &[f64],
+    kept: &[usize],
+    j: usize,
+) -> Result<(f64, DVector<f64>), Error> {
+    let col = r.column(j) / norms[j];
+    let k = DMatrix::from_fn(r.nrows(), kept.len(), |i, c| {
+        r[(i, kept[c])] / norms[kept[c]]
+    });
+    let coef: DVector<f64> = k
+        .clone()
+        .svd(true, true)
+        .solve(&col, 1e-12)
+        .map_err(|e| Error::Numerical(format!("elimination: {e}")))?;
+    Ok(((&col - &k * &coef).norm(), coef))
+}
+
+/// The four largest coefficients (by magnitude), negligible ones left out.
+fn largest(terms: impl Iterator<Item = (String, f64)>) -> Vec<(String, f64)> {
+    let mut like: Vec<(String, f64)> = terms.filter(|(_, c)| c.abs() > 1e-9).collect();
+    like.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    like.truncate(4);
+    like
+}
+
+/// The arm's unknown that carries most of the uniform scale `v` (the largest `|v_j|·‖col_j‖`
+/// among the parametrisation's `m`), and the scale's combination for it: at a perfect fit,
+/// `col_j = −Σ_k (v_k/v_j)·col_k`.
+fn scale_unknown(
+    v: &DVector<f64>,
+    norms: &[f64],
+    m: usize,
+    names: &[String],
+) -> Option<(usize, Vec<(String, f64)>)> {
+    let (j, size) = (0..m)
+        .map(|j| (j, v[j].abs() * norms[j]))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    if size <= 0.0 || !size.is_finite() {
+        return None;
+    }
+    let like = largest(
+        (0..v.len())
+            .filter(|&k| k != j)
+            .map(|k| (names[k].clone(), -v[k] / v[j])),
+    );
+    Some((j, like))
 }
 
 /// An identification after the run-time elimination, with the kind's full setup vector.
@@ -211,29 +311,6 @@ pub fn identify_eliminating<R: ErrorModel>(
     progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<Eliminated<R>, Error> {
     let elimination = eliminate(set, kind, params, options)?;
-    if kind.scale_free() {
-        // First-order ranks at the start cannot see it: the misfit of the start breaks the
-        // invariance, and the fit slides towards a collapsed arm whose point never moves.
-        let lengths: Vec<String> = elimination
-            .free_params
-            .iter()
-            .map(|&j| params.name(j))
-            .filter(|n| ["εx", "εy", "εz"].iter().any(|p| n.starts_with(p)))
-            .collect();
-        if !lengths.is_empty() {
-            return Err(Error::setting(
-                Setting::Parametrisation,
-                format!(
-                    "{} readings carry no length (an arm scaled about any point touches the \
-                     scaled planes at the same joint values): the arm's translation errors \
-                     {} are not identifiable from them; identify the angular errors only \
-                     (the joint-offsets parametrisation), or fix these",
-                    kind.name(),
-                    lengths.join(", ")
-                ),
-            ));
-        }
-    }
     let sub = Subset::new(params, elimination.free_params.clone(), params.initial())?;
     let fixed = FixedSetup::new(kind, elimination.free_setup.clone(), kind.setup_initial())?;
     let identification = identify_source(set, &fixed, &sub, options, progress)?;

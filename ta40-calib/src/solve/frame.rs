@@ -109,9 +109,6 @@ impl<R: ErrorModel> MeasurementKind<R> for FrameKind<'_, R> {
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
         self.inner.accepts(set)
     }
-    fn scale_free(&self) -> bool {
-        self.inner.scale_free()
-    }
     fn setup_names(&self) -> Vec<String> {
         let mut names = self.inner.setup_names();
         names.extend(FRAME_NAMES.iter().map(|n| n.to_string()));

@@ -13,5 +13,6 @@ pub(crate) mod qr;
 pub mod redundancy;
 pub mod register;
 pub mod robust;
+pub mod scale;
 pub mod system;
 pub mod tool_offset;

@@ -1098,7 +1098,9 @@ impl<R: ErrorModel> Calibration<R> {
                 "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared σ \
                  are too small, or the data has errors the model does not: a measured point other \
                  than the compiled tool point (a target), deflection under load (--model \
-                 generalized), fixed values or priors the data contradicts",
+                 generalized), a subset of the unknowns that cannot describe the arm's errors \
+                 (--params joint-offsets or angular: try --params all), fixed values or priors \
+                 the data contradicts",
                 id.sigma0, id.sigma0
             ));
         }

@@ -8,7 +8,7 @@ use crate::common;
 use common::truth::{configurations, normal, TrueArm};
 use nalgebra::Vector3;
 use rand::SeedableRng;
-use ta40_calib::eliminate::{identify_eliminating, Eliminated};
+use ta40_calib::eliminate::{identify_eliminating, Eliminated, Reason};
 use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::param::{Geometric, Linear};
 use ta40_calib::setup::{Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetSet};
@@ -192,10 +192,11 @@ fn plane_contacts_name_the_identifiable_subset() {
     );
 }
 
-/// Contacts carry no length: the geometric model's translation errors are refused, by name,
-/// with the reason (the fit would otherwise slide to a collapsed arm whose point never moves).
+/// Contacts carry no length: the arm's uniform scale is named (the arm's unknown that carries
+/// most of it, held, sets the calibrated arm's scale) and the lengths the contacts do see are
+/// identified with the angles (the fit no longer slides towards a collapsed arm).
 #[test]
-fn plane_contacts_refuse_lengths() {
+fn plane_contacts_name_the_scale_and_identify_lengths() {
     let truth = TrueArm::new(4, 1e-3, 1e-3, tool().offsets(), 0.0);
     let set = truth.contacts(&configurations(52, 150), 0, &Vector3::z(), 0.45, 1, SIGMA);
     let guess = PlaneGuess::fit::<Ta40>(&set, &tool(), 0).unwrap();
@@ -206,12 +207,16 @@ fn plane_contacts_refuse_lengths() {
     let params = Geometric {
         observation: Measurement::Pose,
     };
-    let err = identify_eliminating(&set, &kind, &params, &options(), &mut |_| {})
-        .err()
-        .expect("refused")
-        .to_string();
-    assert!(
-        err.contains("carry no length") && err.contains("εx1"),
-        "{err}"
-    );
+    let out = identify_eliminating(&set, &kind, &params, &options(), &mut |_| {}).unwrap();
+    let scale = &out.elimination.dropped[0];
+    assert_eq!(scale.reason, Reason::UniformScale, "{scale}");
+    assert!(scale.to_string().contains("uniform scale"), "{scale}");
+    for length in ["εx3", "εx4", "εy4"] {
+        assert!(
+            out.elimination.kept.iter().any(|k| k == length),
+            "{:?}",
+            out.elimination.kept
+        );
+    }
+    assert!(out.identification.converged && out.identification.sigma0 < 1.3);
 }

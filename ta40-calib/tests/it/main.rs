@@ -25,6 +25,7 @@ mod params_cli;
 mod pipeline;
 mod plan;
 mod plan_cli;
+mod plane_truth;
 mod real_data;
 mod real_proxy;
 mod robust;

@@ -213,7 +213,9 @@ fn ballbar_from_a_campaign_file() {
 }
 
 /// Contacts with a plane carry no length: an arm with angular errors only, identified with
-/// `--params angular`, predicts held-out contacts to the probe's σ.
+/// `--params angular`, predicts held-out contacts to the probe's σ; the full geometric model
+/// (the default) names the arm's uniform scale and identifies the rest. On a general arm
+/// (translation errors too) the angular subset misfits, and the misfit is a warning.
 #[test]
 fn plane_contacts_with_angular_errors() {
     let tmp = tempfile::tempdir().unwrap();
@@ -231,41 +233,50 @@ fn plane_contacts_with_angular_errors() {
         csv.starts_with("q1,q2,q3,q4,q5,q6,plane,sigma_p\n"),
         "{csv:.80}"
     );
-    let (ok, out, err) = bin(
-        &[
-            "calibrate",
-            "--quiet",
-            "--data",
-            "p.csv",
-            "--campaign",
-            "plane.yaml",
-            "--params",
-            "angular",
-            "--out",
-            "c",
-        ],
-        cwd,
-    );
+    let calibrate = |data: &str, params: &str, out: &str| {
+        bin(
+            &[
+                "calibrate",
+                "--quiet",
+                "--data",
+                data,
+                "--campaign",
+                "plane.yaml",
+                "--params",
+                params,
+                "--out",
+                out,
+            ],
+            cwd,
+        )
+    };
+    let (ok, out, err) = calibrate("p.csv", "angular", "c");
     assert!(ok, "{err}");
     assert!(out.contains("plane contacts"), "{out}");
     let after = held_out(cwd, "c/calibrated.yaml", "ph.csv");
     eprintln!("plane, angular errors: held-out {after:.2} µm (σ 1 µm)");
     assert!(after <= 1.3, "held-out {after} µm (σ 1 µm)");
-    // The full geometric model is refused, by name, for this data.
-    let (ok, _, err) = bin(
-        &[
-            "calibrate",
-            "--quiet",
-            "--data",
-            "p.csv",
-            "--campaign",
-            "plane.yaml",
-            "--out",
-            "d",
-        ],
+    // The full geometric model: the scale named, the rest identified.
+    let (ok, out, err) = calibrate("p.csv", "all", "d");
+    assert!(ok, "{err}");
+    assert!(out.contains("uniform scale"), "{out}");
+    let all = held_out(cwd, "d/calibrated.yaml", "ph.csv");
+    eprintln!("plane, angular errors, --params all: held-out {all:.2} µm (σ 1 µm)");
+    assert!(all <= 1.3, "held-out {all} µm (σ 1 µm)");
+    // A general arm: the angular subset cannot describe it, and says so.
+    let general = ["--campaign", "plane.yaml"];
+    simulate(
         cwd,
+        "g.csv",
+        "0",
+        &[&general[..], &["--poses", "150"]].concat(),
     );
-    assert!(!ok && err.contains("carry no length"), "{err}");
+    let (ok, _, err) = calibrate("g.csv", "angular", "e");
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("warning: σ̂ =") && err.contains("--params"),
+        "{err}"
+    );
 }
 
 /// Asking for what the campaign does not describe is a usage error naming what is missing.

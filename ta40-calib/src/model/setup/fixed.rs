@@ -74,8 +74,13 @@ impl<R: ErrorModel> MeasurementKind<R> for FixedSetup<'_, R> {
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
         self.inner.accepts(set)
     }
-    fn scale_free(&self) -> bool {
-        self.inner.scale_free()
+    fn scale_setup(&self, setup: &[f64]) -> Option<Vec<f64>> {
+        // A held setup value the scale would move carries a length.
+        let all = self.inner.scale_setup(&self.full(setup))?;
+        if (0..all.len()).any(|j| !self.free.contains(&j) && all[j] != 0.0) {
+            return None;
+        }
+        Some(self.free.iter().map(|&j| all[j]).collect())
     }
     fn setup_names(&self) -> Vec<String> {
         let names = self.inner.setup_names();

@@ -145,8 +145,16 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
             "plane",
         )
     }
-    fn scale_free(&self) -> bool {
-        true
+    fn scale_setup(&self, setup: &[f64]) -> Option<Vec<f64>> {
+        // Scaled about the origin: each offset and each plane's distance grow with the arm,
+        // the normals stay.
+        let mut v: Vec<f64> = (0..self.targets.len())
+            .flat_map(|t| self.targets.offset(t as u16, setup).data.0[0])
+            .collect();
+        for k in 0..self.planes.len() {
+            v.extend([0.0, 0.0, self.plane_at(k as u16, setup).offset]);
+        }
+        Some(v)
     }
     fn setup_names(&self) -> Vec<String> {
         let mut names = self.targets.names();
