@@ -14,9 +14,10 @@ use ta40_calib::eliminate::{identify_eliminating, Eliminated, Reason};
 use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::param::{Geometric, Linear, Parametrisation};
 use ta40_calib::setup::{PlaneContacts, PlaneGuess, TargetSet};
+use ta40_calib::solve::scale::uniform_scale;
 use ta40_calib::system::Weights;
 use ta40_calib::MeasurementSet;
-use ta40_model::{Measurement, Ta40};
+use ta40_model::{ErrorModel, Measurement, Ta40};
 
 const SIGMA: f64 = 1e-6;
 const HEIGHT: f64 = 0.45;
@@ -187,6 +188,23 @@ fn general_arm_at_the_independent_rank() {
         assert!(z.abs() <= 4.0, "{name}: {v:e} vs {t:e} (σ {s:e})");
         worst = worst.max(z.abs());
     }
+    // A first guess exactly along joint 1's nominal axis (a campaign file's `[0, 0, 1]`): at the
+    // nominal geometry the two weakest combinations (joint 1's frame moved along the plane,
+    // seen only through the real axis's tilt) have no effect and are held; the prediction
+    // stays at the noise.
+    let mut along = kind.clone();
+    along.planes[0] = PlaneGuess {
+        normal: Vector3::z(),
+        offset: HEIGHT,
+    };
+    let exact_normal = calibrate(&set, &along, &geometric());
+    let rms_along = held_out(&exact_normal, &along, &held);
+    assert!(rms_along <= 1.2 * SIGMA, "held-out {rms_along:e}");
+    eprintln!(
+        "plane, general arm, first guess along joint 1's axis: {} unknowns, held-out {:.3} µm",
+        exact_normal.elimination.count(),
+        rms_along * 1e6
+    );
     eprintln!(
         "plane, general arm, 150 contacts σ 1 µm: {} unknowns (independent rank {strong}; weakest kept {:.1e}, next {:.1e} of the largest), held-out {:.3} µm, σ̂ {:.3}, largest |z| {worst:.2} vs the equivalent truth (noise-free fit {:.4} µm); dropped: {}",
         e.count(),
@@ -223,4 +241,40 @@ fn rotation_only_errors_need_the_default() {
         ang > 3.0 * SIGMA,
         "the angular subset now spans them: {ang:e}; update docs/setups.md"
     );
+}
+
+/// The scale direction found from the Jacobian is the uniform scale: moving the unknowns by
+/// `s·v` scales every model contact point (the nominal chain's `fk_with_errors`, the tip's
+/// offset) and the plane's distance by `1 + s`, to second order; the joint offsets cannot scale
+/// the arm (no direction).
+#[test]
+fn the_scale_direction_scales_the_cell() {
+    let truth = TrueArm::new(4, 1e-3, 1e-3, tool().offsets(), 0.0);
+    let set = contacts(&truth, 52, 150, SIGMA);
+    let kind = kind(&set);
+    let params = geometric();
+    let m = <Geometric as Parametrisation<Ta40>>::len(&params);
+    let x0 = vec![0.0; m + 6];
+    let v = uniform_scale(&set, &kind, &params, &x0)
+        .unwrap()
+        .expect("a direction");
+    let s = 1e-4;
+    let eps = Ta40::expand_dyn(Measurement::Pose, &(v.rows(0, m) * s).as_slice().to_vec()).unwrap();
+    let setup: Vec<f64> = v.rows(m, 6).iter().map(|x| x * s).collect();
+    let tip0 = tool().offset(0, &[0.0; 3]);
+    let tip = tool().offset(0, &setup);
+    let mut worst: f64 = 0.0;
+    for q in set.iter().map(|x| x.q) {
+        let x0 = Ta40::fk(&q).transform_point(&tip0.into()).coords;
+        let x = Ta40::fk_with_errors(&q, &eps)
+            .transform_point(&tip.into())
+            .coords;
+        worst = worst.max((x - x0 * (1.0 + s)).norm());
+    }
+    let h = kind.plane_at(0, &setup).offset;
+    assert!(worst < 1e-9, "{worst:e} m off the scaled point");
+    assert!((h - kind.planes[0].offset * (1.0 + s)).abs() < 1e-12);
+    let offsets = Linear::joint_offsets::<Ta40>(Measurement::Pose).unwrap();
+    let x0 = vec![0.0; offsets.names().len() + 6];
+    assert!(uniform_scale(&set, &kind, &offsets, &x0).unwrap().is_none());
 }
