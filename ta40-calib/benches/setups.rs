@@ -1,7 +1,7 @@
 //! Identification time of the run-time measurement setups: 1,000 samples of each
 //! kind on the TA-40, from the perturbed-URDF truth of the tests (tests/it/common/truth.rs):
 //! one reflector 100 mm off the last axis, three reflectors (334 poses × 3), a ballbar
-//! (σ 1 µm) and plane contacts (joint offsets: contacts carry no length). Each run is the
+//! (σ 1 µm) and plane contacts (joint offsets). Each run is the
 //! whole [`identify_eliminating`]: the run-time
 //! elimination, then Levenberg–Marquardt from the nominal model to convergence.
 //!
@@ -19,7 +19,7 @@ use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::measure::MeasurementKind;
 use ta40_calib::param::{Geometric, Linear, Parametrisation};
 use ta40_calib::setup::{
-    Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
+    Ballbar, BarLength, Contact, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
 };
 use ta40_calib::system::Weights;
 use ta40_calib::MeasurementSet;
@@ -45,8 +45,8 @@ fn bench(c: &mut Criterion) {
         Vector3::new(-0.05, -0.08, 0.04),
     ];
     let cup = [Vector3::new(0.03, 0.0, 0.05)];
-    // Plane contacts carry no length: their unknowns are the joint offsets (with the target
-    // and the plane).
+    // Plane contacts: the joint offsets (with the target and the plane), the figure the
+    // documentation quotes.
     let offsets = Linear::joint_offsets::<Ta40>(Measurement::Pose).unwrap();
     type Case<'a> = (
         &'a str,
@@ -95,6 +95,7 @@ fn bench(c: &mut Criterion) {
     let kind = PlaneContacts {
         targets,
         planes: vec![guess],
+        contact: Contact::Point,
     };
     cases.push(("plane_joint_offsets", set, Box::new(kind), &fine, &offsets));
 

@@ -2,7 +2,8 @@
 //! observations (tool pose, tool point) and the run-time elimination ([`identify`'s
 //! `eliminate`]) on 200 random configurations of the nominal arm, for one target on the last
 //! axis, one 100 mm off it, three targets, a ballbar (full geometric model) and contacts with
-//! a horizontal plane (joint offsets: contacts carry no length).
+//! a horizontal plane (joint offsets, and the full geometric model: the arm's uniform scale is
+//! among what contacts cannot see).
 //!
 //! `cargo run --release -p ta40-calib --example setup_counts`
 
@@ -14,7 +15,7 @@ use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::measure::MeasurementKind;
 use ta40_calib::param::{Geometric, Linear, Parametrisation};
 use ta40_calib::setup::{
-    Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
+    Ballbar, BarLength, Contact, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
 };
 use ta40_calib::simulate::random_configuration;
 use ta40_model::{ErrorModel, FixedVector, Measurement, Ta40};
@@ -130,8 +131,10 @@ fn counts<R: ErrorModel>(axis_point: Vector3<f64>) {
             let plane = PlaneContacts {
                 targets: cup,
                 planes: vec![g],
+                contact: Contact::Point,
             };
             run("plane contacts (joint offsets)", &contacts, &plane, o);
+            run("plane contacts (geometric)", &contacts, &plane, &geometric);
         }
         (Err(e), _) => println!("  plane contacts: {e}"),
         (_, None) => println!("  plane contacts: no joint offsets for this model"),

@@ -34,7 +34,7 @@ use crate::io::data::{Reading, Samples};
 use crate::io::output;
 use crate::model::measure::MeasurementKind;
 use crate::model::setup::{
-    Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
+    Ballbar, BarLength, Contact, PlaneContacts, PlaneGuess, TargetPositions, TargetSet,
 };
 use crate::Error;
 use nalgebra::Vector3;
@@ -424,7 +424,11 @@ impl Campaign {
                         })
                         .collect()
                 };
-                Some(CampaignKind::Planes(PlaneContacts { targets, planes }))
+                Some(CampaignKind::Planes(PlaneContacts {
+                    targets,
+                    planes,
+                    contact: Contact::Point,
+                }))
             }
         })
     }

@@ -11,7 +11,7 @@ use rand::SeedableRng;
 use ta40_calib::eliminate::{identify_eliminating, Eliminated, Reason};
 use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::param::{Geometric, Linear};
-use ta40_calib::setup::{Ballbar, BarLength, PlaneContacts, PlaneGuess, TargetSet};
+use ta40_calib::setup::{Ballbar, BarLength, Contact, PlaneContacts, PlaneGuess, TargetSet};
 use ta40_calib::system::Weights;
 use ta40_calib::MeasurementSet;
 use ta40_model::{Measurement, Ta40};
@@ -163,6 +163,7 @@ fn plane_contacts_name_the_identifiable_subset() {
     let kind = PlaneContacts {
         targets: tool(),
         planes: vec![guess],
+        contact: Contact::Point,
     };
     let params = Linear::joint_offsets::<Ta40>(Measurement::Pose).unwrap();
     let out = identify_eliminating(&set, &kind, &params, &options(), &mut |_| {}).unwrap();
@@ -203,6 +204,7 @@ fn plane_contacts_name_the_scale_and_identify_lengths() {
     let kind = PlaneContacts {
         targets: tool(),
         planes: vec![guess],
+        contact: Contact::Point,
     };
     let params = Geometric {
         observation: Measurement::Pose,

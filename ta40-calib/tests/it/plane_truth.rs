@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, Matrix4, Vector3, Vector4};
 use ta40_calib::eliminate::{identify_eliminating, Eliminated, Reason};
 use ta40_calib::identify::IdentifyOptions;
 use ta40_calib::param::{Geometric, Linear, Parametrisation};
-use ta40_calib::setup::{PlaneContacts, PlaneGuess, TargetSet};
+use ta40_calib::setup::{Contact, PlaneContacts, PlaneGuess, TargetSet};
 use ta40_calib::solve::scale::uniform_scale;
 use ta40_calib::system::Weights;
 use ta40_calib::MeasurementSet;
@@ -55,6 +55,7 @@ fn kind(set: &MeasurementSet<Ta40>) -> PlaneContacts {
     PlaneContacts {
         targets: tool(),
         planes: vec![PlaneGuess::fit::<Ta40>(set, &tool(), 0).unwrap()],
+        contact: Contact::Point,
     }
 }
 
@@ -277,4 +278,128 @@ fn the_scale_direction_scales_the_cell() {
     let offsets = Linear::joint_offsets::<Ta40>(Measurement::Pose).unwrap();
     let x0 = vec![0.0; offsets.names().len() + 6];
     assert!(uniform_scale(&set, &kind, &offsets, &x0).unwrap().is_none());
+}
+
+/// The flat tool's face: its normal is the tool frame's z axis, the tip on it.
+const FACE: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
+/// Flush contacts of the true tool's face with the plane `z = HEIGHT`: from each configuration
+/// of `seed`, Newton on joints 2, 4 and 5 (a central-difference Jacobian, nalgebra's LU) until
+/// the tip is on the plane and the face's normal along the plane's, each met to the trigger's
+/// noise (σ `sigma` along the normal, `sigma_r` per tilt component); failures and
+/// configurations beyond the limits are skipped.
+fn flush(
+    truth: &TrueArm,
+    seed: u64,
+    count: usize,
+    sigma: f64,
+    sigma_r: f64,
+) -> MeasurementSet<Ta40> {
+    use nalgebra::{Matrix3, Vector3 as V};
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed + 1000);
+    let joints = [1, 3, 4];
+    let mut samples = Vec::new();
+    for q0 in configurations(seed, 4 * count) {
+        let noise = V::new(
+            sigma * common::truth::normal(&mut rng),
+            sigma_r * common::truth::normal(&mut rng),
+            sigma_r * common::truth::normal(&mut rng),
+        );
+        let f = |q: &Joints| {
+            let u = truth.pose(q).rotation * FACE;
+            let g = Vector3::z().cross(&u);
+            V::new(truth.point(q, 0).z - HEIGHT, g.x, g.y) - noise
+        };
+        let mut q = q0;
+        let mut ok = false;
+        for _ in 0..40 {
+            let v = f(&q);
+            if v.norm() < 1e-13 {
+                ok = true;
+                break;
+            }
+            let mut jac = Matrix3::zeros();
+            for (c, &j) in joints.iter().enumerate() {
+                let (mut up, mut down) = (q, q);
+                up.as_mut()[j] += 1e-7;
+                down.as_mut()[j] -= 1e-7;
+                jac.set_column(c, &((f(&up) - f(&down)) / 2e-7));
+            }
+            let Some(step) = jac.lu().solve(&v) else {
+                break;
+            };
+            for (c, &j) in joints.iter().enumerate() {
+                q.as_mut()[j] -= step[c].clamp(-0.3, 0.3);
+            }
+        }
+        let within = <Ta40 as ta40_model::Robot>::joints()
+            .iter()
+            .zip(q.as_ref())
+            .all(|(j, &v)| j.within_limits(v));
+        if ok && within {
+            let mut s = ta40_calib::data::Sample::contact(q);
+            s.sigma_position = Some(sigma);
+            samples.push(s);
+            if samples.len() == count {
+                break;
+            }
+        }
+    }
+    assert_eq!(samples.len(), count, "flush contacts found");
+    MeasurementSet::with_reading(ta40_calib::data::Reading::Contact, samples).unwrap()
+}
+
+/// A flat tool pressed on the plane (one position and two orientation rows per contact), the
+/// general arm: more of the arm is determined than from point contacts (the face's tilt sees
+/// the wrist's and the tool's rotations), the scale is named as for points, and the held-out
+/// flush contacts are predicted at the trigger's noise in distance and in tilt.
+#[test]
+fn flush_contacts_identify_more() {
+    let truth = TrueArm::new(4, 1e-3, 1e-3, tool().offsets(), 0.0);
+    let sigma_r = 10e-6;
+    let set = flush(&truth, 56, 150, SIGMA, sigma_r);
+    let held = flush(&truth, 57, 150, SIGMA, sigma_r);
+    let points = PlaneContacts {
+        contact: Contact::Point,
+        ..kind(&set)
+    };
+    let kind = PlaneContacts {
+        contact: Contact::Flush { face: FACE },
+        ..points.clone()
+    };
+    let options = IdentifyOptions {
+        weights: Weights {
+            position: SIGMA,
+            orientation: sigma_r,
+        },
+        ..IdentifyOptions::pose()
+    };
+    let out = identify_eliminating(&set, &kind, &geometric(), &options, &mut |_| {}).unwrap();
+    let point = identify_eliminating(&set, &points, &geometric(), &options, &mut |_| {}).unwrap();
+    let e = &out.elimination;
+    assert_eq!(e.dropped[0].reason, Reason::UniformScale, "{:?}", e.dropped);
+    assert!(e.count() > point.elimination.count());
+    let eps = out.identification.errors().unwrap();
+    let plane = kind.plane_at(0, &out.setup);
+    let tip = tool().offset(0, &out.setup);
+    let (mut d2, mut t2) = (0.0, 0.0);
+    for s in held.iter() {
+        let pose = Ta40::fk_with_errors(&s.q, &eps);
+        let x = pose.transform_point(&tip.into()).coords;
+        d2 += (plane.normal.dot(&x) - plane.offset).powi(2);
+        t2 += plane.normal.cross(&(pose.rotation * FACE)).norm_squared() / 2.0;
+    }
+    let n = held.len() as f64;
+    let (d, t) = ((d2 / n).sqrt(), (t2 / n).sqrt());
+    eprintln!(
+        "plane, flush contacts, general arm, 150 contacts σ 1 µm / 10 µrad: {} unknowns (point contacts of the same configurations: {}), held-out {:.3} µm and {:.2} µrad per tilt component, σ̂ {:.3}; dropped {:?}",
+        e.count(),
+        point.elimination.count(),
+        d * 1e6,
+        t * 1e6,
+        out.identification.sigma0,
+        e.dropped_names()
+    );
+    assert!(d <= 1.2 * SIGMA, "held-out distance {d:e}");
+    assert!(t <= 1.2 * sigma_r, "held-out tilt {t:e}");
 }

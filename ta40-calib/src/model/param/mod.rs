@@ -209,8 +209,9 @@ impl Linear {
     /// The angular errors only: the rotation components (s, r, p) of the full ε, mapped to `ε*`
     /// by the generated reduction `ε* = M·ε`, an independent subset of them (in the order of the
     /// full vector, each kept when it adds to the rank of those before it; SVD, relative
-    /// tolerance 1e-9). Every translation error is zero. The arm's angles are what readings
-    /// without a length, such as plane contacts, can identify.
+    /// tolerance 1e-9). Every translation error is zero: an arm whose DH lengths are right (a
+    /// rotation error of a URDF joint origin moves the DH lengths too, which this subset
+    /// cannot describe).
     pub fn angular<R: ErrorModel>(observation: Measurement) -> Result<Self, Error> {
         let p = R::independent_count(observation);
         let mut columns: Vec<DVector<f64>> = Vec::new();

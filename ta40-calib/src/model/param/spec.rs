@@ -15,8 +15,9 @@ pub enum ParamSet {
     All,
     /// The joints' zero offsets only (after a motor or encoder change).
     JointOffsets,
-    /// The angular errors only (rotations εs, εr, εp of `ε*`; the translations held at 0):
-    /// what readings that carry no length, such as plane contacts, can identify.
+    /// The angular errors only (rotations εs, εr, εp of `ε*`; the translations held at 0): an
+    /// arm whose DH lengths are right. Rotation errors of URDF joint origins move the DH
+    /// lengths too, so this subset does not describe them (the default does).
     Angular,
 }
 

@@ -5,7 +5,7 @@
 //! |---|---|---|---|
 //! | [`TargetPositions`] | 3 | each target's offset on the tool (`tK.dx, tK.dy, tK.dz`) | `x, y, z` (+ `target`) |
 //! | [`Ballbar`] | 1 | target offsets, each pivot (`pK.x, pK.y, pK.z`), optionally the bar's offset (`bar`) | `distance` (+ `pivot`, `target`) |
-//! | [`PlaneContacts`] | 1 | target offsets, each plane (`planeK.a, planeK.b, planeK.h`) | `plane` (+ `target`) |
+//! | [`PlaneContacts`] | 1 (3 flush: [`Contact::Flush`]) | target offsets, each plane (`planeK.a, planeK.b, planeK.h`) | `plane` (+ `target`) |
 //!
 //! All are built on the full-pose `G_e` through the row map of a point at a run-time offset
 //! (`point`): the measured point need not be the one the model was compiled for. Which of the
@@ -16,6 +16,7 @@
 mod ballbar;
 pub mod family;
 mod fixed;
+mod flush;
 pub mod guess;
 mod plane;
 pub(crate) mod point;
@@ -23,7 +24,7 @@ mod targets;
 
 pub use ballbar::{Ballbar, BarLength};
 pub use fixed::FixedSetup;
-pub use plane::{PlaneContacts, PlaneGuess};
+pub use plane::{Contact, PlaneContacts, PlaneGuess};
 pub use targets::{TargetPositions, TargetSet};
 
 use crate::io::data::{Reading, Sample, Samples};

@@ -8,10 +8,13 @@
 //! `∂n/∂a = (e₁ − n(n·e₁))/‖m‖`, and `∂/∂δh = −1`. A plane cannot see the arm's motions along itself nor about its normal: with
 //! the plane's own three unknowns, the base frame's six errors are not identifiable (the
 //! run-time elimination names them). Nor is the arm's scale: an arm scaled about any point
-//! touches the scaled planes at the same joint values, so contacts carry no length and the
-//! identification refuses translation errors of the arm (joint offsets and the other angular
-//! errors are identifiable; [`crate::solve::eliminate`]).
+//! touches the scaled planes at the same joint values, so contacts carry no length
+//! ([`MeasurementKind::scale_setup`]: the offsets and the planes' distances grow with the arm).
+//! The elimination finds that direction, drops the arm's unknown that carries most of it and
+//! names it; the other lengths are identified with the angles ([`crate::solve::eliminate`],
+//! [`crate::solve::scale`]).
 
+use super::flush::{face_rows, face_setup};
 use super::targets::TargetSet;
 use crate::io::data::{Reading, Sample, Samples};
 use crate::model::measure::{MeasurementKind, SampleRows, SetupRows, MAX_SETUP};
@@ -91,6 +94,21 @@ impl PlaneGuess {
     }
 }
 
+/// How the tool meets the plane.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Contact {
+    /// The target point touches the plane: one row, its distance.
+    #[default]
+    Point,
+    /// The tool's face lies flat on the plane, the target point on it: three rows, the point's
+    /// distance and the two components of the face's normal across the plane's
+    /// ([`super::flush`]).
+    Flush {
+        /// The face's unit normal in the tool frame.
+        face: Vector3<f64>,
+    },
+}
+
 /// The plane-contact kind (see the module documentation). Setup unknowns: the target
 /// offsets, then `planeK.a, planeK.b, planeK.h` per plane.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +117,8 @@ pub struct PlaneContacts {
     pub targets: TargetSet,
     /// First guesses of the planes, plane 1 first.
     pub planes: Vec<PlaneGuess>,
+    /// A point or a flush contact.
+    pub contact: Contact,
 }
 
 impl PlaneContacts {
@@ -116,6 +136,21 @@ impl PlaneContacts {
         [n, Vector3::new(g.offset + v(2), 0.0, 0.0), dn(e1), dn(e2)]
     }
 
+    /// The first-guess frame's directions across plane `k`'s normal.
+    fn across(&self, k: u16) -> [Vector3<f64>; 2] {
+        let k = usize::from(k).min(self.planes.len().saturating_sub(1));
+        let (_, e1, e2) = self.planes[k].frame();
+        [e1, e2]
+    }
+
+    /// The face's normal in the world frame for a flush contact on the model pose `model`.
+    fn face(&self, model: &Isometry3<f64>) -> Option<Vector3<f64>> {
+        match self.contact {
+            Contact::Point => None,
+            Contact::Flush { face } => Some(model.rotation * face.normalize()),
+        }
+    }
+
     /// The plane's current normal and offset (world frame) at `setup`.
     pub fn plane_at(&self, k: u16, setup: &[f64]) -> PlaneGuess {
         let [n, h, ..] = self.plane(k, setup);
@@ -128,13 +163,19 @@ impl PlaneContacts {
 
 impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
     fn name(&self) -> &str {
-        "plane contacts"
+        match self.contact {
+            Contact::Point => "plane contacts",
+            Contact::Flush { .. } => "flush plane contacts",
+        }
     }
     fn observation(&self) -> Measurement {
         Measurement::Pose
     }
     fn rows(&self) -> usize {
-        1
+        match self.contact {
+            Contact::Point => 1,
+            Contact::Flush { .. } => 3,
+        }
     }
     fn accepts(&self, set: &dyn Samples<R>) -> Result<(), Error> {
         super::accepts_stations(
@@ -187,6 +228,18 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
         if let Some(m) = out.map.as_mut() {
             m[0] = x.map_along(&n);
         }
+        if let Some(u) = self.face(model) {
+            let face = face_rows(&u, &n, &self.across(sample.station));
+            let w = 1.0 / sample.sigma_orientation.unwrap_or(weights.orientation);
+            out.rows = 3;
+            for r in 0..2 {
+                out.residual[1 + r] = -face.value[r];
+                out.weight[1 + r] = w;
+                if let Some(m) = out.map.as_mut() {
+                    m[1 + r] = face.map[r];
+                }
+            }
+        }
         out
     }
     fn setup_rows(
@@ -206,13 +259,22 @@ impl<R: ErrorModel> MeasurementKind<R> for PlaneContacts {
         row[at] = da.dot(&x.position);
         row[at + 1] = db.dot(&x.position);
         row[at + 2] = -1.0;
+        if let Some(u) = self.face(model) {
+            let d = face_setup(&u, &self.across(sample.station), &[da, db]);
+            for (r, d) in d.iter().enumerate() {
+                let row = &mut out[1 + r];
+                row.fill(0.0);
+                row[at] = d[0];
+                row[at + 1] = d[1];
+            }
+        }
     }
     fn residual(&self, sample: &Sample<R>, model: &Isometry3<f64>, setup: &[f64]) -> Residual {
         let x = self.targets.point(sample, model, setup);
         let [n, h, ..] = self.plane(sample.station, setup);
         Residual {
             position: n * (h.x - n.dot(&x.position)),
-            orientation: None,
+            orientation: self.face(model).map(|u| -n.cross(&u)),
         }
     }
 }
