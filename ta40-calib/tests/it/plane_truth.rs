@@ -260,7 +260,7 @@ fn the_scale_direction_scales_the_cell() {
         .unwrap()
         .expect("a direction");
     let s = 1e-4;
-    let eps = Ta40::expand_dyn(Measurement::Pose, &(v.rows(0, m) * s).as_slice().to_vec()).unwrap();
+    let eps = Ta40::expand_dyn(Measurement::Pose, (v.rows(0, m) * s).as_slice()).unwrap();
     let setup: Vec<f64> = v.rows(m, 6).iter().map(|x| x * s).collect();
     let tip0 = tool().offset(0, &[0.0; 3]);
     let tip = tool().offset(0, &setup);

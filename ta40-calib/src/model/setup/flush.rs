@@ -65,8 +65,8 @@ mod tests {
             w[k] = h;
             let moved = UnitQuaternion::from_scaled_axis(w) * u;
             let fd = face_rows(&moved, &n, &e).value;
-            for r in 0..2 {
-                let d = (fd[r] - rows.value[r]) / h;
+            for (r, (f, v)) in fd.iter().zip(rows.value).enumerate() {
+                let d = (f - v) / h;
                 assert!((d - rows.map[r][3 + k]).abs() < 1e-6, "row {r}, δφ{k}");
             }
         }
