@@ -77,33 +77,43 @@ fn held_out(out: &Eliminated<Ta40>, kind: &PlaneContacts, held: &MeasurementSet<
 
 /// The contact residuals `n·x − h` of the true chain displaced by `p` (the chain's
 /// `6·(steps + 2)` displacements, then the tip's offset change, then the plane's tilt about x
-/// and y and its height change), at the contacts' joints.
-fn residuals(truth: &TrueArm, qs: &[Joints], p: &[f64]) -> Vec<f64> {
+/// and y and its height change), at the contacts' joints; with `face`, a flush contact's two
+/// tilt components `(n × R·face)_x, _y` follow each distance, in units of `sigma_r` per σ of
+/// the distance (whitened alike).
+fn residuals(truth: &TrueArm, qs: &[Joints], p: &[f64], face: Option<f64>) -> Vec<f64> {
     let c = 6 * (truth.chain.steps.len() + 2);
     let tip = truth.targets[0] + Vector3::new(p[c], p[c + 1], p[c + 2]);
     let n = Vector3::new(p[c + 4], -p[c + 3], 1.0).normalize();
     let h = HEIGHT + p[c + 5];
-    qs.iter()
-        .map(|q| {
-            let t: Matrix4<f64> = truth.chain.fk_err(q.as_ref(), Some(&p[..c]));
-            let x = t * Vector4::new(tip.x, tip.y, tip.z, 1.0);
-            n.dot(&x.xyz()) - h
-        })
-        .collect()
+    let mut out = Vec::new();
+    for q in qs {
+        let t: Matrix4<f64> = truth.chain.fk_err(q.as_ref(), Some(&p[..c]));
+        let x = t * Vector4::new(tip.x, tip.y, tip.z, 1.0);
+        out.push(n.dot(&x.xyz()) - h);
+        if let Some(ratio) = face {
+            let g = n.cross(&(t.fixed_view::<3, 3>(0, 0) * FACE));
+            out.extend([g.x / ratio, g.y / ratio]);
+        }
+    }
+    out
 }
 
 /// Singular values (largest first) of the central-difference Jacobian of [`residuals`] at the
 /// truth, lengths in m and angles in rad scaled by 1 m.
-fn independent_spectrum(truth: &TrueArm, qs: &[Joints]) -> Vec<f64> {
+fn independent_spectrum(truth: &TrueArm, qs: &[Joints], face: Option<f64>) -> Vec<f64> {
     let cols = 6 * (truth.chain.steps.len() + 2) + 6;
     let h = 1e-6;
-    let mut j = DMatrix::zeros(qs.len(), cols);
+    let rows = residuals(truth, qs, &vec![0.0; cols], face).len();
+    let mut j = DMatrix::zeros(rows, cols);
     for c in 0..cols {
         let (mut up, mut down) = (vec![0.0; cols], vec![0.0; cols]);
         up[c] = h;
         down[c] = -h;
-        let (a, b) = (residuals(truth, qs, &up), residuals(truth, qs, &down));
-        for i in 0..qs.len() {
+        let (a, b) = (
+            residuals(truth, qs, &up, face),
+            residuals(truth, qs, &down, face),
+        );
+        for i in 0..rows {
             j[(i, c)] = (a[i] - b[i]) / (2.0 * h);
         }
     }
@@ -166,7 +176,7 @@ fn general_arm_at_the_independent_rank() {
     // The independent rank, at the true arm and the exact contacts.
     let exact = contacts(&truth, 52, 150, 1e-9);
     let qs: Vec<Joints> = exact.iter().map(|s| s.q).collect();
-    let spectrum = independent_spectrum(&truth, &qs);
+    let spectrum = independent_spectrum(&truth, &qs, None);
     let strong = spectrum
         .iter()
         .filter(|&&v| v > RANK_TOLERANCE * spectrum[0])
@@ -379,6 +389,16 @@ fn flush_contacts_identify_more() {
     let e = &out.elimination;
     assert_eq!(e.dropped[0].reason, Reason::UniformScale, "{:?}", e.dropped);
     assert!(e.count() > point.elimination.count());
+    // The independent ranks at the true arm and the exact contacts: the tilt rows add to what
+    // the distances of the same (tool-vertical) postures determine.
+    let exact = flush(&truth, 56, 150, 1e-9, 1e-11);
+    let qs: Vec<Joints> = exact.iter().map(|s| s.q).collect();
+    let rank = |face| {
+        let s = independent_spectrum(&truth, &qs, face);
+        s.iter().filter(|&&v| v > RANK_TOLERANCE * s[0]).count()
+    };
+    let (strong, distances) = (rank(Some(sigma_r / SIGMA)), rank(None));
+    assert!(strong > distances, "{strong} vs {distances}");
     let eps = out.identification.errors().unwrap();
     let plane = kind.plane_at(0, &out.setup);
     let tip = tool().offset(0, &out.setup);
@@ -392,7 +412,7 @@ fn flush_contacts_identify_more() {
     let n = held.len() as f64;
     let (d, t) = ((d2 / n).sqrt(), (t2 / n).sqrt());
     eprintln!(
-        "plane, flush contacts, general arm, 150 contacts σ 1 µm / 10 µrad: {} unknowns (point contacts of the same configurations: {}), held-out {:.3} µm and {:.2} µrad per tilt component, σ̂ {:.3}; dropped {:?}",
+        "plane, flush contacts, general arm, 150 contacts σ 1 µm / 10 µrad: {} unknowns, independent rank {strong} (point contacts of the same postures: {}, independent rank {distances}), held-out {:.3} µm and {:.2} µrad per tilt component, σ̂ {:.3}; dropped {:?}",
         e.count(),
         point.elimination.count(),
         d * 1e6,
