@@ -64,7 +64,8 @@ pub struct Dropped {
     /// combination).
     pub distance: f64,
     /// The kept unknowns it moves the measurements like, with the coefficients of the
-    /// combination (largest first, at most four), in the unknowns' own units per unit.
+    /// combination (largest first, at most four), in the unknowns' own units per unit; for
+    /// [`Reason::UniformScale`], the scale's direction over all the unknowns, kept or not.
     pub like: Vec<(String, f64)>,
     /// Why.
     pub reason: Reason,
