@@ -1110,10 +1110,17 @@ impl<R: ErrorModel> Calibration<R> {
                     "σ̂ = {:.2}: the residuals are {:.1}× the declared measurement σ; the declared \
                      σ are too small, or the data has errors the model does not: a measured point \
                      other than the compiled tool point (a target), deflection under load (the \
-                     generalized model), a fixed parameter or a prior the data contradicts",
+                     generalized model), a parametrisation that cannot describe the arm's errors \
+                     (the joint offsets or the angular errors only: use all of them), a fixed \
+                     parameter or a prior the data contradicts",
                     id.sigma0, id.sigma0
                 ),
-                &[Setting::Target, Setting::FixedParameter, Setting::Prior],
+                &[
+                    Setting::Target,
+                    Setting::Parametrisation,
+                    Setting::FixedParameter,
+                    Setting::Prior,
+                ],
             ));
         }
         let p = id.unknowns.len() + id.setup.len();
