@@ -23,6 +23,11 @@
 //!   `reduce_position`, `expand_pose`, `expand_position`;
 //! - inverse kinematics: `IK_FAMILY`, `IK_FAMILY_REASON`, `HAS_ANALYTIC_IK`, and for an arm with
 //!   a closed-form family `IK_PARAMS` and `ik_all`.
+//!
+//! Nothing else is named in the user's module: the emitted functions' parameters and locals are
+//! all `__`-prefixed, so a user's lowercase constants in scope (`const c1`, `static out`) cannot
+//! turn them into patterns or values of their own (a compile-and-run case proves it for every
+//! emitter), and the description is embedded with `::core::include_str!`.
 
 #![warn(missing_docs)]
 
