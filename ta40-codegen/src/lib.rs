@@ -7,6 +7,7 @@
 //! `ta40-macros` is a thin proc-macro wrapper around [`derive_robot`].
 
 #![warn(missing_docs)]
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod analysis;
 pub mod attr;

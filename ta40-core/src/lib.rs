@@ -44,6 +44,7 @@
 //! assert_eq!(Measurement::Position.rows(), 3);
 //! ```
 #![warn(missing_docs)]
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod dh;
 pub mod error_id;

@@ -13,6 +13,8 @@
 //! assert_eq!(<Ta40 as Robot>::DOF, 6);
 //! ```
 #![warn(missing_docs)]
+// Every unsafe operation in its own block, in the generated code (the derive on `Ta40`) too.
+#![deny(unsafe_op_in_unsafe_fn)]
 extern crate self as ta40_model;
 
 pub use nalgebra;

@@ -56,30 +56,33 @@ pub fn load_scalars<const N: usize>(q: &[f64; N]) -> [f64; N] {
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 pub unsafe fn sin_cos_array_fma<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    use core::arch::x86_64::{_mm256_loadu_pd, _mm256_storeu_pd};
-    let mut s = [0.0; N];
-    let mut c = [0.0; N];
-    let mut k = 0;
-    while k < N {
-        let m = if N - k < 4 { N - k } else { 4 };
-        let mut lanes = [0.0; 4];
-        lanes[..m].copy_from_slice(&x[k..k + m]);
-        let (vs, vc, redo) = avx2::sin_cos4(_mm256_loadu_pd(lanes.as_ptr()));
-        let (mut ls, mut lc) = ([0.0; 4], [0.0; 4]);
-        _mm256_storeu_pd(ls.as_mut_ptr(), vs);
-        _mm256_storeu_pd(lc.as_mut_ptr(), vc);
-        s[k..k + m].copy_from_slice(&ls[..m]);
-        c[k..k + m].copy_from_slice(&lc[..m]);
-        if redo & ((1 << m) - 1) != 0 {
-            for j in 0..m {
-                if redo & (1 << j) != 0 {
-                    (s[k + j], c[k + j]) = libm::sincos(x[k + j]);
+    // SAFETY: the caller guarantees AVX2 and FMA (the function's contract).
+    unsafe {
+        use core::arch::x86_64::{_mm256_loadu_pd, _mm256_storeu_pd};
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        let mut k = 0;
+        while k < N {
+            let m = if N - k < 4 { N - k } else { 4 };
+            let mut lanes = [0.0; 4];
+            lanes[..m].copy_from_slice(&x[k..k + m]);
+            let (vs, vc, redo) = avx2::sin_cos4(_mm256_loadu_pd(lanes.as_ptr()));
+            let (mut ls, mut lc) = ([0.0; 4], [0.0; 4]);
+            _mm256_storeu_pd(ls.as_mut_ptr(), vs);
+            _mm256_storeu_pd(lc.as_mut_ptr(), vc);
+            s[k..k + m].copy_from_slice(&ls[..m]);
+            c[k..k + m].copy_from_slice(&lc[..m]);
+            if redo & ((1 << m) - 1) != 0 {
+                for j in 0..m {
+                    if redo & (1 << j) != 0 {
+                        (s[k + j], c[k + j]) = libm::sincos(x[k + j]);
+                    }
                 }
             }
+            k += 4;
         }
-        k += 4;
+        (s, c)
     }
-    (s, c)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -114,86 +117,91 @@ mod avx2 {
     /// A broadcast constant.
     #[inline(always)]
     unsafe fn k(v: f64) -> __m256d {
-        _mm256_set1_pd(v)
+        // SAFETY: the caller guarantees AVX2 and FMA (the function's contract).
+        unsafe { _mm256_set1_pd(v) }
     }
 
     /// The smallest double whose high 32 bits exceed `h`: `|x| < above(h)` ⟺ high(|x|) ≤ h,
     /// musl's `ix <= h` tests as floating-point compares.
     #[inline(always)]
     unsafe fn above(h: u64) -> __m256d {
-        _mm256_set1_pd(f64::from_bits((h + 1) << 32))
+        // SAFETY: the caller guarantees AVX2 and FMA (the function's contract).
+        unsafe { _mm256_set1_pd(f64::from_bits((h + 1) << 32)) }
     }
 
     /// sin and cos of four lanes, and the lanes (bit i = lane i) that must be redone by libm.
     #[inline(always)]
     pub(super) unsafe fn sin_cos4(x: __m256d) -> (__m256d, __m256d, i32) {
-        let sign = k(-0.0);
-        let one = k(1.0);
-        let ax = _mm256_andnot_pd(sign, x);
-        // musl's sincos: |x| < 2^-27·√2 → (x, 1) (this also keeps sin(−0) = −0).
-        let tiny = _mm256_cmp_pd::<_CMP_LT_OQ>(ax, above(0x3e46a09d));
-        // n = rint(x·2/π) in the low bits of t (1.5·2⁵² + n).
-        let t = _mm256_fmadd_pd(x, k(INV_PIO2), k(TO_INT));
-        let f_n = _mm256_sub_pd(t, k(TO_INT));
-        // First round: r = x − n·π/2₁ is exact (n·π/2₁ is), y0 + y1 = r − n·π/2₁ₜ.
-        let r = _mm256_fnmadd_pd(f_n, k(PIO2_1), x);
-        let y0 = _mm256_fnmadd_pd(f_n, k(PIO2_1T), r);
-        let y1 = _mm256_fnmadd_pd(f_n, k(PIO2_1T), _mm256_sub_pd(r, y0));
-        let z = _mm256_mul_pd(y0, y0);
-        let z2 = _mm256_mul_pd(z, z);
-        // sin(y0 + y1) = y0 + y0·z·(S1 + S2 z + … + S6 z⁵) + y1 (y1·z/2 is below 2⁻⁵⁵ y0).
-        let p = _mm256_fmadd_pd(
-            z2,
-            _mm256_fmadd_pd(
+        // SAFETY: the caller guarantees AVX2 and FMA (the function's contract).
+        unsafe {
+            let sign = k(-0.0);
+            let one = k(1.0);
+            let ax = _mm256_andnot_pd(sign, x);
+            // musl's sincos: |x| < 2^-27·√2 → (x, 1) (this also keeps sin(−0) = −0).
+            let tiny = _mm256_cmp_pd::<_CMP_LT_OQ>(ax, above(0x3e46a09d));
+            // n = rint(x·2/π) in the low bits of t (1.5·2⁵² + n).
+            let t = _mm256_fmadd_pd(x, k(INV_PIO2), k(TO_INT));
+            let f_n = _mm256_sub_pd(t, k(TO_INT));
+            // First round: r = x − n·π/2₁ is exact (n·π/2₁ is), y0 + y1 = r − n·π/2₁ₜ.
+            let r = _mm256_fnmadd_pd(f_n, k(PIO2_1), x);
+            let y0 = _mm256_fnmadd_pd(f_n, k(PIO2_1T), r);
+            let y1 = _mm256_fnmadd_pd(f_n, k(PIO2_1T), _mm256_sub_pd(r, y0));
+            let z = _mm256_mul_pd(y0, y0);
+            let z2 = _mm256_mul_pd(z, z);
+            // sin(y0 + y1) = y0 + y0·z·(S1 + S2 z + … + S6 z⁵) + y1 (y1·z/2 is below 2⁻⁵⁵ y0).
+            let p = _mm256_fmadd_pd(
                 z2,
-                _mm256_fmadd_pd(z, k(S6), k(S5)),
-                _mm256_fmadd_pd(z, k(S4), k(S3)),
-            ),
-            _mm256_fmadd_pd(z, k(S2), k(S1)),
-        );
-        let v = _mm256_mul_pd(z, y0);
-        let s = _mm256_add_pd(y0, _mm256_fmadd_pd(v, p, y1));
-        // cos(y0 + y1) = 1 − z/2 + z²·(C1 + C2 z + … + C6 z⁵) − y0·y1, with musl's
-        // compensation: w = 1 − z/2 rounded, ((1 − w) − z/2) its error.
-        let qc = _mm256_fmadd_pd(
-            z2,
-            _mm256_fmadd_pd(
+                _mm256_fmadd_pd(
+                    z2,
+                    _mm256_fmadd_pd(z, k(S6), k(S5)),
+                    _mm256_fmadd_pd(z, k(S4), k(S3)),
+                ),
+                _mm256_fmadd_pd(z, k(S2), k(S1)),
+            );
+            let v = _mm256_mul_pd(z, y0);
+            let s = _mm256_add_pd(y0, _mm256_fmadd_pd(v, p, y1));
+            // cos(y0 + y1) = 1 − z/2 + z²·(C1 + C2 z + … + C6 z⁵) − y0·y1, with musl's
+            // compensation: w = 1 − z/2 rounded, ((1 − w) − z/2) its error.
+            let qc = _mm256_fmadd_pd(
                 z2,
-                _mm256_fmadd_pd(z, k(C6), k(C5)),
-                _mm256_fmadd_pd(z, k(C4), k(C3)),
-            ),
-            _mm256_fmadd_pd(z, k(C2), k(C1)),
-        );
-        let hz = _mm256_mul_pd(k(0.5), z);
-        let w = _mm256_sub_pd(one, hz);
-        let small = _mm256_add_pd(
-            _mm256_sub_pd(_mm256_sub_pd(one, w), hz),
-            _mm256_fmsub_pd(z2, qc, _mm256_mul_pd(y0, y1)),
-        );
-        let c = _mm256_add_pd(w, small);
-        let s = _mm256_blendv_pd(s, x, tiny);
-        let c = _mm256_blendv_pd(c, one, tiny);
-        // Quadrant n & 3: odd swaps, (n & 2) negates sin, ((n + 1) & 2) negates cos.
-        let nb = _mm256_castpd_si256(t);
-        let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(nb));
-        let s_q = _mm256_blendv_pd(s, c, odd);
-        let c_q = _mm256_blendv_pd(c, s, odd);
-        let two = _mm256_set1_epi64x(2);
-        let s_neg = _mm256_slli_epi64::<62>(_mm256_and_si256(nb, two));
-        let c_neg = _mm256_slli_epi64::<62>(_mm256_and_si256(
-            _mm256_add_epi64(nb, _mm256_set1_epi64x(1)),
-            two,
-        ));
-        let sin = _mm256_xor_pd(s_q, _mm256_castsi256_pd(s_neg));
-        let cos = _mm256_xor_pd(c_q, _mm256_castsi256_pd(c_neg));
-        // Lanes for libm: too large or not finite (unordered compare), or cancellation.
-        let big = _mm256_cmp_pd::<_CMP_NLT_UQ>(ax, k(BOUND));
-        let cancel = _mm256_cmp_pd::<_CMP_LT_OQ>(
-            _mm256_andnot_pd(sign, y0),
-            _mm256_mul_pd(ax, k(1.0 / 65536.0)),
-        );
-        let redo = _mm256_movemask_pd(_mm256_or_pd(big, cancel));
-        (sin, cos, redo)
+                _mm256_fmadd_pd(
+                    z2,
+                    _mm256_fmadd_pd(z, k(C6), k(C5)),
+                    _mm256_fmadd_pd(z, k(C4), k(C3)),
+                ),
+                _mm256_fmadd_pd(z, k(C2), k(C1)),
+            );
+            let hz = _mm256_mul_pd(k(0.5), z);
+            let w = _mm256_sub_pd(one, hz);
+            let small = _mm256_add_pd(
+                _mm256_sub_pd(_mm256_sub_pd(one, w), hz),
+                _mm256_fmsub_pd(z2, qc, _mm256_mul_pd(y0, y1)),
+            );
+            let c = _mm256_add_pd(w, small);
+            let s = _mm256_blendv_pd(s, x, tiny);
+            let c = _mm256_blendv_pd(c, one, tiny);
+            // Quadrant n & 3: odd swaps, (n & 2) negates sin, ((n + 1) & 2) negates cos.
+            let nb = _mm256_castpd_si256(t);
+            let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(nb));
+            let s_q = _mm256_blendv_pd(s, c, odd);
+            let c_q = _mm256_blendv_pd(c, s, odd);
+            let two = _mm256_set1_epi64x(2);
+            let s_neg = _mm256_slli_epi64::<62>(_mm256_and_si256(nb, two));
+            let c_neg = _mm256_slli_epi64::<62>(_mm256_and_si256(
+                _mm256_add_epi64(nb, _mm256_set1_epi64x(1)),
+                two,
+            ));
+            let sin = _mm256_xor_pd(s_q, _mm256_castsi256_pd(s_neg));
+            let cos = _mm256_xor_pd(c_q, _mm256_castsi256_pd(c_neg));
+            // Lanes for libm: too large or not finite (unordered compare), or cancellation.
+            let big = _mm256_cmp_pd::<_CMP_NLT_UQ>(ax, k(BOUND));
+            let cancel = _mm256_cmp_pd::<_CMP_LT_OQ>(
+                _mm256_andnot_pd(sign, y0),
+                _mm256_mul_pd(ax, k(1.0 / 65536.0)),
+            );
+            let redo = _mm256_movemask_pd(_mm256_or_pd(big, cancel));
+            (sin, cos, redo)
+        }
     }
 }
 

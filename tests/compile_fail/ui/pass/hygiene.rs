@@ -3,6 +3,7 @@
 // for every emitter: FK, the error model, the analytic IK families (TA-40, UR5, general 6R), a
 // coupled (`<mimic>`) chain and a DH table with a prismatic joint.
 #![allow(non_upper_case_globals, dead_code)]
+#![deny(unsafe_op_in_unsafe_fn)]
 
 const a: u8 = 0;
 const a0: u8 = 0;
