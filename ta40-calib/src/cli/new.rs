@@ -15,7 +15,7 @@
 //! - `src/main.rs`: `#[derive(ta40_model::Robot)]` on the arm and `ta40_calib::cli::run::<Arm>()`;
 //! - `README.md` with the next commands, and `.gitignore`.
 //!
-//! With `--python` the folder is a Python package instead ([`super::new_python`]): a
+//! With `--python` the folder is a Python package instead (`cli::new_python`): a
 //! `pyproject.toml` for maturin and a `cdylib` crate whose extension module derives the arm.
 
 use super::new_python::PythonScaffold;

@@ -4,7 +4,7 @@
 use crate::error::Setting;
 use std::fmt;
 
-/// One doubt about a calibration ([`crate::Calibration::warnings`]).
+/// One doubt about a calibration ([`crate::calibrate::Calibration::warnings`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Warning {
     /// The sentence, naming each of [`Warning::settings`] in the library's words.

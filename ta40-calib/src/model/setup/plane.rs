@@ -102,7 +102,7 @@ pub enum Contact {
     Point,
     /// The tool's face lies flat on the plane, the target point on it: three rows, the point's
     /// distance and the two components of the face's normal across the plane's
-    /// ([`super::flush`]).
+    /// (`model::setup::flush`).
     Flush {
         /// The face's unit normal in the tool frame.
         face: Vector3<f64>,
